@@ -1,0 +1,95 @@
+"""Triangle meshes: Wavefront OBJ reading and writing, and the primitives the furniture
+builder is made of."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Mesh:
+    vertices: np.ndarray  # (V, 3) float
+    faces: np.ndarray  # (F, 3) int, zero-based, counter-clockwise seen from outside
+
+    def transformed(self, rotation: np.ndarray, translation: np.ndarray) -> Mesh:
+        return Mesh(self.vertices @ np.asarray(rotation).T + translation, self.faces)
+
+    def surface_area(self) -> np.ndarray:
+        """Area of each face."""
+        a, b, c = (self.vertices[self.faces[:, k]] for k in range(3))
+        return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+
+
+def read_obj(path: Path, faces: bool = True) -> Mesh:
+    """Read vertices (and triangulated faces) of an OBJ file. Texture and normal indices
+    ("f 1/2/3 ...") and negative indices are understood; polygons are fanned."""
+    vertex_rows: list[str] = []
+    face_rows: list[list[str]] = []
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        for line in fh:
+            if line.startswith("v "):
+                vertex_rows.append(line[2:])
+            elif faces and line.startswith("f "):
+                face_rows.append(line[2:].split())
+    if vertex_rows:
+        vertices = np.array([row.split()[:3] for row in vertex_rows], dtype=float)
+    else:
+        vertices = np.zeros((0, 3))
+    tris: list[tuple[int, int, int]] = []
+    n = len(vertices)
+    for row in face_rows:
+        idx = [int(tok.split("/")[0]) for tok in row]
+        idx = [i - 1 if i > 0 else n + i for i in idx]
+        tris.extend((idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1))
+    return Mesh(vertices, np.array(tris, dtype=np.int64).reshape(-1, 3))
+
+
+def write_obj(path: Path, mesh: Mesh, comment: str) -> None:
+    lines = [f"# {comment}"]
+    lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in mesh.vertices]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in mesh.faces]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+_BOX_FACES = np.array(
+    [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
+     [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]
+)
+
+
+def box_mesh(lo, hi) -> Mesh:
+    """Axis-aligned box between corners ``lo`` and ``hi``."""
+    (x0, y0, z0), (x1, y1, z1) = lo, hi
+    v = np.array([[x0, y0, z0], [x1, y0, z0], [x1, y1, z0], [x0, y1, z0],
+                  [x0, y0, z1], [x1, y0, z1], [x1, y1, z1], [x0, y1, z1]], dtype=float)
+    return Mesh(v, _BOX_FACES.copy())
+
+
+def frustum_mesh(center_xz, y0: float, y1: float, r0: float, r1: float, axis: str = "y",
+                 segments: int = 16) -> Mesh:
+    """Closed truncated cone (a cylinder when r0 == r1) between heights y0 and y1 along
+    ``axis`` ("y" vertical, "x" or "z" horizontal), centred on ``center_xz`` in the other
+    two coordinates."""
+    t = 2 * np.pi * (np.arange(segments) + 0.5) / segments
+    ring = np.stack([np.cos(t), np.sin(t)], axis=1)
+    a, b = center_xz
+    bottom = np.column_stack([a + r0 * ring[:, 0], np.full(segments, y0), b + r0 * ring[:, 1]])
+    top = np.column_stack([a + r1 * ring[:, 0], np.full(segments, y1), b + r1 * ring[:, 1]])
+    v = np.vstack([bottom, top, [[a, y0, b], [a, y1, b]]])
+    cb, ct = 2 * segments, 2 * segments + 1
+    faces = []
+    for i in range(segments):
+        j = (i + 1) % segments
+        faces += [[i, segments + i, j], [j, segments + i, segments + j], [cb, i, j],
+                  [ct, segments + j, segments + i]]
+    mesh = Mesh(v, np.array(faces))
+    if axis == "y":
+        return mesh
+    # Rotate the vertical solid so its axis lies along x or z; (a, b) stay the other coords.
+    x, y, z = v[:, 0], v[:, 1], v[:, 2]
+    if axis == "x":
+        return Mesh(np.column_stack([y, x, z]), mesh.faces[:, ::-1].copy())
+    return Mesh(np.column_stack([x, z, y]), mesh.faces[:, ::-1].copy())

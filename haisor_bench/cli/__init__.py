@@ -1,0 +1,60 @@
+"""The command line: ``python -m haisor_bench SUBCOMMAND ...``.
+
+Exit status 0 on success, 2 on bad input (one line on stderr, no traceback), 1 on an
+internal failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+
+from haisor_bench import __version__
+from haisor_bench.cli import assets_cmd, validate_cmd
+from haisor_bench.errors import InputError
+
+# (name, one-line description, module with configure(parser) and run(args) -> int)
+COMMANDS = [
+    ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
+    ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
+]
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors are bad input: one line and status 2."""
+
+    def error(self, message):
+        raise InputError(f"{self.prog}: {message}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="python -m haisor_bench",
+                     description="haisor-bench: human-aware indoor scene optimization benchmark")
+    parser.add_argument("--version", action="version", version=f"haisor-bench {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, description, module in COMMANDS:
+        cmd = sub.add_parser(name, help=description, description=description)
+        module.configure(cmd)
+        cmd.set_defaults(run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return args.run(args)
+    except InputError as exc:
+        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception:  # noqa: BLE001 - the CLI edge turns any other failure into status 1
+        traceback.print_exc()
+        print("error: internal failure (see the traceback above)", file=sys.stderr)
+        return 1

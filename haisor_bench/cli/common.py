@@ -1,0 +1,35 @@
+"""Helpers shared by the subcommands."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+
+def add_assets_option(parser) -> None:
+    parser.add_argument("--assets", type=Path, default=None, metavar="DIR",
+                        help="asset library folder (default: the bundled library)")
+
+
+def print_json(data) -> None:
+    json.dump(_rounded(data), sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+def progress(items, desc: str, min_items: int = 0):
+    """A progress bar on stderr for long loops (quiet for short ones)."""
+    return tqdm(items, desc=desc, unit="it", file=sys.stderr, disable=len(items) < min_items,
+                dynamic_ncols=True)
+
+
+def _rounded(value, digits: int = 6):
+    if isinstance(value, float):
+        return round(value, digits) + 0.0
+    if isinstance(value, dict):
+        return {k: _rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_rounded(v, digits) for v in value]
+    return value

@@ -1,0 +1,229 @@
+"""Reading and writing ``haisor-scene/1`` JSON files, with validation.
+
+Every problem is reported as one ``SceneFormatError`` line naming the file, the object
+id (when inside an object) and the field.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from collections.abc import Collection
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from haisor_bench.errors import SceneFormatError
+from haisor_bench.paths import bundled_library_dir, library_model_ids
+from haisor_bench.scene.categories import CATEGORY_INDEX, ROOM_TYPES
+from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, signed_area
+
+FORMAT = "haisor-scene/1"
+MAX_ABS = 1000.0  # metres (and radians for yaw): anything larger is a unit or data error
+SCENE_KEYS = ("format", "id", "room_type", "floor", "objects")
+OBJECT_KEYS = ("id", "category", "asset", "position", "yaw", "size")
+
+
+def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None) -> Scene:
+    """Read and validate a scene file.
+
+    Args:
+        path: the JSON file.
+        asset_ids: model ids the scene may reference; defaults to the bundled library.
+    Raises:
+        SceneFormatError: on any invalid content, with a one-line message.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SceneFormatError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        data = json.loads(text, object_pairs_hook=_reject_duplicate_keys)
+    except _DuplicateKey as exc:
+        raise SceneFormatError(f"{path}: invalid JSON: duplicate key {exc.args[0]!r}") from None
+    except json.JSONDecodeError as exc:
+        raise SceneFormatError(f"{path}: invalid JSON: {exc.msg} (line {exc.lineno})") from None
+    return scene_from_dict(data, source=str(path), asset_ids=asset_ids)
+
+
+def save_scene(scene: Scene, path: str | os.PathLike) -> None:
+    """Validate and write a scene atomically (a failed write leaves no partial file)."""
+    path = Path(path)
+    data = scene_to_dict(scene)
+    scene_from_dict(data, source=str(path), asset_ids=None, check_assets=False)
+    write_text_atomic(path, format_scene_json(data))
+
+
+def scene_to_dict(scene: Scene) -> dict[str, Any]:
+    return {
+        "format": FORMAT,
+        "id": scene.id,
+        "room_type": scene.room_type,
+        "floor": [[float(x), float(z)] for x, z in scene.room.floor],
+        "objects": [
+            {
+                "id": o.id,
+                "category": o.category,
+                "asset": o.asset,
+                "position": [float(v) for v in o.position],
+                "yaw": float(o.yaw),
+                "size": [float(v) for v in o.size],
+            }
+            for o in scene.objects
+        ],
+    }
+
+
+def format_scene_json(data: dict[str, Any]) -> str:
+    """JSON with one object per line: readable in a diff, exact in its numbers."""
+    head = ",\n".join(f"  {json.dumps(k)}: {json.dumps(data[k])}" for k in SCENE_KEYS[:-1])
+    objects = ",\n".join(f"    {json.dumps(o)}" for o in data["objects"])
+    body = f"[\n{objects}\n  ]" if data["objects"] else "[]"
+    return f'{{\n{head},\n  "objects": {body}\n}}\n'
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def scene_from_dict(
+    data: Any,
+    source: str = "<scene>",
+    asset_ids: Collection[str] | None = None,
+    check_assets: bool = True,
+) -> Scene:
+    """Validate a decoded ``haisor-scene/1`` document and build the Scene."""
+    v = _Validator(source)
+    if not isinstance(data, dict):
+        v.fail(None, None, f"top level must be a JSON object, got {_type_name(data)}")
+    v.check_keys(data, SCENE_KEYS, None)
+    if data["format"] != FORMAT:
+        v.fail(None, "format", f"expected {FORMAT!r}, got {data['format']!r}")
+    scene_id = v.string(data["id"], None, "id")
+    room_type = v.string(data["room_type"], None, "room_type")
+    if room_type not in ROOM_TYPES:
+        v.fail(None, "room_type", f"unknown room type {room_type!r} (known: {', '.join(ROOM_TYPES)})")
+    floor = v.floor(data["floor"])
+    if not isinstance(data["objects"], list):
+        v.fail(None, "objects", f"must be a list, got {_type_name(data['objects'])}")
+    if check_assets and asset_ids is None:
+        asset_ids = library_model_ids(bundled_library_dir())
+    objects: list[Object] = []
+    seen: set[str] = set()
+    for index, raw in enumerate(data["objects"]):
+        label = f"#{index}"
+        if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"]:
+            label = raw["id"]
+        if not isinstance(raw, dict):
+            v.fail(label, None, f"must be a JSON object, got {_type_name(raw)}")
+        v.check_keys(raw, OBJECT_KEYS, label)
+        oid = v.string(raw["id"], label, "id")
+        if oid in seen:
+            v.fail(label, "id", "duplicate object id")
+        seen.add(oid)
+        category = v.string(raw["category"], label, "category")
+        if category not in CATEGORY_INDEX:
+            v.fail(label, "category", f"unknown category {category!r}")
+        asset = raw["asset"]
+        if asset is not None:
+            asset = v.string(asset, label, "asset")
+            if check_assets and asset not in asset_ids:
+                v.fail(label, "asset", f"unknown asset {asset!r} (not in the asset library)")
+        position = v.vector(raw["position"], 3, label, "position")
+        yaw = v.number(raw["yaw"], label, "yaw")
+        size = v.vector(raw["size"], 3, label, "size")
+        if min(size) <= 0:
+            v.fail(label, "size", f"sizes must be positive, got {list(size)}")
+        objects.append(Object(oid, category, position, yaw, size, asset))
+    return Scene(id=scene_id, room_type=room_type, room=Room(floor), objects=tuple(objects))
+
+
+class _Validator:
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, object_id: str | None, field: str | None, message: str):
+        where = [self.source]
+        if object_id is not None:
+            where.append(f"object {json.dumps(object_id)}")
+        if field is not None:
+            where.append(f"field {json.dumps(field)}")
+        raise SceneFormatError(": ".join(where + [message]))
+
+    def check_keys(self, data: dict, expected: tuple[str, ...], object_id: str | None):
+        for key in data:
+            if key not in expected:
+                self.fail(object_id, key, f"unknown key (expected {', '.join(expected)})")
+        for key in expected:
+            if key not in data:
+                self.fail(object_id, key, "missing")
+
+    def string(self, value: Any, object_id: str | None, field: str) -> str:
+        if not isinstance(value, str):
+            self.fail(object_id, field, f"must be a string, got {_type_name(value)}")
+        if not value:
+            self.fail(object_id, field, "must not be empty")
+        return value
+
+    def number(self, value: Any, object_id: str | None, field: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.fail(object_id, field, f"must be a number, got {_type_name(value)}")
+        if not math.isfinite(value):
+            self.fail(object_id, field, f"must be finite, got {value}")
+        if abs(value) > MAX_ABS:
+            self.fail(object_id, field, f"absurd value {value} (|value| > {MAX_ABS:g})")
+        return float(value)
+
+    def vector(self, value: Any, n: int, object_id: str | None, field: str) -> tuple[float, ...]:
+        if not isinstance(value, list) or len(value) != n:
+            self.fail(object_id, field, f"must be a list of {n} numbers, got {_short(value)}")
+        return tuple(self.number(x, object_id, field) for x in value)
+
+    def floor(self, value: Any) -> tuple[tuple[float, float], ...]:
+        if not isinstance(value, list):
+            self.fail(None, "floor", f"must be a list of [x, z] vertices, got {_type_name(value)}")
+        if len(value) < 3:
+            self.fail(None, "floor", f"needs at least 3 vertices, got {len(value)}")
+        floor = tuple(self.vector(p, 2, None, "floor") for p in value)
+        vertices = np.asarray(floor)
+        if not polygon_is_simple(vertices):
+            self.fail(None, "floor", "polygon is not simple (edges cross, touch or repeat)")
+        if signed_area(vertices) <= 0:
+            self.fail(None, "floor", "polygon is clockwise; vertices must be counter-clockwise in (x, z)")
+        return floor
+
+
+class _DuplicateKey(ValueError):
+    pass
+
+
+def _reject_duplicate_keys(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
+
+
+def _type_name(value: Any) -> str:
+    return {dict: "object", list: "list", str: "string", bool: "boolean", type(None): "null"}.get(
+        type(value), "number" if isinstance(value, (int, float)) else type(value).__name__
+    )
+
+
+def _short(value: Any) -> str:
+    text = json.dumps(value) if not isinstance(value, float) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."

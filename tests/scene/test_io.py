@@ -1,0 +1,161 @@
+import json
+import math
+
+import pytest
+
+from haisor_bench.cli import main
+from haisor_bench.errors import SceneFormatError
+from haisor_bench.scene import Object, Room, Scene, load_scene, save_scene
+from tests.conftest import run_cli
+
+GOOD = {
+    "format": "haisor-scene/1",
+    "id": "bedroom-00042",
+    "room_type": "bedroom",
+    "floor": [[0.0, 0.0], [4.0, 0.0], [4.0, 3.5], [0.0, 3.5]],
+    "objects": [
+        {"id": "double_bed_0", "category": "double_bed", "asset": None,
+         "position": [2.0, 0.0, 1.2], "yaw": 0.0, "size": [1.8, 1.0, 2.1]},
+        {"id": "nightstand_0", "category": "nightstand", "asset": "nightstand-01",
+         "position": [0.8, 0.0, 0.3], "yaw": 0.0, "size": [0.45, 0.55, 0.4]},
+    ],
+}
+
+
+def test_round_trip_is_exact(tmp_path):
+    scene = Scene(
+        id="r", room_type="livingroom",
+        room=Room(((0.0, 0.0), (5.1, 0.0), (5.1, 2.0), (2.0, 2.0), (2.0, 4.3), (0.0, 4.3))),
+        objects=(Object("sofa_0", "sofa", (0.1 + 0.2, 0.0, 1.0 / 3.0), math.pi / 7, (2.1, 0.88, 0.92), "sofa-02"),
+                 Object("box", "cabinet", (4.0, 0.0, 1.0), -1.25, (0.8, 0.9, 0.4), None)),
+    )
+    path = tmp_path / "scene.json"
+    save_scene(scene, path)
+    assert load_scene(path) == scene
+    first = path.read_text()
+    save_scene(load_scene(path), path)
+    assert path.read_text() == first
+
+
+def test_reads_the_design_example(tmp_path):
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(GOOD))
+    scene = load_scene(path)
+    assert scene.room.area == pytest.approx(14.0)
+    assert [o.id for o in scene.objects] == ["double_bed_0", "nightstand_0"]
+    assert scene.object("nightstand_0").asset == "nightstand-01"
+
+
+def _with(**changes):
+    data = json.loads(json.dumps(GOOD))
+    for key, value in changes.items():
+        if key.startswith("obj_"):
+            field = key[4:]
+            if value is _DELETE:
+                del data["objects"][1][field]
+            else:
+                data["objects"][1][field] = value
+        elif value is _DELETE:
+            del data[key]
+        else:
+            data[key] = value
+    return data
+
+
+_DELETE = object()
+
+# (case, document or raw text, object id named in the message or None, field or None)
+BAD = [
+    ("invalid json", '{"format": "haisor-scene/1",', None, None),
+    ("top level list", "[]", None, None),
+    ("wrong format", _with(format="haisor-scene/2"), None, "format"),
+    ("unknown top key", _with(extra=1), None, "extra"),
+    ("missing top key", _with(objects=_DELETE), None, "objects"),
+    ("unknown room type", _with(room_type="garage"), None, "room_type"),
+    ("objects not a list", _with(objects={}), None, "objects"),
+    ("unknown object key", _with(obj_colour="red"), "nightstand_0", "colour"),
+    ("missing object key", _with(obj_yaw=_DELETE), "nightstand_0", "yaw"),
+    ("position wrong type", _with(obj_position="0 0 0"), "nightstand_0", "position"),
+    ("position wrong length", _with(obj_position=[1.0, 2.0]), "nightstand_0", "position"),
+    ("yaw string", _with(obj_yaw="0"), "nightstand_0", "yaw"),
+    ("yaw boolean", _with(obj_yaw=True), "nightstand_0", "yaw"),
+    ("category not a string", _with(obj_category=3), "nightstand_0", "category"),
+    ("id not a string", _with(obj_id=7), "#1", "id"),
+    ("floor not a list", _with(floor="square"), None, "floor"),
+    ("floor two vertices", _with(floor=[[0, 0], [1, 0]]), None, "floor"),
+    ("floor bow tie", _with(floor=[[0, 0], [4, 3], [4, 0], [0, 3]]), None, "floor"),
+    ("floor repeated vertex", _with(floor=[[0, 0], [4, 0], [4, 0], [4, 3], [0, 3]]), None, "floor"),
+    ("floor clockwise", _with(floor=[[0, 0], [0, 3], [4, 3], [4, 0]]), None, "floor"),
+    ("nan position", _with(obj_position=[float("nan"), 0.0, 0.0]), "nightstand_0", "position"),
+    ("infinite yaw", _with(obj_yaw=float("inf")), "nightstand_0", "yaw"),
+    ("absurd position", _with(obj_position=[5000.0, 0.0, 0.0]), "nightstand_0", "position"),
+    ("absurd floor", _with(floor=[[0, 0], [4000, 0], [4000, 3], [0, 3]]), None, "floor"),
+    ("zero size", _with(obj_size=[0.45, 0.0, 0.4]), "nightstand_0", "size"),
+    ("negative size", _with(obj_size=[-0.45, 0.55, 0.4]), "nightstand_0", "size"),
+    ("duplicate id", _with(obj_id="double_bed_0"), "double_bed_0", "id"),
+    ("unknown category", _with(obj_category="spaceship"), "nightstand_0", "category"),
+    ("unknown asset", _with(obj_asset="no-such-model"), "nightstand_0", "asset"),
+]
+
+
+@pytest.mark.parametrize("case, doc, object_id, field", BAD, ids=[b[0] for b in BAD])
+def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case, doc, object_id, field):
+    path = tmp_path / "bad.json"
+    path.write_text(doc if isinstance(doc, str) else json.dumps(doc))
+    assert main(["validate", str(path)]) == 2
+    out = capsys.readouterr()
+    line = out.err.strip()
+    assert "\n" not in line and "Traceback" not in line
+    assert str(path) in line
+    if object_id is not None:
+        assert f'object "{object_id}"' in line
+    if field is not None:
+        assert f'field "{field}"' in line
+
+
+def test_bad_input_through_a_real_process(tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(_with(obj_size=[0.45, -1.0, 0.4])))
+    result = run_cli("validate", path)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert 'object "nightstand_0": field "size"' in result.stderr
+    assert run_cli("validate", tmp_path / "missing.json").returncode == 2
+
+
+def test_duplicate_json_key_is_rejected(tmp_path):
+    path = tmp_path / "dup.json"
+    path.write_text('{"format": "haisor-scene/1", "format": "haisor-scene/1"}')
+    with pytest.raises(SceneFormatError, match="duplicate key"):
+        load_scene(path)
+
+
+def test_invalid_scene_is_never_half_written(tmp_path):
+    good = load_scene_from(tmp_path, GOOD)
+    target = tmp_path / "out.json"
+    bad = Scene(good.id, good.room_type, good.room,
+                                (Object("x", "chair", (0.0, 0.0, 0.0), float("nan"), (1.0, 1.0, 1.0)),))
+    with pytest.raises(SceneFormatError, match='field "yaw"'):
+        save_scene(bad, target)
+    assert not target.exists()
+    save_scene(good, target)
+    before = target.read_text()
+    with pytest.raises(SceneFormatError):
+        save_scene(bad, target)
+    assert target.read_text() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in.json", "out.json"]
+
+
+def load_scene_from(tmp_path, doc):
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(doc))
+    return load_scene(path)
+
+
+def test_other_asset_library_is_honoured(tmp_path, fixtures):
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(_with(obj_asset="92001")))
+    with pytest.raises(SceneFormatError, match="unknown asset"):
+        load_scene(path)
+    assert load_scene(path, asset_ids={"92001"}).object("nightstand_0").asset == "92001"
+    assert main(["validate", str(path), "--assets", str(fixtures / "partnet_mobility")]) == 0

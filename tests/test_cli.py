@@ -1,0 +1,16 @@
+from tests.conftest import run_cli
+
+
+def test_help_lists_every_subcommand_with_a_description():
+    result = run_cli("--help")
+    assert result.returncode == 0
+    from haisor_bench.cli import COMMANDS
+
+    for name, description, _ in COMMANDS:
+        assert name in result.stdout and description in result.stdout
+
+
+def test_unknown_subcommand_is_bad_input():
+    result = run_cli("frobnicate")
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "invalid choice" in result.stderr
