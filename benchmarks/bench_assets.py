@@ -4,7 +4,7 @@ Prints the time of ``AssetLibrary`` loading every model (URDF, annotations, mesh
 boxes), of SAPIEN building every model as an articulation, and, as the reference measured
 in the same run, of reading the same meshes with trimesh.
 
-    python benchmarks/bench_assets.py
+    python -m benchmarks.bench_assets
 """
 
 from __future__ import annotations

@@ -24,3 +24,21 @@ def library():
     from haisor_bench.assets import AssetLibrary
 
     return AssetLibrary()
+
+
+def make_scene(floor, objects, room_type="bedroom", scene_id="test"):
+    """A scene from (category, asset, (x, z), yaw, size) tuples, or (…, y) with a height
+    above the floor as a sixth item."""
+    from haisor_bench.scene import Object, Room, Scene
+
+    objs = []
+    for k, spec in enumerate(objects):
+        category, asset, (x, z), yaw, size, *rest = spec
+        y = rest[0] if rest else 0.0
+        objs.append(Object(f"{category}_{k}", category, (float(x), float(y), float(z)), float(yaw),
+                           tuple(map(float, size)), asset))
+    return Scene(scene_id, room_type, Room(tuple(map(tuple, floor))), tuple(objs))
+
+
+RECT = [(0, 0), (4, 0), (4, 3), (0, 3)]
+L_SHAPE = [(0, 0), (5, 0), (5, 2), (2, 2), (2, 4), (0, 4)]

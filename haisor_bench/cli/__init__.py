@@ -11,12 +11,13 @@ import sys
 import traceback
 
 from haisor_bench import __version__
-from haisor_bench.cli import assets_cmd, validate_cmd
-from haisor_bench.errors import InputError
+from haisor_bench.cli import assets_cmd, metrics_cmd, validate_cmd
+from haisor_bench.errors import HaisorError, InputError
 
 # (name, one-line description, module with configure(parser) and run(args) -> int)
 COMMANDS = [
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
+    ("metrics", "measure collisions, free space and movable manipulation of a scene", metrics_cmd),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
 ]
 
@@ -51,6 +52,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
+    except HaisorError as exc:
+        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -1,0 +1,43 @@
+"""``metrics SCENE.json``: the benchmark's metrics of one scene."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.cli.common import add_assets_option, print_json
+from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS, compute_metrics
+from haisor_bench.scene import load_scene
+
+
+def configure(parser) -> None:
+    parser.add_argument("scene", type=Path, metavar="SCENE.json")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default="kinematic",
+                        help="movable-manipulation fidelity (default: kinematic)")
+    parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING, default="random",
+                        help="one random point per grid cell, or the cell centres (default: random)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
+    add_assets_option(parser)
+
+
+def run(args) -> int:
+    library = AssetLibrary(args.assets)
+    scene = load_scene(args.scene, asset_ids=library.ids)
+    metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
+                              seed=args.seed, library=library)
+    if args.json:
+        print_json(metrics)
+        return 0
+    manip = metrics["movable_manipulation"]
+    accuracy = metrics["accuracy"]
+    print(f"{scene.id} ({scene.room_type}, {len(scene.objects)} objects)")
+    print(f"  collision              {metrics['collision']:d}  (3 × {metrics['n_wall']} wall + {metrics['n_obj']} object)")
+    print(f"  free space             {metrics['free_space']:.3f}  ({metrics['free_area']:.2f} m² reachable)")
+    print(f"  movable manipulation   {'n/a' if manip is None else f'{manip:.3f}'}  "
+          f"({metrics['n_movable']} movable parts, {args.manip})")
+    print(f"  accuracy               {'n/a' if accuracy is None else f'{accuracy:.1f}'}")
+    for p in metrics["parts"]:
+        stand = "stands" if p["stand_ok"] else "cannot stand"
+        print(f"    {p['object']:20s} {p['part']:8s} {p['joint']:6s} p = {p['p']:.2f}  ({stand})")
+    return 0

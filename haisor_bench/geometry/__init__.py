@@ -1,0 +1,18 @@
+"""Geometry of scenes: collisions, free space, wall distances, the scene graph and the
+kinematic manipulation proxy. Everything works on a ``Layout`` (world-frame part arrays);
+``SceneGeometry`` keeps collisions and free space current as objects move."""
+
+from haisor_bench.geometry.graph import GraphBuilder, SceneGraph, proximity_edges
+from haisor_bench.geometry.layout import Layout
+from haisor_bench.geometry.manipulation import (
+    STAND_DISTANCE, PartTrial, handle_point, kinematic_trials, openable, opening_normal,
+    standing_pose,
+)
+from haisor_bench.geometry.state import MOVE_DIRECTIONS, SceneGeometry
+from haisor_bench.geometry.walls import wall_distances
+
+__all__ = [
+    "MOVE_DIRECTIONS", "STAND_DISTANCE", "GraphBuilder", "Layout", "PartTrial", "SceneGeometry",
+    "SceneGraph", "handle_point", "kinematic_trials", "openable", "opening_normal",
+    "proximity_edges", "standing_pose", "wall_distances",
+]

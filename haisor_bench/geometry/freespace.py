@@ -1,0 +1,114 @@
+"""Free space for human activity (paper §5.1, Fig. 5; DESIGN.md).
+
+The floor's bounding box is cut into 30 × 30 cells with one point each (uniform random
+from the seed, or the cell centre). A cell is valid when its point is inside the floor and
+the human footprint ellipse centred there, at yaw 0 or at yaw π/2, lies inside the floor
+and overlaps no part whose bottom is below 1.80 m. The largest 8-connected component of
+valid cells is ``A_free``; ``free_space = A_free / (A_floor − Σ_i A_i)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy import ndimage
+
+from haisor_bench.geometry.kernels import ellipse_hits_convex, ellipse_inside_polygon
+
+GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
+HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
+HUMAN_DEPTH = 0.55  # m
+HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person
+_EIGHT_CONNECTED = np.ones((3, 3), dtype=int)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The sampling grid of a floor."""
+
+    x0: float
+    z0: float
+    dx: float
+    dz: float
+    points: np.ndarray  # (cells, cells, 2): the sample point of cell (i along x, j along z)
+    stand: np.ndarray  # (2, cells, cells): the ellipse at yaw 0 / π/2 fits inside the floor
+
+    @property
+    def cell_area(self) -> float:
+        return self.dx * self.dz
+
+
+def make_grid(floor: np.ndarray, sampling: str = "random", seed: int = 0,
+              cells: int = GRID_CELLS) -> Grid:
+    """Grid over the floor's bounding box. Random sampling draws one uniform point per cell
+    from ``np.random.default_rng(seed).random((cells, cells, 2))``."""
+    lo, hi = floor.min(axis=0), floor.max(axis=0)
+    dx, dz = (hi - lo) / cells
+    if sampling == "center":
+        offsets = np.full((cells, cells, 2), 0.5)
+    elif sampling == "random":
+        offsets = np.random.default_rng(seed).random((cells, cells, 2))
+    else:
+        raise ValueError(f"unknown free-space sampling {sampling!r} (random or center)")
+    i, j = np.meshgrid(np.arange(cells), np.arange(cells), indexing="ij")
+    points = np.stack([lo[0] + (i + offsets[..., 0]) * dx, lo[1] + (j + offsets[..., 1]) * dz], axis=-1)
+    stand = _stand_mask(np.ascontiguousarray(points), np.ascontiguousarray(floor, dtype=float),
+                        HUMAN_WIDTH / 2, HUMAN_DEPTH / 2)
+    return Grid(float(lo[0]), float(lo[1]), float(dx), float(dz), points, stand)
+
+
+@njit(cache=True)
+def _stand_mask(points, floor, a, b):
+    n = points.shape[0]
+    out = np.zeros((2, n, n), dtype=np.bool_)
+    nf = floor.shape[0]
+    for i in range(n):
+        for j in range(n):
+            px, pz = points[i, j, 0], points[i, j, 1]
+            out[0, i, j] = ellipse_inside_polygon(px, pz, a, b, 1.0, 0.0, floor, nf)
+            out[1, i, j] = ellipse_inside_polygon(px, pz, a, b, 0.0, 1.0, floor, nf)
+    return out
+
+
+@njit(cache=True)
+def stamp_blocked(counts, points, x0, z0, dx, dz, a, b, rows, poly, part_y, max_bottom, sign):
+    """Add ``sign`` to ``counts[k, i, j]`` for every cell whose ellipse (k = 0: long axis
+    along x, k = 1: along z) overlaps one of the parts in ``rows`` lower than ``max_bottom``."""
+    n = counts.shape[1]
+    for r in range(rows.shape[0]):
+        p = rows[r]
+        if part_y[p, 0] >= max_bottom:
+            continue
+        xmin, xmax = poly[p, :, 0].min() - a, poly[p, :, 0].max() + a
+        zmin, zmax = poly[p, :, 1].min() - a, poly[p, :, 1].max() + a
+        i0 = max(0, int(np.floor((xmin - x0) / dx)))
+        i1 = min(n - 1, int(np.floor((xmax - x0) / dx)))
+        j0 = max(0, int(np.floor((zmin - z0) / dz)))
+        j1 = min(n - 1, int(np.floor((zmax - z0) / dz)))
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                px, pz = points[i, j, 0], points[i, j, 1]
+                if ellipse_hits_convex(px, pz, a, b, 1.0, 0.0, poly[p], 4):
+                    counts[0, i, j] += sign
+                if ellipse_hits_convex(px, pz, a, b, 0.0, 1.0, poly[p], 4):
+                    counts[1, i, j] += sign
+
+
+def valid_cells(grid: Grid, counts: np.ndarray) -> np.ndarray:
+    return (grid.stand[0] & (counts[0] == 0)) | (grid.stand[1] & (counts[1] == 0))
+
+
+def largest_component(valid: np.ndarray) -> int:
+    """Cell count of the largest 8-connected component."""
+    labels, n = ndimage.label(valid, structure=_EIGHT_CONNECTED)
+    if n == 0:
+        return 0
+    return int(np.bincount(labels.ravel())[1:].max())
+
+
+def free_space_ratio(free_area: float, floor_area: float, footprint_area: float) -> float:
+    """``A_free / (A_floor − Σ A_i)``; 0 when the objects' footprints cover the floor."""
+    available = floor_area - footprint_area
+    return free_area / available if available > 1e-9 else 0.0

@@ -1,0 +1,119 @@
+"""The geometry of a scene kept up to date under moves: what every environment step and
+every tree-search rollout reads."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from haisor_bench.geometry import collision as col
+from haisor_bench.geometry.freespace import (
+    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, Grid, free_space_ratio, largest_component, make_grid,
+    stamp_blocked, valid_cells,
+)
+from haisor_bench.geometry.layout import Layout
+
+# Move directions of the action space, indexed d = 0..3: +x, −x, +z, −z (paper Eq. 3).
+MOVE_DIRECTIONS = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+
+
+class SceneGeometry:
+    """Collisions and free space of a layout, updated incrementally when one object moves.
+
+    Args:
+        layout: the scene's parts in the world frame (this object takes ownership).
+        grid: the free-space sampling grid of the floor.
+    """
+
+    def __init__(self, layout: Layout, grid: Grid):
+        self.layout = layout
+        self.grid = grid
+        n = len(layout.parts)
+        rows = np.arange(n, dtype=np.int64)
+        self.inter = np.zeros((n, n))
+        self.outside = np.zeros(n)
+        self.counts = np.zeros((2,) + grid.points.shape[:2], dtype=np.int32)
+        self._update_rows(rows)
+        self._stamp(rows, +1)
+
+    @classmethod
+    def from_scene(cls, scene, parts_of, sampling: str = "random", seed: int = 0) -> SceneGeometry:
+        layout = Layout(scene, parts_of)
+        return cls(layout, make_grid(layout.floor, sampling, seed))
+
+    def move(self, i: int, dx: float, dz: float) -> None:
+        """Translate object ``i`` and refresh what its parts touch."""
+        sl = self.layout.parts_of(i)
+        rows = np.arange(sl.start, sl.stop, dtype=np.int64)
+        self._stamp(rows, -1)
+        self.layout.translate(i, dx, dz)
+        self._update_rows(rows)
+        self._stamp(rows, +1)
+
+    def copy(self) -> SceneGeometry:
+        new = copy.copy(self)
+        new.layout = self.layout.copy()
+        new.inter = self.inter.copy()
+        new.outside = self.outside.copy()
+        new.counts = self.counts.copy()
+        return new
+
+    # -- collisions -------------------------------------------------------------------
+    @property
+    def n_obj(self) -> int:
+        return col.count_object_collisions(self.inter, self.layout.part_start)
+
+    @property
+    def n_wall(self) -> int:
+        return int(np.count_nonzero(self.wall_colliding()))
+
+    @property
+    def collision(self) -> int:
+        return col.WALL_WEIGHT * self.n_wall + self.n_obj
+
+    def wall_colliding(self) -> np.ndarray:
+        return col.wall_colliding(self.outside, self.layout.part_start)
+
+    def colliding_pairs(self) -> list[tuple[int, int]]:
+        return col.colliding_pairs(self.inter, self.layout.part_start)
+
+    def iou(self) -> float:
+        """Mean summed part IoU (the collision reward is −80 times this, §5.2 (1))."""
+        return col.iou_score(self.inter, self.layout.part_volume)
+
+    def legal_moves(self, step: float) -> np.ndarray:
+        """(N, 4) whether moving each object by ``step`` in each direction of
+        ``MOVE_DIRECTIONS`` creates no new wall collision (§6.1, Wall Constraints). An
+        object already through a wall may move anywhere."""
+        lay = self.layout
+        outside = col.moved_outside(lay.part_start, lay.part_poly, lay.floor, MOVE_DIRECTIONS * step)
+        legal = outside <= col.WALL_TOLERANCE
+        legal[self.wall_colliding()] = True
+        return legal
+
+    # -- free space ---------------------------------------------------------------------
+    def valid_cells(self) -> np.ndarray:
+        return valid_cells(self.grid, self.counts)
+
+    @property
+    def free_area(self) -> float:
+        """``A_free`` in m²."""
+        return largest_component(self.valid_cells()) * self.grid.cell_area
+
+    @property
+    def free_space(self) -> float:
+        lay = self.layout
+        return free_space_ratio(self.free_area, lay.floor_area, lay.object_footprint_area())
+
+    def _update_rows(self, rows: np.ndarray) -> None:
+        lay = self.layout
+        col.pair_volumes(rows, lay.part_poly, lay.part_y, lay.part_center, lay.part_radius,
+                         lay.part_owner, self.inter)
+        col.outside_areas(rows, lay.part_poly, lay.floor, self.outside)
+
+    def _stamp(self, rows: np.ndarray, sign: int) -> None:
+        g = self.grid
+        stamp_blocked(self.counts, g.points, g.x0, g.z0, g.dx, g.dz, HUMAN_WIDTH / 2,
+                      HUMAN_DEPTH / 2, rows, self.layout.part_poly, self.layout.part_y,
+                      HUMAN_HEIGHT, sign)

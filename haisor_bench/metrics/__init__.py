@@ -1,0 +1,66 @@
+"""The benchmark's metrics of a scene (DESIGN.md): collisions, free space, movable
+manipulation and rationality accuracy. Pure functions of a scene; the environment, the
+search and the reports all call these."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.errors import HaisorError
+from haisor_bench.geometry import SceneGeometry, kinematic_trials, openable
+from haisor_bench.scene.model import Scene
+
+MANIPULATION_LEVELS = ("physics", "kinematic", "none")
+FREE_SPACE_SAMPLING = ("random", "center")
+
+
+class PhysicsUnavailable(HaisorError):
+    """The physics manipulation trial is not part of this build yet."""
+
+
+def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling: str = "random",
+                    seed: int = 0, library: AssetLibrary | None = None) -> dict[str, Any]:
+    """All metrics of one scene.
+
+    Args:
+        manip: fidelity of movable manipulation: "physics" (SAPIEN), "kinematic" (the
+            swept-volume proxy) or "none" (not measured: null).
+        free_space_sampling: one random point per grid cell ("random", from ``seed``) or
+            the cell centres ("center").
+        seed: seed of the free-space sampling.
+        library: the asset library the scene's assets come from (default: bundled).
+    Returns:
+        ``n_wall``, ``n_obj``, ``collision`` (3·n_wall + n_obj), ``free_space``,
+        ``free_area`` (m²), ``movable_manipulation`` (mean p over openable parts; null
+        when there are none or manip is "none"), ``n_movable``, ``parts`` (one entry per
+        openable part) and ``accuracy`` (null until a rationality regressor is given).
+    """
+    if manip not in MANIPULATION_LEVELS:
+        raise ValueError(f"unknown manipulation level {manip!r} (one of {MANIPULATION_LEVELS})")
+    library = library or AssetLibrary()
+    geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
+    layout = geo.layout
+    parts: list[dict[str, Any]] = []
+    if manip == "physics":
+        raise PhysicsUnavailable("--manip physics needs the SAPIEN manipulation trial, which "
+                                 "this version does not have yet; use --manip kinematic")
+    if manip == "kinematic":
+        for trial in kinematic_trials(layout):
+            part = layout.parts[trial.part_index]
+            parts.append({"object": layout.object_ids[trial.object_index], "part": part.link,
+                          "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok})
+    n_movable = sum(openable(p) for p in layout.parts)
+    return {
+        "n_wall": geo.n_wall,
+        "n_obj": geo.n_obj,
+        "collision": geo.collision,
+        "free_space": geo.free_space,
+        "free_area": geo.free_area,
+        "movable_manipulation": float(np.mean([p["p"] for p in parts])) if parts else None,
+        "n_movable": n_movable,
+        "parts": parts,
+        "accuracy": None,
+    }

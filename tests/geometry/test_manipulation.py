@@ -1,0 +1,104 @@
+import math
+
+import numpy as np
+import pytest
+
+from haisor_bench.geometry import Layout, handle_point, kinematic_trials, opening_normal, standing_pose
+from tests.conftest import make_scene
+
+BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]
+
+
+def trials(scene, library):
+    layout = Layout(scene, library.parts)
+    return {(layout.object_ids[t.object_index], layout.parts[t.part_index].link): t
+            for t in kinematic_trials(layout)}
+
+
+def test_handle_rules(library):
+    drawer = [p for p in library.model("nightstand-01").parts if p.joint is not None][0]
+    h = handle_point(drawer)
+    assert h == pytest.approx([drawer.center[0], drawer.center[1], drawer.center[2] + drawer.extent[2] / 2])
+    assert opening_normal(drawer) == pytest.approx([0, 0, 1])
+    door = [p for p in library.model("wardrobe-04").parts if p.joint is not None][0]
+    assert door.joint.direction == pytest.approx((0, 1, 0))  # hinged on the right edge
+    h = handle_point(door)
+    assert h[0] == pytest.approx(door.center[0] - door.extent[0] / 2)  # the free (left) edge
+    assert h[2] == pytest.approx(door.center[2] + door.extent[2] / 2)  # on the front face
+    root, facing = standing_pose(h, opening_normal(door))
+    assert root == pytest.approx([h[0], h[2] + 0.5]) and facing == pytest.approx(-math.pi / 2)
+
+
+def test_free_drawers_and_doors_open_fully(library):
+    scene = make_scene(BIG, [("dresser", "dresser-01", (1.5, 1.0), 0.0, (0.8, 0.85, 0.506)),
+                             ("wardrobe", "wardrobe-02", (4.0, 1.0), 0.0, (1.5, 2.1, 0.656)),
+                             ("cabinet", "cabinet-04", (3.0, 4.5), math.pi, (1.0, 0.8, 0.506))])
+    result = trials(scene, library)
+    assert len(result) == 4 + 3 + 4
+    assert all(t.stand_ok and t.p == 1.0 for t in result.values())
+
+
+def test_part_facing_a_wall_cannot_be_stood_at(library):
+    # The dresser's front 0.25 m from the wall at z = 6: nobody fits in between.
+    depth = 0.506
+    scene = make_scene(BIG, [("dresser", "dresser-01", (2.0, 6 - 0.25 - depth / 2), math.pi * 0,
+                              (0.8, 0.85, depth))])
+    result = trials(scene, library)
+    assert result and all(not t.stand_ok and t.p == 0.0 for t in result.values())
+
+
+def test_obstacle_in_front_of_a_drawer_caps_it(library):
+    depth = 0.506
+    front = 2.0 + depth / 2
+    # A tall 0.6 m wide board, 0.15 m in front of the top drawer, beside where a person
+    # stands, so that they can stand but the drawer runs into it.
+    model = library.model("dresser-01")
+    top = max((p for p in model.parts if p.joint is not None), key=lambda p: p.center[1])
+    scene = make_scene(BIG, [("dresser", "dresser-01", (2.0, 2.0), 0.0, (0.8, 0.85, depth)),
+                             ("shelf", None, (2.0, front + 0.15 + 0.05), 0.0, (0.6, 1.5, 0.1))])
+    result = trials(scene, library)
+    drawer = result[("dresser_0", top.link)]
+    # Either the board blocks the person or stops the drawer after 0.15 of 0.34 m.
+    assert drawer.p < 0.45
+    assert all(t.p < 0.45 for t in result.values())
+
+
+def test_door_swinging_into_a_neighbour(library):
+    # A cabinet right beside the wardrobe's right-hinged door stops it part way.
+    scene = make_scene(BIG, [("wardrobe", "wardrobe-04", (2.0, 1.0), 0.0, (0.6, 1.9, 0.606)),
+                             ("cabinet", None, (2.6, 1.7), 0.0, (0.4, 1.0, 0.4))])
+    (door,) = trials(scene, library).values()
+    assert door.stand_ok and 0.0 < door.p < 1.0
+
+
+def test_a_neighbour_in_no_path_changes_nothing(library):
+    base = [("nightstand", "nightstand-03", (1.0, 1.0), 0.0, (0.42, 0.62, 0.436)),
+            ("wardrobe", "wardrobe-04", (3.0, 1.0), 0.0, (0.6, 1.9, 0.606))]
+    before = trials(make_scene(BIG, base), library)
+    after = trials(make_scene(BIG, base + [("sofa", None, (4.5, 4.5), 1.0, (2.0, 0.8, 0.9))]), library)
+    assert {k: (t.stand_ok, t.p) for k, t in before.items()} == \
+           {k: (t.stand_ok, t.p) for k, t in after.items()}
+
+
+def test_lid_turning_about_a_horizontal_axis(library):
+    # The storage ottoman's lid lifts about its back edge; past vertical its front edge is
+    # out of a standing person's reach, so even a free lid opens only part way. A shelf
+    # just above the ottoman stops it sooner.
+    free = make_scene(BIG, [("ottoman", "ottoman-02", (3.0, 3.0), 0.7, (0.8, 0.45, 0.52))])
+    (lid,) = trials(free, library).values()
+    assert lid.stand_ok and lid.p > 0.5
+    low = make_scene(BIG, [("ottoman", "ottoman-02", (3.0, 3.0), 0.7, (0.8, 0.45, 0.52)),
+                           ("shelf", None, (3.0, 3.0), 0.7, (0.8, 0.2, 0.52), 0.75)])
+    (blocked,) = trials(low, library).values()
+    assert 0.0 < blocked.p < lid.p
+
+
+def test_turning_the_scene_keeps_the_outcome(library):
+    for yaw in np.linspace(-math.pi, math.pi, 7):
+        scene = make_scene(BIG, [("dresser", "dresser-01", (3.0, 3.0), yaw, (0.8, 0.85, 0.506)),
+                                 ("cabinet", None, (3.0 + 0.55 * math.sin(yaw), 3.0 + 0.55 * math.cos(yaw)),
+                                  yaw, (0.8, 1.0, 0.2))])
+        ps = sorted(t.p for t in trials(scene, library).values())
+        assert ps == pytest.approx(sorted(t.p for t in trials(make_scene(BIG, [
+            ("dresser", "dresser-01", (3.0, 3.0), 0.0, (0.8, 0.85, 0.506)),
+            ("cabinet", None, (3.0, 3.55), 0.0, (0.8, 1.0, 0.2))]), library).values()), abs=0.03)
