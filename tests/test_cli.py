@@ -6,8 +6,9 @@ def test_help_lists_every_subcommand_with_a_description():
     assert result.returncode == 0
     from haisor_bench.cli import COMMANDS
 
+    text = " ".join(result.stdout.split())  # argparse wraps long lines
     for name, description, _ in COMMANDS:
-        assert name in result.stdout and description in result.stdout
+        assert f"{name} {description}" in text
 
 
 def test_unknown_subcommand_is_bad_input():

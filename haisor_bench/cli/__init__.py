@@ -17,7 +17,7 @@ from haisor_bench.errors import HaisorError, InputError
 # (name, one-line description, module with configure(parser) and run(args) -> int)
 COMMANDS = [
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
-    ("metrics", "measure collisions, free space and movable manipulation of a scene", metrics_cmd),
+    ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
 ]
 
