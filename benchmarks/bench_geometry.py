@@ -1,9 +1,9 @@
 """Speed of the geometry core.
 
-For 100 furnished rooms: the time of ``compute_metrics(..., manip="none")`` against a plain
+For 100 designer rooms (50 bedrooms, 50 living rooms): the time of ``compute_metrics(..., manip="none")`` against a plain
 shapely implementation of the same definitions (``shapely_reference.py``), measured in the
 same run, and their ratio (target ≥ 50×). Then the time of one environment step on a
-12-object room: move one object, then read the collisions and free space (target < 1 ms).
+12-object designer living room: move one object, then read the collisions and free space (target < 1 ms).
 
     python -m benchmarks.bench_geometry [--rooms 100]
 """
@@ -11,41 +11,31 @@ same run, and their ratio (target ≥ 50×). Then the time of one environment st
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 import numpy as np
 
 from benchmarks import shapely_reference as ref
-from haisor_bench.assets import AssetLibrary, Retriever
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.generators import DesignerGenerator
 from haisor_bench.geometry import SceneGeometry
 from haisor_bench.metrics import compute_metrics
-from haisor_bench.scene import CATEGORIES, Object, Room, Scene
+from haisor_bench.scene import Scene
 
 
-def furnished_rooms(n: int, library: AssetLibrary, seed: int = 0, n_objects=(8, 14)) -> list[Scene]:
-    """Rooms of 4–8 m a side, rectangular or L-shaped, with furniture retrieved from the
-    library at random places and quarter-turn yaws (collisions and all)."""
-    rng = np.random.default_rng(seed)
-    retriever = Retriever(library)
-    rooms = []
-    for k in range(n):
-        w, d = rng.uniform(4, 8, size=2)
-        if k % 2:
-            cw, cd = w * rng.uniform(0.3, 0.5), d * rng.uniform(0.3, 0.5)
-            floor = ((0, 0), (w, 0), (w, d - cd), (w - cw, d - cd), (w - cw, d), (0, d))
-        else:
-            floor = ((0, 0), (w, 0), (w, d), (0, d))
-        objects = []
-        for i in range(int(rng.integers(*n_objects, endpoint=True))):
-            category = CATEGORIES[int(rng.integers(len(CATEGORIES)))]
-            asset = retriever.pick(category, (1, 1, 1), rng)
-            size = library.model(asset).size
-            objects.append(Object(f"{category}_{i}", category,
-                                  (float(rng.uniform(0.5, w - 0.5)), 0.0, float(rng.uniform(0.5, d - 0.5))),
-                                  float(rng.integers(4)) * math.pi / 2, size, asset))
-        rooms.append(Scene(f"room-{k}", "livingroom", Room(tuple(map(tuple, floor))), tuple(objects)))
-    return rooms
+def designer_rooms(n: int, library: AssetLibrary) -> list[Scene]:
+    """Half bedrooms, half living rooms, from the designer."""
+    designer = DesignerGenerator(library)
+    return [designer.scene(("bedroom", "livingroom")[k % 2], 0, k // 2) for k in range(n)]
+
+
+def twelve_object_room(library: AssetLibrary) -> Scene:
+    designer = DesignerGenerator(library)
+    for k in range(200):
+        scene = designer.scene("livingroom", 0, k)
+        if len(scene.objects) >= 12:
+            return Scene(scene.id, scene.room_type, scene.room, scene.objects[:12])
+    raise RuntimeError("no designer living room with 12 objects")
 
 
 def main() -> None:
@@ -53,7 +43,7 @@ def main() -> None:
     parser.add_argument("--rooms", type=int, default=100)
     args = parser.parse_args()
     library = AssetLibrary()
-    rooms = furnished_rooms(args.rooms, library)
+    rooms = designer_rooms(args.rooms, library)
     compute_metrics(rooms[0], manip="none", library=library)  # compile and warm caches
 
     t0 = time.perf_counter()
@@ -73,7 +63,7 @@ def main() -> None:
     print(f"speed-up (reference / ours):  {t_ref / t_ours:8.1f}x   (target >= 50x)")
     print(f"agreement: collisions equal in {same}/{len(rooms)}, free space within 0.02 in {close}/{len(rooms)}")
 
-    room = furnished_rooms(1, library, seed=1, n_objects=(12, 12))[0]
+    room = twelve_object_room(library)
     geo = SceneGeometry.from_scene(room, library.parts)
     steps = 5000
     rng = np.random.default_rng(0)

@@ -11,13 +11,16 @@ import sys
 import traceback
 
 from haisor_bench import __version__
-from haisor_bench.cli import assets_cmd, metrics_cmd, validate_cmd
+from haisor_bench.cli import assets_cmd, gen_cmd, import_cmd, metrics_cmd, render_cmd, validate_cmd
 from haisor_bench.errors import HaisorError, InputError
 
 # (name, one-line description, module with configure(parser) and run(args) -> int)
 COMMANDS = [
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
+    ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd),
+    ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd),
     ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd),
+    ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
 ]
 

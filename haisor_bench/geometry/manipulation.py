@@ -4,7 +4,9 @@ The rules of paper §5.1 live here, for both this fast proxy and the physics tri
 
 - The handle of a slider is the middle of its front face; the handle of a hinge is on its
   front face at the edge opposite the axis (``handle_point``).
-- The person stands 0.5 m in front of the handle, facing it (``standing_pose``).
+- The person stands 0.5 m in front of the handle, facing it, or turned sideways where
+  square on they do not fit (as the free-space rule lets a person walk sideways)
+  (``standing_pose``).
 - Opening moves the part from its closed state to its opened limit; the hand follows the
   handle along the part's path (an arc for hinges, a segment for sliders). The person
   keeps their facing and stays where they are while the handle is within arm's reach
@@ -33,7 +35,7 @@ from haisor_bench.scene.model import Part
 from haisor_bench.spatial import quat_to_matrix, yaw_matrix
 
 STAND_DISTANCE = 0.5  # m from the handle to the person's root (§5.1)
-REACH = (0.3, 0.7)  # m, horizontal handle distance a person pulls from without stepping
+REACH = (0.2, 0.7)  # m, horizontal handle distance a person pulls from without stepping
 PATH_SAMPLES = 40  # samples of the opening path after the closed state
 
 
@@ -155,7 +157,7 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
         handle = obj_rot @ (rot @ handle0 + t) + obj_pos
         root = follow_handle(root, handle[[0, 2]])
         human[s] = root
-    # The person's long axis (shoulders) runs across the direction they face.
+    # Facing the part, the person's long axis (shoulders) runs across that direction.
     blocked = _first_blocked(polys, n_vertices, heights, human, facing + np.pi / 2,
                              HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
@@ -190,18 +192,30 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
 def _first_blocked(polys, n_vertices, heights, human, axis_angle, a, b, part_poly, part_y,
                    owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
     """Index of the first path sample where the person or the part is blocked
-    (len(polys) when none is). Sample 0 checks only the person: can they stand there."""
+    (len(polys) when none is). Sample 0 checks only the person: can they stand there.
+    The person fits when their footprint, square on or turned a quarter, is inside the
+    floor and clear of every part but the one they hold."""
     n_parts = part_poly.shape[0]
     nf = floor.shape[0]
     for s in range(polys.shape[0]):
-        c, sn = np.cos(axis_angle[s]), np.sin(axis_angle[s])
         hx, hz = human[s, 0], human[s, 1]
-        if not ellipse_inside_polygon(hx, hz, a, b, c, sn, floor, nf):
+        fits = False
+        for turn in range(2):
+            angle = axis_angle[s] + turn * 0.5 * np.pi
+            c, sn = np.cos(angle), np.sin(angle)
+            if not ellipse_inside_polygon(hx, hz, a, b, c, sn, floor, nf):
+                continue
+            clear = True
+            for p in range(n_parts):
+                if p != moving and part_y[p, 0] < max_bottom:
+                    if ellipse_hits_convex(hx, hz, a, b, c, sn, part_poly[p], 4):
+                        clear = False
+                        break
+            if clear:
+                fits = True
+                break
+        if not fits:
             return s
-        for p in range(n_parts):
-            if p != moving and part_y[p, 0] < max_bottom:
-                if ellipse_hits_convex(hx, hz, a, b, c, sn, part_poly[p], 4):
-                    return s
         if s == 0:
             continue
         nv = n_vertices[s]

@@ -1,0 +1,20 @@
+"""Scene sources: the designer, the learned generators, and imports of 3D-FRONT and of
+generator output. ``make_source("name[:argument]")`` builds one from the registry."""
+
+from __future__ import annotations
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.generators import designer, threedfront  # noqa: F401 - register sources
+from haisor_bench.generators.base import GENERATORS, SceneSource, scene_rng
+from haisor_bench.generators.designer import DesignerConfig, DesignerGenerator
+
+
+def make_source(spec: str, library: AssetLibrary | None = None) -> SceneSource:
+    """The scene source named by ``spec``: a registered name, optionally with an
+    argument after a colon (``3dfront:DIR``)."""
+    name, _, argument = spec.partition(":")
+    factory = GENERATORS.get(name)
+    return factory(argument or None, library or AssetLibrary())
+
+
+__all__ = ["GENERATORS", "DesignerConfig", "DesignerGenerator", "SceneSource", "make_source", "scene_rng"]

@@ -1,0 +1,290 @@
+"""3D-FRONT: importing the data set's houses, and reading a folder of imported rooms.
+
+A house JSON has ``furniture`` (``uid`` → ``jid``, the 3D-FUTURE model), ``mesh`` (``uid``,
+``type`` such as "Floor", flat ``xyz`` and ``faces``) and ``scene.room[]``, each room with a
+``type`` and ``children`` that refer (``ref``) to furniture or meshes and place them with
+``pos``, ``rot`` (a quaternion x, y, z, w) and ``scale``. A model's extents come from
+``3D-FUTURE-model/<jid>/raw_model.obj``, its class from ``model_info.json``.
+
+Rooms whose type contains "bedroom" are bedrooms (Bedroom, MasterBedroom, SecondBedroom);
+"living" living rooms (LivingRoom, LivingDiningRoom). The floor polygon is the
+outline of the room's floor meshes; an object's position is the centre of the bottom of its
+scaled model, turned by the yaw of its rotation.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from haisor_bench.assets import AssetLibrary, Retriever
+from haisor_bench.assets.mesh import read_obj
+from haisor_bench.errors import InputError
+from haisor_bench.generators.base import GENERATORS
+from haisor_bench.scene import load_scene
+from haisor_bench.scene.categories import category_from_label
+from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, signed_area
+
+ROOM_KEYWORDS = {"bedroom": "bedroom", "living": "livingroom"}
+WELD = 1e-4  # m: floor-mesh vertices closer than this are one vertex
+
+
+@dataclass
+class ImportReport:
+    scenes: list[Scene] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+
+def room_type_of(front_type: str) -> str | None:
+    key = front_type.lower()
+    for keyword, room_type in ROOM_KEYWORDS.items():
+        if keyword in key:
+            return room_type
+    return None
+
+
+def load_model_info(path: Path) -> dict[str, str]:
+    """``model_id`` → 3D-FUTURE category."""
+    try:
+        entries = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(f"{path}: cannot read model info: {exc}") from None
+    return {e["model_id"]: e.get("category") or "" for e in entries if "model_id" in e}
+
+
+def import_house(path: Path, future_dir: Path, model_info: dict[str, str],
+                 retriever: Retriever | None, seed: int = 0) -> ImportReport:
+    """The bedrooms and living rooms of one house as scenes.
+
+    Args:
+        retriever: furnishes every object with a library model (None: plain boxes).
+        seed: seed of the retrieval picks.
+    """
+    report = ImportReport()
+    try:
+        house = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise InputError(f"{path}: cannot read 3D-FRONT house: {exc}") from None
+    if not isinstance(house, dict) or "scene" not in house:
+        raise InputError(f"{path}: not a 3D-FRONT house (no 'scene')")
+    furniture = {f["uid"]: f for f in house.get("furniture", []) if "uid" in f}
+    meshes = {m["uid"]: m for m in house.get("mesh", []) if "uid" in m}
+    house_id = str(house.get("uid", Path(path).stem))
+    extents: dict[str, tuple[np.ndarray, np.ndarray] | None] = {}
+    for room_index, room in enumerate(house["scene"].get("room", [])):
+        room_type = room_type_of(str(room.get("type", "")))
+        if room_type is None:
+            continue
+        name = f"{house_id}/{room.get('instanceid', room_index)}"
+        floor_tris = []
+        placed = []
+        for child in room.get("children", []):
+            ref = child.get("ref")
+            rot = _rotation(child.get("rot", [0, 0, 0, 1]))
+            pos = np.asarray(child.get("pos", [0, 0, 0]), float)
+            scale = np.asarray(child.get("scale", [1, 1, 1]), float)
+            if ref in meshes:
+                mesh = meshes[ref]
+                if mesh.get("type") == "Floor":
+                    xyz = np.asarray(mesh["xyz"], float).reshape(-1, 3) * scale @ rot.T + pos
+                    faces = np.asarray(mesh["faces"], int).reshape(-1, 3)
+                    floor_tris.append(xyz[faces][:, :, [0, 2]])
+                continue
+            item = furniture.get(ref)
+            if item is None:
+                continue
+            jid = item.get("jid", "")
+            label = model_info.get(jid) or item.get("category") or item.get("title") or ""
+            try:
+                category = category_from_label(label)
+            except KeyError:
+                report.warnings.append(f"{name}: {jid}: dropped, unknown category {label!r}")
+                continue
+            if category is None:
+                report.warnings.append(f"{name}: {jid}: dropped, {label!r} does not stand on the floor")
+                continue
+            if item.get("valid") is False:
+                report.warnings.append(f"{name}: {jid}: dropped, marked invalid in the house")
+                continue
+            if jid not in extents:
+                extents[jid] = _model_extents(future_dir / jid / "raw_model.obj")
+            if extents[jid] is None:
+                report.warnings.append(f"{name}: {jid}: dropped, no {jid}/raw_model.obj")
+                continue
+            lo, hi = extents[jid]
+            bottom = np.array([(lo[0] + hi[0]) / 2, lo[1], (lo[2] + hi[2]) / 2]) * scale
+            position = pos + rot @ bottom
+            tilt = math.degrees(math.acos(min(1.0, abs(rot[1, 1]))))
+            if tilt > 1.0:
+                report.warnings.append(f"{name}: {jid}: tilted by {tilt:.1f}°, only its yaw is kept")
+            placed.append((category, position, math.atan2(rot[0, 2], rot[2, 2]),
+                           (hi - lo) * np.abs(scale)))
+        if not floor_tris:
+            report.warnings.append(f"{name}: skipped, the room has no floor mesh")
+            continue
+        floor = floor_outline(np.concatenate(floor_tris))
+        if floor is None:
+            report.warnings.append(f"{name}: skipped, its floor meshes do not outline a simple polygon")
+            continue
+        if not placed:
+            report.warnings.append(f"{name}: skipped, no floor furniture")
+            continue
+        rng = np.random.default_rng([seed, room_index, _stable_hash(house_id)])
+        counts: dict[str, int] = {}
+        objects = []
+        for category, position, yaw, size in placed:
+            k = counts[category] = counts.get(category, -1) + 1
+            size = tuple(float(v) for v in size)
+            asset = retriever.pick(category, size, rng) if retriever is not None else None
+            objects.append(Object(f"{category}_{k}", category, tuple(float(v) for v in position),
+                                  float(yaw), size, asset))
+        scene_id = re.sub(r"[^A-Za-z0-9_.-]+", "-", f"{house_id}-{room.get('instanceid', room_index)}")
+        report.scenes.append(Scene(scene_id, room_type, Room(floor), tuple(objects)))
+    return report
+
+
+def floor_outline(triangles: np.ndarray) -> tuple[tuple[float, float], ...] | None:
+    """The outer boundary of a set of (x, z) triangles (T, 3, 2) as a counter-clockwise
+    polygon: vertices are welded, edges are split where another mesh's vertex lies on them
+    (meshes that meet in a T), edges used by one triangle only are the boundary, the
+    largest closed loop is the outline, and collinear vertices are dropped."""
+    keys = np.round(triangles.reshape(-1, 2) / WELD).astype(np.int64)
+    uniq, index = np.unique(keys, axis=0, return_inverse=True)
+    tri = index.reshape(-1, 3)
+    tri = tri[(tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])]
+    if not len(tri):
+        return None
+    points = uniq * WELD
+    edges = _split_at_vertices(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]),
+                               points, np.unique(tri))
+    pairs, counts = np.unique(np.sort(edges, axis=1), axis=0, return_counts=True)
+    boundary = pairs[counts == 1]
+    if len(boundary) < 3:
+        return None
+    neighbours: dict[int, list[int]] = {}
+    for a, b in boundary:
+        neighbours.setdefault(int(a), []).append(int(b))
+        neighbours.setdefault(int(b), []).append(int(a))
+    loops, seen = [], set()
+    for start in neighbours:
+        if start in seen:
+            continue
+        loop, prev, cur = [start], None, start
+        seen.add(start)
+        while True:
+            nxt = [v for v in neighbours[cur] if v != prev]
+            if not nxt or len(neighbours[cur]) != 2:
+                loop = None
+                break
+            prev, cur = cur, nxt[0]
+            if cur == start:
+                break
+            loop.append(cur)
+            seen.add(cur)
+        if loop and len(loop) >= 3:
+            loops.append(points[loop])
+    if not loops:
+        return None
+    outline = max(loops, key=lambda p: abs(signed_area(p)))
+    if signed_area(outline) < 0:
+        outline = outline[::-1]
+    outline = _drop_collinear(outline)
+    if len(outline) < 3 or not polygon_is_simple(outline):
+        return None
+    return tuple((float(x), float(z)) for x, z in outline)
+
+
+def _split_at_vertices(edges: np.ndarray, points: np.ndarray, used: np.ndarray) -> np.ndarray:
+    """Edges (E, 2) split into pieces at every used vertex lying inside them."""
+    out = []
+    for a, b in edges:
+        pa, pb = points[a], points[b]
+        d = pb - pa
+        length2 = float(d @ d)
+        rel = points[used] - pa
+        t = rel @ d / length2
+        off = np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) / np.sqrt(length2)
+        inner = (t > 1e-9) & (t < 1 - 1e-9) & (off < WELD)
+        chain = [a] + [int(v) for _, v in sorted(zip(t[inner], used[inner]))] + [b]
+        out.extend(zip(chain[:-1], chain[1:]))
+    return np.array(out, dtype=np.int64)
+
+
+def _drop_collinear(poly: np.ndarray, tol: float = 1e-6) -> np.ndarray:
+    keep = []
+    n = len(poly)
+    for i in range(n):
+        a, b, c = poly[i - 1], poly[i], poly[(i + 1) % n]
+        cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
+        if abs(cross) > tol:
+            keep.append(b)
+    return np.array(keep)
+
+
+def _rotation(q) -> np.ndarray:
+    """Rotation matrix of a 3D-FRONT quaternion (x, y, z, w)."""
+    x, y, z, w = (float(v) for v in q)
+    norm = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _model_extents(path: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    if not path.is_file():
+        return None
+    v = read_obj(path, faces=False).vertices
+    if not len(v):
+        return None
+    return v.min(axis=0), v.max(axis=0)
+
+
+def _stable_hash(text: str) -> int:
+    return zlib.crc32(text.encode())
+
+
+class FrontFolder:
+    """``--gen 3dfront:DIR``: the imported rooms of a folder, in file-name order, one list
+    per room type. The seed does not change which rooms are read."""
+
+    def __init__(self, directory: Path, library: AssetLibrary):
+        self.name = f"3dfront:{directory}"
+        self.directory = Path(directory)
+        if not self.directory.is_dir():
+            raise InputError(f"{self.directory}: no such folder of imported 3D-FRONT scenes")
+        self.library = library
+        self._by_type: dict[str, list[Path]] | None = None
+
+    def _files(self, room_type: str) -> list[Path]:
+        if self._by_type is None:
+            self._by_type = {}
+            for path in sorted(self.directory.glob("*.json")):
+                try:
+                    kind = json.loads(path.read_text(encoding="utf-8")).get("room_type")
+                except (OSError, json.JSONDecodeError, AttributeError):
+                    continue
+                self._by_type.setdefault(kind, []).append(path)
+        return self._by_type.get(room_type, [])
+
+    def scene(self, room_type: str, seed: int, index: int) -> Scene:
+        files = self._files(room_type)
+        if index >= len(files):
+            raise InputError(f"{self.directory}: has {len(files)} {room_type} scenes, "
+                             f"scene {index} was asked for")
+        return load_scene(files[index], asset_ids=self.library.ids)
+
+
+@GENERATORS.register("3dfront", "rooms imported from 3D-FRONT (3dfront:DIR, see import-3dfront)")
+def _front_folder(argument: str | None, library: AssetLibrary) -> FrontFolder:
+    if not argument:
+        raise InputError("--gen 3dfront needs a folder: 3dfront:DIR")
+    return FrontFolder(Path(argument), library)
