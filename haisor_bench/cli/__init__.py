@@ -11,11 +11,17 @@ import sys
 import traceback
 
 from haisor_bench import __version__
-from haisor_bench.cli import assets_cmd, gen_cmd, import_cmd, metrics_cmd, render_cmd, validate_cmd
+from haisor_bench.cli import (
+    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, run_cmd,
+    validate_cmd,
+)
 from haisor_bench.errors import HaisorError, InputError
 
 # (name, one-line description, module with configure(parser) and run(args) -> int)
 COMMANDS = [
+    ("run", "run an agent on a benchmark task and write results and a report", run_cmd),
+    ("optimize", "let an agent optimise one scene file", optimize_cmd),
+    ("agents", "list the agents that can be named", agents_cmd),
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
     ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd),
     ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd),

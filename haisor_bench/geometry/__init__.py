@@ -2,6 +2,7 @@
 kinematic manipulation proxy. Everything works on a ``Layout`` (world-frame part arrays);
 ``SceneGeometry`` keeps collisions and free space current as objects move."""
 
+from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE, prism_overlap
 from haisor_bench.geometry.graph import GraphBuilder, SceneGraph, proximity_edges
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
@@ -12,7 +13,8 @@ from haisor_bench.geometry.state import MOVE_DIRECTIONS, SceneGeometry
 from haisor_bench.geometry.walls import wall_distances
 
 __all__ = [
-    "MOVE_DIRECTIONS", "STAND_DISTANCE", "GraphBuilder", "Layout", "PartTrial", "SceneGeometry",
-    "SceneGraph", "handle_point", "kinematic_trials", "openable", "opening_normal",
-    "proximity_edges", "standing_pose", "wall_distances",
+    "MOVE_DIRECTIONS", "STAND_DISTANCE", "VOLUME_TOLERANCE", "WALL_TOLERANCE", "GraphBuilder",
+    "Layout", "PartTrial", "SceneGeometry", "SceneGraph", "handle_point", "kinematic_trials",
+    "openable", "opening_normal", "prism_overlap", "proximity_edges", "standing_pose",
+    "wall_distances",
 ]

@@ -67,6 +67,15 @@ def moved_outside(part_start, poly, floor, shifts):
     return out
 
 
+def prism_overlap(poly_a: np.ndarray, ya: tuple[float, float], poly_b: np.ndarray,
+                  yb: tuple[float, float]) -> float:
+    """Intersection volume of two vertical prisms with convex counter-clockwise
+    footprints ``poly`` (n, 2) between heights ``y`` (bottom, top)."""
+    a = np.ascontiguousarray(poly_a, dtype=float)
+    b = np.ascontiguousarray(poly_b, dtype=float)
+    return float(box_overlap_volume(a, len(a), ya[0], ya[1], b, len(b), yb[0], yb[1]))
+
+
 def object_pair_max(inter: np.ndarray, part_start: np.ndarray) -> np.ndarray:
     """(N, N) largest part-pair intersection volume of each object pair."""
     if inter.size == 0:

@@ -76,7 +76,9 @@ class GraphBuilder:
             has_movable, np.eye(n_cat)[layout.obj_category] if self.n_objects else np.zeros((0, n_cat)),
         ])
 
-    def build(self, layout: Layout) -> SceneGraph:
+    def build(self, layout: Layout, wall: np.ndarray | None = None) -> SceneGraph:
+        """The graph of the layout's current positions; ``wall`` passes the object–wall
+        distances when the caller keeps them up to date."""
         pos, yaw = layout.obj_pos, layout.obj_yaw
         obj_p = pos + np.column_stack([np.zeros(self.n_objects), layout.obj_size[:, 1] / 2,
                                        np.zeros(self.n_objects)])
@@ -95,7 +97,7 @@ class GraphBuilder:
             part_edge_index=part_edges,
             part_edge_attr=part_p[part_edges[0]] - part_p[part_edges[1]],
             part_owner=self.part_owner,
-            wall=wall_distances(layout),
+            wall=wall_distances(layout) if wall is None else wall,
         )
 
 

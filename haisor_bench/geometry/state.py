@@ -13,6 +13,7 @@ from haisor_bench.geometry.freespace import (
     stamp_blocked, valid_cells,
 )
 from haisor_bench.geometry.layout import Layout
+from haisor_bench.geometry.walls import wall_distances
 
 # Move directions of the action space, indexed d = 0..3: +x, −x, +z, −z (paper Eq. 3).
 MOVE_DIRECTIONS = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
@@ -36,6 +37,8 @@ class SceneGeometry:
         self.counts = np.zeros((2,) + grid.points.shape[:2], dtype=np.int32)
         self._update_rows(rows)
         self._stamp(rows, +1)
+        self._walls = wall_distances(layout)
+        self._free_area: float | None = None  # cached until the next move
 
     @classmethod
     def from_scene(cls, scene, parts_of, sampling: str = "random", seed: int = 0) -> SceneGeometry:
@@ -50,6 +53,8 @@ class SceneGeometry:
         self.layout.translate(i, dx, dz)
         self._update_rows(rows)
         self._stamp(rows, +1)
+        self._walls[i] = wall_distances(self.layout, [i])[0]
+        self._free_area = None
 
     def copy(self) -> SceneGeometry:
         new = copy.copy(self)
@@ -57,7 +62,12 @@ class SceneGeometry:
         new.inter = self.inter.copy()
         new.outside = self.outside.copy()
         new.counts = self.counts.copy()
+        new._walls = self._walls.copy()
         return new
+
+    def wall_distances(self) -> np.ndarray:
+        """(N, 4) object–wall distances in +x, −x, +z, −z (§4.3)."""
+        return self._walls
 
     # -- collisions -------------------------------------------------------------------
     @property
@@ -99,7 +109,9 @@ class SceneGeometry:
     @property
     def free_area(self) -> float:
         """``A_free`` in m²."""
-        return largest_component(self.valid_cells()) * self.grid.cell_area
+        if self._free_area is None:
+            self._free_area = largest_component(self.valid_cells()) * self.grid.cell_area
+        return self._free_area
 
     @property
     def free_space(self) -> float:

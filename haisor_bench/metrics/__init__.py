@@ -10,7 +10,7 @@ import numpy as np
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.errors import HaisorError
-from haisor_bench.geometry import SceneGeometry, kinematic_trials, openable
+from haisor_bench.geometry import Layout, PartTrial, SceneGeometry, kinematic_trials, openable
 from haisor_bench.scene.model import Scene
 
 MANIPULATION_LEVELS = ("physics", "kinematic", "none")
@@ -19,6 +19,18 @@ FREE_SPACE_SAMPLING = ("random", "center")
 
 class PhysicsUnavailable(HaisorError):
     """The physics manipulation trial is not part of this build yet."""
+
+
+def manipulation_trials(layout: Layout, level: str) -> list[PartTrial]:
+    """One trial per openable part at the given fidelity ("physics", "kinematic", "none")."""
+    if level == "none":
+        return []
+    if level == "kinematic":
+        return kinematic_trials(layout)
+    if level == "physics":
+        raise PhysicsUnavailable("--manip physics needs the SAPIEN manipulation trial, which "
+                                 "this version does not have yet; use --manip kinematic")
+    raise ValueError(f"unknown manipulation level {level!r} (one of {MANIPULATION_LEVELS})")
 
 
 def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling: str = "random",
@@ -44,14 +56,10 @@ def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling:
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
     layout = geo.layout
     parts: list[dict[str, Any]] = []
-    if manip == "physics":
-        raise PhysicsUnavailable("--manip physics needs the SAPIEN manipulation trial, which "
-                                 "this version does not have yet; use --manip kinematic")
-    if manip == "kinematic":
-        for trial in kinematic_trials(layout):
-            part = layout.parts[trial.part_index]
-            parts.append({"object": layout.object_ids[trial.object_index], "part": part.link,
-                          "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok})
+    for trial in manipulation_trials(layout, manip):
+        part = layout.parts[trial.part_index]
+        parts.append({"object": layout.object_ids[trial.object_index], "part": part.link,
+                      "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok})
     n_movable = sum(openable(p) for p in layout.parts)
     return {
         "n_wall": geo.n_wall,

@@ -1,0 +1,88 @@
+"""Tables from result rows: the paper's Table 1 layout (one column group per room type,
+one row per agent with the input scenes first), mean ± 95% confidence half-width."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from haisor_bench.scene.io import write_text_atomic
+
+COLUMNS = (
+    ("accuracy", "Accuracy (%, ↑)"),
+    ("collision", "Collision (↓)"),
+    ("free_space", "Free Space (↑)"),
+    ("movable_manipulation", "Movable Manipulation (↑)"),
+)
+ROOM_TITLES = {"bedroom": "Bedroom", "livingroom": "Living Room"}
+
+
+def mean_ci(values) -> tuple[float, float, int]:
+    """(mean, 95% half-width by Student's t, count) of the non-null values."""
+    v = np.array([x for x in values if x is not None], dtype=float)
+    if not len(v):
+        return math.nan, math.nan, 0
+    if len(v) == 1:
+        return float(v[0]), math.nan, 1
+    half = stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v))
+    return float(v.mean()), float(half), len(v)
+
+
+def summarize(rows: list[dict]) -> dict[tuple[str, str, str], tuple[float, float, int]]:
+    """(agent, room, metric) → (mean, half-width, count)."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for row in rows:
+        groups.setdefault((row["agent"], row["room_type"]), []).append(row)
+    return {(agent, room, key): mean_ci(r[key] for r in group)
+            for (agent, room), group in groups.items() for key, _ in COLUMNS}
+
+
+def _cell(stat: tuple[float, float, int], digits: int) -> str:
+    mean, half, n = stat
+    if n == 0:
+        return "n/a"
+    text = f"{mean:.{digits}f}"
+    return text if math.isnan(half) else f"{text} ± {half:.{digits}f}"
+
+
+def table1(rows: list[dict]) -> str:
+    """Markdown table: agents as rows (input first), metrics per room as columns."""
+    summary = summarize(rows)
+    agents = ["input"] + sorted({r["agent"] for r in rows} - {"input"}, key=_first_seen(rows))
+    rooms = [r for r in ROOM_TITLES if any(row["room_type"] == r for row in rows)]
+    head = ["Agent"] + [f"{ROOM_TITLES[room]}: {title}" for room in rooms for _, title in COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for agent in agents:
+        if not any((agent, room, "collision") in summary for room in rooms):
+            continue
+        cells = [agent if agent != "input" else "Original (input)"]
+        for room in rooms:
+            for key, _ in COLUMNS:
+                stat = summary.get((agent, room, key), (math.nan, math.nan, 0))
+                cells.append(_cell(stat, 1 if key == "accuracy" else 2))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _first_seen(rows):
+    order = {}
+    for row in rows:
+        order.setdefault(row["agent"], len(order))
+    return lambda agent: order[agent]
+
+
+def write_report(rows: list[dict], path: Path, title: str) -> None:
+    counts = {}
+    for row in rows:
+        if row["agent"] != "input":
+            counts[row["room_type"]] = counts.get(row["room_type"], 0) + 1
+    scenes = ", ".join(f"{n} {ROOM_TITLES[r].lower()}s" for r, n in counts.items())
+    manip = ", ".join(sorted({r["manip"] for r in rows if r.get("manip")})) or "n/a"
+    text = [f"# {title}", "",
+            f"Scenes: {scenes}; manipulation measured by: {manip}. Mean ± 95% confidence",
+            "half-width (Student's t); movable manipulation averages the scenes that have movable",
+            "parts; accuracy is n/a without a rationality regressor.", "", table1(rows), ""]
+    write_text_atomic(path, "\n".join(text))

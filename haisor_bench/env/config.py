@@ -1,0 +1,51 @@
+"""Every constant of the optimisation task and its rewards, with the paper's equation
+beside it. Ablations switch fields; they do not fork code."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    """The reward terms of paper §5.2, each with a switch for ablations (Table 3)."""
+
+    collision_weight: float = -80.0
+    """§5.2 (1): the collision score is −80 × the mean part IoU. Per step the discounted
+    difference of the score is given, and the score itself at the end."""
+    free_space_weight: float = 15.0
+    """Eq. 4: R_fs = 15 · free space, shaped per step like the collision score, and given
+    at the end."""
+    first_clear_bonus: float = 20.0
+    """§5.2 (4): given once, the first time the collision count drops from positive to 0."""
+    stand_fail: float = -5.0
+    """§5.2 (2): a movable part whose standing point is blocked, at the end."""
+    manipulation_scale: float = 5.0
+    manipulation_offset: float = -5.0
+    """§5.2 (2): 5·p − 5 for a movable part the person can stand at, at the end."""
+    rationality_weight: float = 100.0
+    """Eq. 5: R_ra = 100 · p_real from rationality regressor A, at the end."""
+    gamma: float = 0.99
+    """Discount of the per-step shaping differences (γ·Φ(s′) − Φ(s))."""
+    collision: bool = True
+    free_space: bool = True
+    first_clear: bool = True
+    manipulation: bool = True
+    rationality: bool = True
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """The action space and episode of the optimisation task."""
+
+    step_size: float = 0.1
+    """Eq. 3: every action moves one object 0.1 m along ±x or ±z."""
+    max_steps: int = 80
+    """§7.2: the episode is truncated after 80 actions."""
+    max_objects: int = 24
+    """Objects the action space has room for: 4 · (max_objects + 1) actions (the last
+    object is the virtual stop object, whose 4 actions follow the real objects')."""
+    manipulation: str = "kinematic"
+    """Fidelity of the final manipulation reward: "kinematic", "physics" or "none"."""
+    free_space_sampling: str = "random"
+    """Free-space grid points: "random" (drawn at reset from the episode seed) or "center"."""

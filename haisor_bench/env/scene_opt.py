@@ -1,0 +1,215 @@
+"""The scene-optimisation task (paper §5.2) as a Gymnasium environment."""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from dataclasses import replace
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.spaces import GraphInstance
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.env.config import EnvConfig, RewardConfig
+from haisor_bench.geometry import MOVE_DIRECTIONS, GraphBuilder, Layout, SceneGeometry
+from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
+from haisor_bench.metrics import manipulation_trials
+from haisor_bench.scene.model import Scene
+
+N_DIRECTIONS = len(MOVE_DIRECTIONS)
+
+
+class SceneOptEnv(gym.Env):
+    """Move furniture to make a room collision-free, open and usable.
+
+    **Description.** An episode starts from a scene (given, or drawn from a scene source at
+    reset). Action ``a = i·4 + d`` moves object ``i`` by 0.1 m in direction ``d`` (0: +x,
+    1: −x, 2: +z, 3: −z; Eq. 3); after the ``n`` real objects a virtual stop object has the
+    four actions ``4n … 4n + 3`` (``stop_actions``), which end the episode. Moves that
+    would push an object through a wall are illegal (``action_mask``); an illegal or
+    out-of-range action leaves the scene as it is.
+
+    **Observation.** A dict: ``objects`` and ``parts``, graphs of the two-layer scene graph
+    (§4.1: node features, edge features p₁ − p₂, edge links), ``part_owner`` (the object of
+    every part node, Eq. 2) and ``wall`` (each object's distances to the walls, §4.3).
+
+    **Rewards** (``RewardConfig``). Every step: the discounted difference of the collision
+    score (−80 × mean part IoU) and of the free-space reward (15 × free space), and +20 the
+    first time the collision count reaches 0. At the end (stop or truncation): the collision
+    score, the free-space reward, the manipulation reward (−5 per part nobody can stand at,
+    else 5p − 5) and the rationality reward (100 · p_real, 0 without a regressor).
+
+    **Termination.** A stop action terminates; ``max_steps`` (80) actions truncate.
+
+    Args:
+        scene: the scene every episode starts from.
+        source: a scene source to draw a scene from at each reset (with ``room``,
+            ``source_seed`` and ``scene_pool``: scene index drawn from the reset seed).
+        library: the asset library of the scenes' assets.
+        rationality: ``(layout, room_type) → p_real``, regressor A.
+        options of ``reset``: ``{"scene": Scene}`` or ``{"index": int}``.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, scene: Scene | None = None, source=None, room: str = "bedroom",
+                 library: AssetLibrary | None = None, config: EnvConfig = EnvConfig(),
+                 reward: RewardConfig = RewardConfig(),
+                 rationality: Callable[[Layout, str], float] | None = None,
+                 source_seed: int = 0, scene_pool: int = 1000):
+        if scene is None and source is None:
+            raise ValueError("SceneOptEnv needs a scene or a scene source")
+        self.library = library or AssetLibrary()
+        self.config = config
+        self.reward_config = reward
+        self.rationality = rationality
+        self.source = source
+        self.room = scene.room_type if scene is not None else room
+        self.source_seed = source_seed
+        self.scene_pool = scene_pool
+        self._initial = scene
+        v = config.max_objects
+        self.action_space = spaces.Discrete(N_DIRECTIONS * (v + 1))
+        box = lambda n: spaces.Box(-np.inf, np.inf, (n,), np.float32)  # noqa: E731
+        self.observation_space = spaces.Dict({
+            "objects": spaces.Graph(node_space=box(OBJECT_FEATURES), edge_space=box(3)),
+            "parts": spaces.Graph(node_space=box(PART_FEATURES), edge_space=box(3)),
+            "part_owner": spaces.Sequence(spaces.Discrete(v), stack=True),
+            "wall": spaces.Sequence(spaces.Box(0.0, np.inf, (4,), np.float32), stack=True),
+        })
+        self.geometry: SceneGeometry | None = None
+
+    # -- the episode ------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = options or {}
+        scene = options.get("scene")
+        if scene is None and "index" not in options and self._initial is not None:
+            scene = self._initial
+        if scene is None:
+            index = int(options.get("index", self.np_random.integers(self.scene_pool)))
+            scene = self.source.scene(self.room, self.source_seed, index)
+        if len(scene.objects) > self.config.max_objects:
+            raise ValueError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
+                             f"for {self.config.max_objects} (EnvConfig.max_objects)")
+        self._scene = scene
+        grid_seed = int(self.np_random.integers(2**31))
+        self.geometry = SceneGeometry.from_scene(scene, self.library.parts,
+                                                 self.config.free_space_sampling, grid_seed)
+        self._graphs = GraphBuilder(self.geometry.layout)
+        self.steps = 0
+        self._collisions = self.geometry.collision
+        self._cleared = False
+        self._phi_collision = self._collision_potential()
+        self._phi_free = self._free_potential()
+        return self._observation(), self._info()
+
+    def step(self, action):
+        if self.geometry is None:
+            raise RuntimeError("call reset() before step()")
+        action = int(action)
+        self.steps += 1
+        rc = self.reward_config
+        terms = {"collision": 0.0, "free_space": 0.0, "first_clear": 0.0}
+        terminated = action in self.stop_actions
+        legal = True
+        if not terminated:
+            legal = bool(self.action_mask()[action])
+            if legal:
+                i, d = divmod(action, N_DIRECTIONS)
+                dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
+                self.geometry.move(i, float(dx), float(dz))
+            phi_c, phi_f = self._collision_potential(), self._free_potential()
+            terms["collision"] = rc.gamma * phi_c - self._phi_collision
+            terms["free_space"] = rc.gamma * phi_f - self._phi_free
+            self._phi_collision, self._phi_free = phi_c, phi_f
+            collisions = self.geometry.collision
+            if rc.first_clear and not self._cleared and self._collisions > 0 and collisions == 0:
+                terms["first_clear"] = rc.first_clear_bonus
+                self._cleared = True
+            self._collisions = collisions
+        truncated = not terminated and self.steps >= self.config.max_steps
+        if terminated or truncated:
+            terms.update(self.final_reward_terms())
+        info = self._info()
+        info["reward_terms"] = terms
+        info["illegal"] = not legal
+        return self._observation(), float(sum(terms.values())), terminated, truncated, info
+
+    def final_reward_terms(self) -> dict[str, float]:
+        """The end-of-episode rewards of the current state (§5.2)."""
+        rc = self.reward_config
+        terms = {"final_collision": self._collision_potential(), "final_free_space": self._free_potential(),
+                 "manipulation": 0.0, "rationality": 0.0}
+        if rc.manipulation:
+            for trial in manipulation_trials(self.geometry.layout, self.config.manipulation):
+                terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
+                                          if trial.stand_ok else rc.stand_fail)
+        if rc.rationality and self.rationality is not None:
+            terms["rationality"] = rc.rationality_weight * float(self.rationality(self.geometry.layout, self.room))
+        return terms
+
+    # -- what agents read -------------------------------------------------------------
+    @property
+    def n_objects(self) -> int:
+        return self.geometry.layout.n_objects
+
+    @property
+    def stop_actions(self) -> list[int]:
+        """The four actions of the virtual stop object, after the real objects'."""
+        n = self.n_objects
+        return [N_DIRECTIONS * n + d for d in range(N_DIRECTIONS)]
+
+    def action_mask(self) -> np.ndarray:
+        """(action_space.n,) bool: moves that create no new wall collision, and stop."""
+        mask = np.zeros(self.action_space.n, dtype=bool)
+        n = self.n_objects
+        mask[: N_DIRECTIONS * n] = self.geometry.legal_moves(self.config.step_size).ravel()
+        mask[self.stop_actions] = True
+        return mask
+
+    @staticmethod
+    def encode(i: int, direction: int) -> int:
+        return i * N_DIRECTIONS + direction
+
+    @property
+    def scene(self) -> Scene:
+        """The current scene (objects where the episode has moved them)."""
+        pos = self.geometry.layout.obj_pos
+        objects = tuple(replace(o, position=tuple(float(v) for v in pos[i]))
+                        for i, o in enumerate(self._scene.objects))
+        return replace(self._scene, objects=objects)
+
+    def clone(self) -> SceneOptEnv:
+        """An independent copy in the same state, for look-ahead and tree search."""
+        twin = copy.copy(self)
+        twin.geometry = self.geometry.copy()
+        twin._np_random = copy.deepcopy(self._np_random)
+        return twin
+
+    # -- internals --------------------------------------------------------------------
+    def _collision_potential(self) -> float:
+        rc = self.reward_config
+        return rc.collision_weight * self.geometry.iou() if rc.collision else 0.0
+
+    def _free_potential(self) -> float:
+        rc = self.reward_config
+        return rc.free_space_weight * self.geometry.free_space if rc.free_space else 0.0
+
+    def _observation(self) -> dict[str, Any]:
+        g = self._graphs.build(self.geometry.layout, self.geometry.wall_distances())
+        f32 = np.float32
+        return {
+            "objects": GraphInstance(g.obj_x.astype(f32), g.obj_edge_attr.astype(f32), g.obj_edge_index.T.copy()),
+            "parts": GraphInstance(g.part_x.astype(f32), g.part_edge_attr.astype(f32), g.part_edge_index.T.copy()),
+            "part_owner": g.part_owner.copy(),
+            "wall": g.wall.astype(f32),
+        }
+
+    def _info(self) -> dict[str, Any]:
+        geo = self.geometry
+        return {"scene_id": self._scene.id, "steps": self.steps, "collision": geo.collision,
+                "n_obj": geo.n_obj, "n_wall": geo.n_wall, "iou": geo.iou(), "free_space": geo.free_space}

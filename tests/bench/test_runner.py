@@ -1,0 +1,101 @@
+import json
+
+import pytest
+
+from haisor_bench.bench import RunSpec, Task, load_task, run_benchmark, table1, task_from_dict
+from haisor_bench.errors import InputError
+from tests.conftest import run_cli
+
+TASK = Task(name="t", generator="perturbed:designer", scenes=2, steps=20)
+
+
+def rows_of(out):
+    rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    for row in rows:
+        row.pop("wall_time_s")
+    return sorted(rows, key=lambda r: (r["room_type"], r["scene_index"], r["agent"]))
+
+
+def test_run_directory(tmp_path):
+    out = tmp_path / "run"
+    result = run_cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
+                     "--steps", "20", "--out", out)
+    assert result.returncode == 0, result.stderr
+    rows = rows_of(out)
+    assert len(rows) == 8 and {r["agent"] for r in rows} == {"input", "heuristic"}
+    needed = {"agent", "generator", "room_type", "scene_id", "seed", "accuracy", "collision", "n_wall",
+              "n_obj", "free_space", "movable_manipulation", "n_movable", "steps"}
+    assert all(needed <= set(r) for r in rows)
+    config = json.loads((out / "config.json").read_text())
+    assert config["task"]["generator"] == "perturbed:designer" and config["versions"]["torch"]
+    report = (out / "report.md").read_text()
+    assert "Original (input)" in report and "heuristic" in report and "Living Room: Collision" in report
+    assert len(list((out / "images").glob("*.png"))) == 4
+    assert len(list((out / "scenes").glob("*.json"))) == 4
+    assert len(list((out / "actions").glob("*.json"))) == 4
+    again = run_cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
+                    "--steps", "20", "--out", out)
+    assert again.returncode == 2 and "--resume" in again.stderr
+
+
+def test_workers_give_the_same_results(tmp_path):
+    one = run_benchmark(RunSpec(TASK, "random", tmp_path / "one", images=False), show_progress=False)
+    two = run_benchmark(RunSpec(TASK, "random", tmp_path / "two", images=False), workers=2,
+                        show_progress=False)
+    assert rows_of(one) == rows_of(two)
+
+
+def test_resume_finishes_only_what_is_missing(tmp_path):
+    full = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "full", images=False), show_progress=False)
+    cut = tmp_path / "cut"
+    run_benchmark(RunSpec(TASK, "heuristic", cut, images=False), show_progress=False)
+    lines = (cut / "results.jsonl").read_text().splitlines()
+    (cut / "results.jsonl").write_text("\n".join(lines[:4]) + "\n" + lines[4][:20])  # killed mid-write
+    run_benchmark(RunSpec(TASK, "heuristic", cut, images=False), resume=True, show_progress=False)
+    assert rows_of(cut) == rows_of(full)
+    with pytest.raises(InputError, match="another task"):
+        run_benchmark(RunSpec(TASK, "random", cut, images=False), resume=True, show_progress=False)
+
+
+def test_task_files(tmp_path):
+    task = load_task("designer-bedroom")
+    assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
+    path = tmp_path / "ablation.toml"
+    path.write_text('generator = "designer"\nrooms = "livingroom"\nscenes = 3\n[reward]\nfree_space = false\n')
+    task = load_task(path)
+    assert task.rooms == ("livingroom",) and task.reward.free_space is False and task.name == "ablation"
+    with pytest.raises(InputError, match="unknown task key 'scene'"):
+        task_from_dict({"scene": 3})
+    with pytest.raises(InputError, match="unknown \\[reward\\] key"):
+        task_from_dict({"reward": {"colision": False}})
+    result = run_cli("run", "--agent", "random", "--task", "no-such-task")
+    assert result.returncode == 2 and "unknown task" in result.stderr
+
+
+def test_table_layout():
+    rows = [
+        {"agent": "input", "room_type": "bedroom", "accuracy": None, "collision": 2, "free_space": 0.4,
+         "movable_manipulation": 0.5},
+        {"agent": "input", "room_type": "bedroom", "accuracy": None, "collision": 4, "free_space": 0.6,
+         "movable_manipulation": None},
+        {"agent": "x", "room_type": "bedroom", "accuracy": None, "collision": 0, "free_space": 0.5,
+         "movable_manipulation": 1.0},
+    ]
+    table = table1(rows).splitlines()
+    assert table[2].startswith("| Original (input) | n/a | 3.00 ± 12.71 | 0.50 ± 1.27 | 0.50 |")
+    assert table[3].startswith("| x | n/a | 0.00 | 0.50 | 1.00 |")
+
+
+def test_optimize_command(tmp_path):
+    from haisor_bench.scene import load_scene, save_scene
+    from tests.conftest import RECT, make_scene
+
+    path = tmp_path / "in.json"
+    save_scene(make_scene(RECT, [("cabinet", None, (1.5, 1.5), 0.0, (1, 1, 1)),
+                                 ("cabinet", None, (1.8, 1.5), 0.0, (1, 1, 1))]), path)
+    result = run_cli("optimize", path, "--agent", "heuristic", "--out", tmp_path / "out.json")
+    assert result.returncode == 0, result.stderr
+    log = json.loads((tmp_path / "out.actions.json").read_text())
+    assert log[-1]["object"] == "stop" and log[-1]["collision"] == 0
+    assert load_scene(tmp_path / "out.json").objects[0].position != (1.5, 0.0, 1.5) or \
+        load_scene(tmp_path / "out.json").objects[1].position != (1.8, 0.0, 1.5)

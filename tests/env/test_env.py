@@ -1,0 +1,117 @@
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import haisor_bench  # noqa: F401 - registers the environment
+from benchmarks import shapely_reference as ref
+from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
+from tests.conftest import RECT, make_scene
+
+TWO_BOXES = make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("cabinet", None, (1.9, 1.5), 0.0, (1.0, 1.0, 1.0))])
+
+
+def env_of(scene, **config):
+    reward = config.pop("reward", RewardConfig(gamma=1.0))
+    env = SceneOptEnv(scene=scene, config=EnvConfig(free_space_sampling="center", **config), reward=reward)
+    env.reset(seed=0)
+    return env
+
+
+def test_gym_make_passes_the_env_checker_and_seeded_resets_repeat():
+    env = gym.make("haisor_bench/SceneOpt-v0", room="bedroom", gen="perturbed:designer", manip="kinematic")
+    check_env(env.unwrapped)
+    a, _ = env.reset(seed=11)
+    b, _ = env.reset(seed=11)
+    assert np.array_equal(a["objects"].nodes, b["objects"].nodes)
+    c, _ = env.reset(seed=12)
+    assert c["objects"].nodes.shape != a["objects"].nodes.shape or not np.array_equal(c["objects"].nodes, a["objects"].nodes)
+    env.close()
+
+
+def test_action_layout_and_mask():
+    scene = make_scene(RECT, [("cabinet", None, (0.55, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("cabinet", None, (2.5, 1.5), 0.0, (1.0, 1.0, 1.0))])
+    env = env_of(scene)
+    assert env.action_space.n == 4 * (24 + 1)
+    assert env.stop_actions == [8, 9, 10, 11]
+    mask = env.action_mask()
+    assert mask[env.encode(0, 1)] == False  # noqa: E712 - −x would cross the wall at x = 0
+    assert mask[[0, 2, 3, 4, 5, 6, 7]].all() and mask[8:12].all() and not mask[12:].any()
+
+
+def test_reward_terms_by_hand():
+    """Boxes overlapping by 0.1 m: IoU = 0.1 / 1.9 for each part, collision score
+    −80 × 0.1/1.9. Moving the second box +x clears it: +80 × 0.1/1.9, +20 first clear."""
+    env = env_of(TWO_BOXES)
+    fs0 = ref.free_space(TWO_BOXES, env.library, "center")[1]
+    _, reward, terminated, truncated, info = env.step(env.encode(1, 0))
+    terms = info["reward_terms"]
+    assert terms["collision"] == pytest.approx(80 * 0.1 / 1.9)
+    assert terms["first_clear"] == 20.0
+    moved = env.scene
+    fs1 = ref.free_space(moved, env.library, "center")[1]
+    assert terms["free_space"] == pytest.approx(15 * fs1 - 15 * fs0, abs=15 * 0.02)
+    assert reward == pytest.approx(sum(terms.values()))
+    assert not (terminated or truncated) and info["collision"] == 0
+    # Back into collision and out again: no second bonus.
+    env.step(env.encode(1, 1))
+    _, _, _, _, info = env.step(env.encode(1, 0))
+    assert info["reward_terms"]["first_clear"] == 0.0
+    # Stop: the final terms, with no movable parts and no regressor.
+    _, reward, terminated, _, info = env.step(env.stop_actions[2])
+    terms = info["reward_terms"]
+    assert terminated
+    assert terms["final_collision"] == 0.0 and terms["manipulation"] == 0.0 and terms["rationality"] == 0.0
+    assert terms["final_free_space"] == pytest.approx(15 * fs1, abs=15 * 0.02)
+
+
+def test_manipulation_and_rationality_final_terms():
+    # A dresser facing a wall 0.25 m away: nobody stands at its 4 drawers (−5 each).
+    scene = make_scene(RECT, [("dresser", "dresser-01", (2.0, 3 - 0.25 - 0.253), 0.0, (0.8, 0.85, 0.506))])
+    env = SceneOptEnv(scene=scene, rationality=lambda layout, room: 0.25)
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(env.stop_actions[0])
+    assert info["reward_terms"]["manipulation"] == pytest.approx(-20.0)
+    assert info["reward_terms"]["rationality"] == pytest.approx(25.0)
+    off = SceneOptEnv(scene=scene, reward=RewardConfig(manipulation=False, rationality=False),
+                      rationality=lambda layout, room: 0.25)
+    off.reset(seed=0)
+    _, _, _, _, info = off.step(off.stop_actions[0])
+    assert info["reward_terms"]["manipulation"] == 0.0 and info["reward_terms"]["rationality"] == 0.0
+
+
+def test_truncation_illegal_actions_and_switches():
+    env = env_of(TWO_BOXES, max_steps=3)
+    _, reward, terminated, truncated, info = env.step(99)  # beyond the objects: a no-op
+    assert info["illegal"] and not (terminated or truncated)
+    assert info["reward_terms"]["collision"] == pytest.approx(0.0)
+    env.step(env.encode(0, 2))
+    _, _, terminated, truncated, info = env.step(env.encode(0, 3))
+    assert truncated and not terminated and "final_collision" in info["reward_terms"]
+    quiet = env_of(TWO_BOXES, reward=RewardConfig(collision=False, free_space=False, first_clear=False))
+    _, reward, *_ = quiet.step(quiet.encode(1, 0))
+    assert reward == 0.0
+
+
+def test_clone_is_independent_and_equal():
+    env = env_of(TWO_BOXES)
+    twin = env.clone()
+    a = twin.step(twin.encode(1, 0))
+    assert env.geometry.layout.obj_pos[1, 0] == pytest.approx(1.9)
+    b = env.step(env.encode(1, 0))
+    assert a[1] == pytest.approx(b[1]) and a[4]["collision"] == b[4]["collision"]
+
+
+def test_same_seed_same_episode():
+    runs = []
+    for _ in range(2):
+        env = gym.make("haisor_bench/SceneOpt-v0", room="livingroom", gen="perturbed:designer").unwrapped
+        env.reset(seed=5)
+        rng = np.random.default_rng(0)
+        rewards = []
+        for _ in range(10):
+            rewards.append(env.step(int(rng.choice(np.flatnonzero(env.action_mask()))))[1])
+        runs.append(rewards)
+    assert runs[0] == runs[1]
