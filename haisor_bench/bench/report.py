@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from haisor_bench.errors import InputError
 from haisor_bench.scene.io import write_text_atomic
 
 COLUMNS = (
@@ -75,14 +76,33 @@ def _first_seen(rows):
 
 
 def write_report(rows: list[dict], path: Path, title: str) -> None:
-    counts = {}
+    scene_ids: dict[str, set] = {}
     for row in rows:
-        if row["agent"] != "input":
-            counts[row["room_type"]] = counts.get(row["room_type"], 0) + 1
-    scenes = ", ".join(f"{n} {ROOM_TITLES[r].lower()}s" for r, n in counts.items())
+        scene_ids.setdefault(row["room_type"], set()).add(row["scene_id"])
+    scenes = ", ".join(f"{len(ids)} {ROOM_TITLES[r].lower()}s" for r, ids in scene_ids.items())
     manip = ", ".join(sorted({r["manip"] for r in rows if r.get("manip")})) or "n/a"
     text = [f"# {title}", "",
             f"Scenes: {scenes}; manipulation measured by: {manip}. Mean ± 95% confidence",
             "half-width (Student's t); movable manipulation averages the scenes that have movable",
             "parts; accuracy is n/a without a rationality regressor.", "", table1(rows), ""]
     write_text_atomic(path, "\n".join(text))
+
+
+def merge_runs(sources: list[tuple[Path, list[dict]]]) -> list[dict]:
+    """Rows of several runs in one list. The input scenes' rows appear once per scene; two
+    runs that disagree on an input scene's metrics are not runs of the same task."""
+    merged, inputs = [], {}
+    for run_dir, rows in sources:
+        for row in rows:
+            if row["agent"] != "input":
+                merged.append(row)
+                continue
+            key = (row["generator"], row["room_type"], row["scene_id"], row.get("manip"))
+            seen = inputs.get(key)
+            if seen is None:
+                inputs[key] = row
+                merged.append(row)
+            elif seen["collision"] != row["collision"] or seen["free_space"] != row["free_space"]:
+                raise InputError(f"{run_dir}: its input scene {row['scene_id']} differs from another "
+                                 "run's: the runs are not of the same task")
+    return merged

@@ -12,8 +12,8 @@ import traceback
 
 from haisor_bench import __version__
 from haisor_bench.cli import (
-    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, run_cmd,
-    validate_cmd,
+    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd,
+    run_cmd, validate_cmd,
 )
 from haisor_bench.errors import HaisorError, InputError
 
@@ -21,6 +21,7 @@ from haisor_bench.errors import HaisorError, InputError
 COMMANDS = [
     ("run", "run an agent on a benchmark task and write results and a report", run_cmd),
     ("optimize", "let an agent optimise one scene file", optimize_cmd),
+    ("report", "one table from the results of several runs", report_cmd),
     ("agents", "list the agents that can be named", agents_cmd),
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
     ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd),

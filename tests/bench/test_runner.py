@@ -99,3 +99,15 @@ def test_optimize_command(tmp_path):
     assert log[-1]["object"] == "stop" and log[-1]["collision"] == 0
     assert load_scene(tmp_path / "out.json").objects[0].position != (1.5, 0.0, 1.5) or \
         load_scene(tmp_path / "out.json").objects[1].position != (1.8, 0.0, 1.5)
+
+
+def test_report_merges_runs(tmp_path):
+    a = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "a", images=False), show_progress=False)
+    b = run_benchmark(RunSpec(TASK, "random", tmp_path / "b", images=False), show_progress=False)
+    result = run_cli("report", a, b, "--out", tmp_path / "r")
+    assert result.returncode == 0, result.stderr
+    text = (tmp_path / "r" / "report.md").read_text()
+    lines = [line for line in text.splitlines() if line.startswith("| ")]
+    assert [line.split(" | ")[0] for line in lines[1:]] == ["| Original (input)", "| heuristic", "| random"]
+    assert "2 bedrooms, 2 living rooms" in text
+    assert run_cli("report", tmp_path / "nope").returncode == 2
