@@ -138,21 +138,31 @@ def mesh_frames(urdf: Urdf) -> dict[str, Transform]:
     return {name: mesh_from_base @ t for name, t in urdf.link_frames().items()}
 
 
-def rest_link_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, Mesh]:
-    """The visual geometry of every link with any, at rest, in the mesh frame."""
+def link_visual_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, list[Mesh]]:
+    """Every visual mesh of every link, at rest, in the mesh frame."""
     frames = mesh_frames(urdf)
     out = {}
     for name, visuals in urdf.links.items():
-        vertices, tris, offset = [], [], 0
+        meshes = []
         for vis in visuals:
             if not vis.mesh.is_file():
                 raise AssetError(f"{urdf_path}: link {name!r}: missing mesh {vis.mesh.name}")
             mesh = read_obj(vis.mesh, faces=faces)
-            vertices.append(frames[name].apply(vis.origin.apply(mesh.vertices * vis.scale)))
-            tris.append(mesh.faces + offset)
-            offset += len(mesh.vertices)
-        if offset:
-            out[name] = Mesh(np.concatenate(vertices), np.concatenate(tris))
+            if len(mesh.vertices):
+                meshes.append(Mesh(frames[name].apply(vis.origin.apply(mesh.vertices * vis.scale)), mesh.faces))
+        if meshes:
+            out[name] = meshes
+    return out
+
+
+def rest_link_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, Mesh]:
+    """The visual geometry of every link with any, at rest, in the mesh frame, one mesh
+    per link."""
+    out = {}
+    for name, meshes in link_visual_meshes(urdf, urdf_path, faces).items():
+        offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
+        out[name] = Mesh(np.concatenate([m.vertices for m in meshes]),
+                         np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]))
     return out
 
 

@@ -33,8 +33,9 @@ class Task:
     """Seed of the scene source and of every agent episode."""
     steps: int = 80
     """Step budget of an episode (§7.2)."""
-    manip: str = "kinematic"
-    """Fidelity of movable manipulation in the evaluation and the final reward."""
+    manip: str = "physics"
+    """Fidelity of movable manipulation in the evaluation and the final reward: the SAPIEN
+    humanoid (physics, the reference) or the fast proxy (kinematic)."""
     free_space_sampling: str = "random"
     reward: RewardConfig = field(default_factory=RewardConfig)
 

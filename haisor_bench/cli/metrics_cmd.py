@@ -13,8 +13,9 @@ from haisor_bench.scene import load_scene
 def configure(parser) -> None:
     parser.add_argument("scene", type=Path, metavar="SCENE.json")
     parser.add_argument("--json", action="store_true", help="print JSON")
-    parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default="kinematic",
-                        help="movable-manipulation fidelity (default: kinematic)")
+    parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default="physics",
+                        help="movable-manipulation fidelity: the SAPIEN humanoid (physics, the "
+                             "reference; default), the fast proxy (kinematic) or none")
     parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING, default="random",
                         help="one random point per grid cell, or the cell centres (default: random)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
@@ -38,6 +39,5 @@ def run(args) -> int:
           f"({metrics['n_movable']} movable parts, {args.manip})")
     print(f"  accuracy               {'n/a' if accuracy is None else f'{accuracy:.1f}'}")
     for p in metrics["parts"]:
-        stand = "stands" if p["stand_ok"] else "cannot stand"
-        print(f"    {p['object']:20s} {p['part']:8s} {p['joint']:6s} p = {p['p']:.2f}  ({stand})")
+        print(f"    {p['object']:20s} {p['part']:8s} {p['joint']:6s} p = {p['p']:.2f}  ({p['reason']})")
     return 0

@@ -28,7 +28,7 @@ def configure(parser) -> None:
     parser.add_argument("--backend", choices=("local", "ray"), default="local")
     parser.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
     parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default=None,
-                        help="movable-manipulation fidelity of evaluation and reward (default: kinematic)")
+                        help="movable-manipulation fidelity of evaluation and final reward (default: physics)")
     parser.add_argument("--no-images", action="store_true", help="skip the before/after pictures")
     add_assets_option(parser)
 

@@ -145,7 +145,9 @@ class SceneOptEnv(gym.Env):
         terms = {"final_collision": self._collision_potential(), "final_free_space": self._free_potential(),
                  "manipulation": 0.0, "rationality": 0.0}
         if rc.manipulation:
-            for trial in manipulation_trials(self.geometry.layout, self.config.manipulation):
+            scene = self.scene if self.config.manipulation == "physics" else None
+            for trial in manipulation_trials(self.geometry.layout, self.config.manipulation, scene,
+                                             self.library):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
         if rc.rationality and self.rationality is not None:

@@ -6,8 +6,8 @@ from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE, pr
 from haisor_bench.geometry.graph import GraphBuilder, SceneGraph, proximity_edges
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
-    STAND_DISTANCE, PartTrial, handle_point, kinematic_trials, openable, opening_normal,
-    standing_pose,
+    STAND_DISTANCE, PartTrial, body_plan, footprint_clear, grasp_stances, handle_point,
+    kinematic_trials, openable, opening_normal, part_world_frame, stand_facing, standing_pose,
 )
 from haisor_bench.geometry.state import MOVE_DIRECTIONS, SceneGeometry
 from haisor_bench.geometry.walls import wall_distances
@@ -15,6 +15,7 @@ from haisor_bench.geometry.walls import wall_distances
 __all__ = [
     "MOVE_DIRECTIONS", "STAND_DISTANCE", "VOLUME_TOLERANCE", "WALL_TOLERANCE", "GraphBuilder",
     "Layout", "PartTrial", "SceneGeometry", "SceneGraph", "handle_point", "kinematic_trials",
-    "openable", "opening_normal", "prism_overlap", "proximity_edges", "standing_pose",
+    "body_plan", "footprint_clear", "grasp_stances", "openable", "opening_normal",
+    "part_world_frame", "prism_overlap", "proximity_edges", "stand_facing", "standing_pose",
     "wall_distances",
 ]

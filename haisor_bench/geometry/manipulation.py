@@ -1,25 +1,35 @@
 """Where a person stands and grasps to open a part, and the kinematic manipulation proxy.
 
-The rules of paper §5.1 live here, for both this fast proxy and the physics trial:
+The rules of paper §5.1 live here, for both this fast proxy and the physics trial
+(``haisor_bench.sim.trial``), which share them so that the proxy is calibrated against the
+humanoid by construction:
 
 - The handle of a slider is the middle of its front face; the handle of a hinge is on its
-  front face at the edge opposite the axis (``handle_point``).
-- The person stands 0.5 m in front of the handle, facing it, or turned sideways where
-  square on they do not fit (as the free-space rule lets a person walk sideways)
-  (``standing_pose``).
-- Opening moves the part from its closed state to its opened limit; the hand follows the
-  handle along the part's path (an arc for hinges, a segment for sliders). The person
-  keeps their facing and stays where they are while the handle is within arm's reach
-  (0.3–0.7 m, horizontally), stepping back or after it otherwise (``follow_handle``).
+  front face at the edge opposite the axis, set in as handles are (``handle_point``).
+- **Stand.** The person stands 0.5 m in front of the handle, facing it, or turned
+  sideways where square on they do not fit (as the free-space rule lets a person walk
+  sideways) (``standing_pose``, ``footprint_clear``). Where neither fits, p = 0.
+- **Grasp.** To take the handle the person steps closer, to the first of a fixed list of
+  stances (0.30–0.51 m from the handle, nearer for low handles, the handle to their
+  right or straight ahead, facing the part or with their right side to it) where their
+  footprint is clear (``grasp_stances``). The humanoid's arm is shorter than a person's;
+  these are the stances it can grasp from.
+- **Pull.** The part moves from its closed state to its opened limit; the hand follows the
+  handle along the part's path (an arc for hinges, a segment for sliders) and the person
+  goes with it, keeping their grasp: they step back by a drawer's travel and walk an arc
+  about a door's hinge; under a lid (a horizontal axis) they stay (``body_plan``). Where
+  furniture or a wall is in their way they stop there and pull on with the arm, until the
+  handle is out of reach (``REACH``) or the part runs into them.
 
-The proxy samples that path and reports, per part, whether the person can stand at the
-start (footprint inside the floor, clear of furniture) and the fraction of travel before
-the part hits another object or leaves the floor, or the person walks into furniture or
-a wall.
+The proxy samples that path and reports, per part, whether the person can stand, and the
+fraction of travel before the part runs deeper into another object or out of the floor,
+or the person walks into furniture or a wall. Overlaps the closed part already has (a
+drawer front through its neighbour) do not stop it; only growing ones do.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,8 +45,12 @@ from haisor_bench.scene.model import Part
 from haisor_bench.spatial import quat_to_matrix, yaw_matrix
 
 STAND_DISTANCE = 0.5  # m from the handle to the person's root (§5.1)
-REACH = (0.2, 0.7)  # m, horizontal handle distance a person pulls from without stepping
+HANDLE_INSET = 0.05  # m a door's handle sits in from its free edge (at most a quarter of the door)
+HANDLE_HEIGHT = 1.1  # m above the object's bottom: a tall door's handle is no higher than this
+GRASP_DISTANCES = (0.30, 0.37, 0.44, 0.51)  # m from the handle to the root, along the face normal
+GRASP_OFFSETS = (0.12, 0.0, 0.24, -0.12)  # m sideways; positive puts the handle to the right
 PATH_SAMPLES = 40  # samples of the opening path after the closed state
+REACH = 0.6  # m, the farthest the handle may be from the root, horizontally, and still be held
 
 
 def openable(part: Part) -> bool:
@@ -62,8 +76,9 @@ def opening_normal(part: Part) -> np.ndarray:
 
 def handle_point(part: Part) -> np.ndarray:
     """The grasp point in the object frame, closed state: the middle of the pulled face
-    for a slider; for a hinge the point of that face farthest from the axis, at the
-    middle of the edge there."""
+    for a slider; for a hinge the point of that face at the edge opposite the axis, set in
+    by ``HANDLE_INSET`` as handles are, at the middle of that edge or, on a tall door, no
+    higher than ``HANDLE_HEIGHT``."""
     j = part.joint
     rot = yaw_matrix(part.yaw)
     center = np.asarray(part.center)
@@ -79,38 +94,90 @@ def handle_point(part: Part) -> np.ndarray:
         best = None
         for sign in (-1.0, 1.0):
             candidate = face.copy()
-            candidate[m] = sign * half[m]
+            candidate[m] = sign * max(half[m] - HANDLE_INSET, half[m] / 2)
             point = center + rot @ candidate
             r = point - np.asarray(j.origin)
             dist = np.linalg.norm(r - np.dot(r, j.direction) * np.asarray(j.direction))
             if best is None or dist > best[0]:
                 best = (dist, candidate)
         face = best[1]
+        point = center + rot @ face
+        if abs(j.direction[1]) > 0.7:  # a vertical hinge: a door
+            low = center[1] - half[1] + 0.05
+            point[1] = min(point[1], max(low, HANDLE_HEIGHT))
+        return point
     return center + rot @ face
 
 
-def standing_pose(handle: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, float]:
-    """(x, z) of the person's root and the direction (angle in the x–z plane) they face,
-    for a handle and the outward normal of the pulled face (object or world frame alike).
-    A face pointing up or down (a lid) is approached from the front (+z)."""
+def facing_direction(normal: np.ndarray) -> np.ndarray:
+    """The (x, z) direction a person faces to pull a face with outward ``normal``: against
+    it; a face pointing up or down (a lid) is approached from the front (+z)."""
     horizontal = np.array([normal[0], normal[2]])
     length = np.linalg.norm(horizontal)
-    horizontal = horizontal / length if length > 0.5 else np.array([0.0, 1.0])
-    root = np.array([handle[0], handle[2]]) + STAND_DISTANCE * horizontal
-    return root, float(np.arctan2(-horizontal[1], -horizontal[0]))
+    return -horizontal / length if length > 0.5 else np.array([0.0, -1.0])
 
 
-def follow_handle(root: np.ndarray, handle_xz: np.ndarray) -> np.ndarray:
-    """The person's next root when the handle has moved to ``handle_xz``: the nearest
-    point to ``root`` from which the handle is within reach."""
-    v = handle_xz - root
-    d = float(np.linalg.norm(v))
-    lo, hi = REACH
-    if d > hi:
-        return root + v * (d - hi) / d
-    if 0 < d < lo:
-        return root - v * (lo - d) / d
-    return root
+def standing_pose(handle: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, float]:
+    """(x, z) of the person's root 0.5 m in front of the handle and the angle (in the x–z
+    plane) of the direction they face, for a handle and the outward normal of the pulled
+    face (object or world frame alike)."""
+    f = facing_direction(normal)
+    root = np.array([handle[0], handle[2]]) - STAND_DISTANCE * f
+    return root, float(np.arctan2(f[1], f[0]))
+
+
+def grasp_stances(handle: np.ndarray, normal: np.ndarray) -> list[tuple[np.ndarray, float]]:
+    """Where the person may stand to take the handle, in order of preference: (root (x, z),
+    facing angle). Square on, positive offsets put the handle to their right; turned, they
+    face along the face with their right side to it and the handle ahead of the shoulder."""
+    f = facing_direction(normal)
+    right = np.array([-f[1], f[0]])  # the right hand of a person facing f
+    along = np.array([f[1], -f[0]])  # facing this way, the right side is toward the face
+    handle_xz = np.array([handle[0], handle[2]])
+    square = float(np.arctan2(f[1], f[0]))
+    turned = square - math.pi / 2
+    # A low handle is taken crouching close to it, one at shoulder height with the forearm
+    # level, from farther away.
+    preferred = 0.30 + 0.21 * float(np.clip((handle[1] - 0.6) / 0.4, 0.0, 1.0))
+    distances = sorted(GRASP_DISTANCES, key=lambda d: (abs(d - preferred), d))
+    out = []
+    for distance in distances:
+        for offset in GRASP_OFFSETS:
+            out.append((handle_xz - distance * f - offset * right, square))
+    for distance in distances:
+        for offset in GRASP_OFFSETS:
+            out.append((handle_xz - distance * f - offset * along, turned))
+    return out
+
+
+def footprint_clear(layout: Layout, root: np.ndarray, facing: float, exclude: int | None = None) -> bool:
+    """The person's footprint at ``root`` facing angle ``facing`` lies inside the floor and
+    over no part lower than the person (``exclude``: a part index left out)."""
+    return not _footprint_hits(float(root[0]), float(root[1]), facing + math.pi / 2,
+                               HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
+                               -1 if exclude is None else exclude, layout.floor, HUMAN_HEIGHT)
+
+
+def body_plan(part: Part, obj_rot: np.ndarray, obj_pos: np.ndarray, root: np.ndarray,
+              facing: float, q: float) -> tuple[np.ndarray, float]:
+    """Where the person stands (root (x, z), facing angle) with the part at joint value
+    ``q``, having grasped it from (``root``, ``facing``) closed: carried along by the part's
+    motion in the floor plane. A lid's turn about a horizontal axis carries nobody."""
+    j = part.joint
+    if j.type == "hinge" and abs(j.direction[1]) < 0.7:
+        return root, facing
+    rot_w, t_w = part_motion_world(j, q, obj_rot, obj_pos)
+    moved = rot_w @ np.array([root[0], 0.0, root[1]]) + t_w
+    # A turn θ about +y turns directions in the (x, z) plane by −θ (x → −z).
+    turn = -math.atan2(rot_w[0, 2], rot_w[0, 0])
+    return moved[[0, 2]], facing + turn
+
+
+def part_motion_world(joint, q: float, obj_rot: np.ndarray, obj_pos: np.ndarray):
+    """(R, t) in the world taking a point of the closed part to joint value ``q``."""
+    rot, t = joint.motion(q)
+    rot_w = obj_rot @ rot @ obj_rot.T
+    return rot_w, obj_pos + obj_rot @ t - rot_w @ obj_pos
 
 
 @dataclass(frozen=True)
@@ -119,6 +186,7 @@ class PartTrial:
     part_index: int  # row in the layout
     stand_ok: bool
     p: float
+    reason: str = ""
 
 
 def kinematic_trials(layout: Layout, samples: int = PATH_SAMPLES) -> list[PartTrial]:
@@ -130,22 +198,43 @@ def kinematic_trials(layout: Layout, samples: int = PATH_SAMPLES) -> list[PartTr
     return trials
 
 
+def stand_facing(layout: Layout, root: np.ndarray, facing: float, exclude: int) -> float | None:
+    """The facing angle at which the person fits at ``root``: square on, else turned a
+    quarter (None when neither fits)."""
+    for angle in (facing, facing + math.pi / 2):
+        if footprint_clear(layout, root, angle, exclude):
+            return angle
+    return None
+
+
+def part_world_frame(layout: Layout, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(object rotation, object position, handle, outward normal) of part ``k`` in the world."""
+    i = int(layout.part_owner[k])
+    rot = yaw_matrix(layout.obj_yaw[i])
+    pos = layout.obj_pos[i]
+    part = layout.parts[k]
+    return rot, pos, rot @ handle_point(part) + pos, rot @ opening_normal(part)
+
+
 def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
     i = int(layout.part_owner[k])
     j = part.joint
-    obj_rot = yaw_matrix(layout.obj_yaw[i])
-    obj_pos = layout.obj_pos[i]
-    handle0, normal0 = handle_point(part), opening_normal(part)
+    obj_rot, obj_pos, handle_w, normal_w = part_world_frame(layout, k)
+    root, facing = standing_pose(handle_w, normal_w)
+    if stand_facing(layout, root, facing, k) is None:
+        return PartTrial(i, k, False, 0.0, "cannot stand in front of the part")
+    stance = next(((r, a) for r, a in grasp_stances(handle_w, normal_w) if footprint_clear(layout, r, a, k)), None)
+    if stance is None:
+        return PartTrial(i, k, True, 0.0, "no room to take the handle")
     qs = j.closed + (j.opened - j.closed) * np.arange(samples + 1) / samples
     polys = np.zeros((samples + 1, 8, 2))
     n_vertices = np.zeros(samples + 1, dtype=np.int64)
     heights = np.zeros((samples + 1, 2))
-    human = np.zeros((samples + 1, 2))
-    facing = np.zeros(samples + 1)
+    human = np.zeros((samples + 1, 3))
+    handles = np.zeros((samples + 1, 2))
+    handle0 = handle_point(part)
     half = np.asarray(part.extent) / 2
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-    root, angle = standing_pose(obj_rot @ handle0 + obj_pos, obj_rot @ normal0)
-    facing[:] = angle
     for s, q in enumerate(qs):
         rot, t = j.motion(q)
         center, _, quat = part.box_at(q)
@@ -154,17 +243,16 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
         polys[s, : len(hull)] = hull
         n_vertices[s] = len(hull)
         heights[s] = world[:, 1].min(), world[:, 1].max()
-        handle = obj_rot @ (rot @ handle0 + t) + obj_pos
-        root = follow_handle(root, handle[[0, 2]])
-        human[s] = root
-    # Facing the part, the person's long axis (shoulders) runs across that direction.
-    blocked = _first_blocked(polys, n_vertices, heights, human, facing + np.pi / 2,
+        root, facing = body_plan(part, obj_rot, obj_pos, *stance, q)
+        human[s] = root[0], root[1], facing + math.pi / 2  # the long axis runs across the facing
+        handles[s] = (obj_rot @ (rot @ handle0 + t) + obj_pos)[[0, 2]]
+    blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH,
                              HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
                              WALL_TOLERANCE, HUMAN_HEIGHT)
-    if blocked == 0:
-        return PartTrial(i, k, False, 0.0)
-    return PartTrial(i, k, True, (blocked - 1) / samples if blocked <= samples else 1.0)
+    if blocked > samples:
+        return PartTrial(i, k, True, 1.0, "opened")
+    return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")
 
 
 def _convex_hull(points: np.ndarray) -> np.ndarray:
@@ -189,47 +277,60 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _first_blocked(polys, n_vertices, heights, human, axis_angle, a, b, part_poly, part_y,
+def _footprint_hits(x, z, axis_angle, a, b, part_poly, part_y, exclude, floor, max_bottom):
+    """The ellipse (semi-axis ``a`` along ``axis_angle``) leaves the floor or overlaps a
+    part lower than ``max_bottom`` other than ``exclude``."""
+    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    if not ellipse_inside_polygon(x, z, a, b, c, s, floor, floor.shape[0]):
+        return True
+    for p in range(part_poly.shape[0]):
+        if p != exclude and part_y[p, 0] < max_bottom and ellipse_hits_convex(x, z, a, b, c, s, part_poly[p], 4):
+            return True
+    return False
+
+
+@njit(cache=True)
+def _first_blocked(polys, n_vertices, heights, plan, handles, reach, a, b, part_poly, part_y,
                    owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
-    """Index of the first path sample where the person or the part is blocked
-    (len(polys) when none is). Sample 0 checks only the person: can they stand there.
-    The person fits when their footprint, square on or turned a quarter, is inside the
-    floor and clear of every part but the one they hold."""
-    n_parts = part_poly.shape[0]
+    """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
+    never is). ``plan`` holds the person's planned root and footprint axis angle per
+    sample: they follow it while their footprint is clear there, else stay put and pull
+    on with the arm. The pull stops when the handle is beyond ``reach`` of where they
+    stand, when the part runs into them, or when it runs deeper into another object's
+    part, or further out of the floor, than it was closed."""
     nf = floor.shape[0]
-    for s in range(polys.shape[0]):
-        hx, hz = human[s, 0], human[s, 1]
-        fits = False
-        for turn in range(2):
-            angle = axis_angle[s] + turn * 0.5 * np.pi
-            c, sn = np.cos(angle), np.sin(angle)
-            if not ellipse_inside_polygon(hx, hz, a, b, c, sn, floor, nf):
-                continue
-            clear = True
-            for p in range(n_parts):
-                if p != moving and part_y[p, 0] < max_bottom:
-                    if ellipse_hits_convex(hx, hz, a, b, c, sn, part_poly[p], 4):
-                        clear = False
-                        break
-            if clear:
-                fits = True
-                break
-        if not fits:
+    n_parts = part_poly.shape[0]
+    closed = np.zeros(n_parts)
+    nv = n_vertices[0]
+    closed_out = abs(polygon_area(polys[0, :nv], nv)) - clip_area(floor, nf, polys[0, :nv], nv)
+    for p in range(n_parts):
+        if owner[p] != moving_owner:
+            closed[p] = box_overlap_volume(polys[0, :nv], nv, heights[0, 0], heights[0, 1],
+                                           part_poly[p], 4, part_y[p, 0], part_y[p, 1])
+    bx, bz, angle = plan[0, 0], plan[0, 1], plan[0, 2]
+    stuck = False
+    for s in range(1, polys.shape[0]):
+        if not _footprint_hits(plan[s, 0], plan[s, 1], plan[s, 2], a, b, part_poly, part_y, moving,
+                               floor, max_bottom):
+            bx, bz, angle = plan[s, 0], plan[s, 1], plan[s, 2]
+            stuck = False
+        else:
+            stuck = True
+        dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
+        if dx * dx + dz * dz > reach * reach:
             return s
-        if s == 0:
-            continue
         nv = n_vertices[s]
         poly = polys[s, :nv]
-        area = abs(polygon_area(poly, nv))
-        if area - clip_area(floor, nf, poly, nv) > wall_tol:
+        if stuck and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
+            return s
+        outside = abs(polygon_area(poly, nv)) - clip_area(floor, nf, poly, nv)
+        if outside - closed_out > wall_tol:
             return s
         for p in range(n_parts):
             if owner[p] == moving_owner:
                 continue
             v = box_overlap_volume(poly, nv, heights[s, 0], heights[s, 1],
                                    part_poly[p], 4, part_y[p, 0], part_y[p, 1])
-            if v > vol_tol:
+            if v - closed[p] > vol_tol:
                 return s
     return polys.shape[0]
-
-

@@ -9,7 +9,6 @@ from typing import Any
 import numpy as np
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.errors import HaisorError
 from haisor_bench.geometry import Layout, PartTrial, SceneGeometry, kinematic_trials, openable
 from haisor_bench.scene.model import Scene
 
@@ -17,19 +16,18 @@ MANIPULATION_LEVELS = ("physics", "kinematic", "none")
 FREE_SPACE_SAMPLING = ("random", "center")
 
 
-class PhysicsUnavailable(HaisorError):
-    """The physics manipulation trial is not part of this build yet."""
-
-
-def manipulation_trials(layout: Layout, level: str) -> list[PartTrial]:
-    """One trial per openable part at the given fidelity ("physics", "kinematic", "none")."""
+def manipulation_trials(layout: Layout, level: str, scene: Scene | None = None,
+                        library: AssetLibrary | None = None) -> list[PartTrial]:
+    """One trial per openable part at the given fidelity: "physics" (a SAPIEN world of
+    ``scene``, whose objects must stand where ``layout`` has them), "kinematic" or "none"."""
     if level == "none":
         return []
     if level == "kinematic":
         return kinematic_trials(layout)
     if level == "physics":
-        raise PhysicsUnavailable("--manip physics needs the SAPIEN manipulation trial, which "
-                                 "this version does not have yet; use --manip kinematic")
+        from haisor_bench.sim import physics_trials  # SAPIEN loads only when asked for
+
+        return physics_trials(scene, library or AssetLibrary())
     raise ValueError(f"unknown manipulation level {level!r} (one of {MANIPULATION_LEVELS})")
 
 
@@ -56,10 +54,11 @@ def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling:
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
     layout = geo.layout
     parts: list[dict[str, Any]] = []
-    for trial in manipulation_trials(layout, manip):
+    for trial in manipulation_trials(layout, manip, scene, library):
         part = layout.parts[trial.part_index]
         parts.append({"object": layout.object_ids[trial.object_index], "part": part.link,
-                      "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok})
+                      "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok,
+                      "reason": trial.reason})
     n_movable = sum(openable(p) for p in layout.parts)
     return {
         "n_wall": geo.n_wall,

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from haisor_bench.metrics import PhysicsUnavailable, compute_metrics
+from haisor_bench.metrics import compute_metrics
 from haisor_bench.scene import save_scene
 from tests.conftest import L_SHAPE, make_scene, run_cli
 
@@ -25,7 +25,7 @@ def test_metric_document(library):
     assert m["n_movable"] == 5 and len(m["parts"]) == 5
     assert m["movable_manipulation"] == pytest.approx(sum(p["p"] for p in m["parts"]) / 5)
     assert {p["object"] for p in m["parts"]} == {"dresser_0", "wardrobe_1"}
-    assert all(set(p) == {"object", "part", "joint", "p", "stand_ok"} for p in m["parts"])
+    assert all(set(p) == {"object", "part", "joint", "p", "stand_ok", "reason"} for p in m["parts"])
     assert 0 < m["free_space"] < 1
 
 
@@ -36,14 +36,16 @@ def test_manipulation_levels_and_seeds(library):
     assert compute_metrics(empty, library=library)["movable_manipulation"] is None
     a = compute_metrics(SCENE, seed=4, library=library)
     assert a == compute_metrics(SCENE, seed=4, library=library)
-    with pytest.raises(PhysicsUnavailable):
-        compute_metrics(SCENE, manip="physics", library=library)
+    physics = compute_metrics(SCENE, manip="physics", seed=4, library=library)
+    assert [p["part"] for p in physics["parts"]] == [p["part"] for p in a["parts"]]
+    assert {k: v for k, v in physics.items() if k not in ("parts", "movable_manipulation")} == \
+        {k: v for k, v in a.items() if k not in ("parts", "movable_manipulation")}
 
 
 def test_cli(tmp_path, library):
     path = tmp_path / "s.json"
     save_scene(SCENE, path)
-    result = run_cli("metrics", path, "--json", "--free-space-sampling", "center")
+    result = run_cli("metrics", path, "--json", "--free-space-sampling", "center", "--manip", "kinematic")
     assert result.returncode == 0, result.stderr
     doc = json.loads(result.stdout)
     expected = compute_metrics(SCENE, free_space_sampling="center", library=library)
@@ -51,6 +53,6 @@ def test_cli(tmp_path, library):
     assert doc["free_space"] == pytest.approx(expected["free_space"], abs=1e-6)
     table = run_cli("metrics", path)
     assert table.returncode == 0 and "collision" in table.stdout and "wardrobe_1" in table.stdout
-    physics = run_cli("metrics", path, "--manip", "physics")
-    assert physics.returncode == 1 and physics.stderr.count("\n") == 1
-    assert "physics" in physics.stderr and "Traceback" not in physics.stderr
+    physics = run_cli("metrics", path, "--json")  # physics is the default
+    assert physics.returncode == 0, physics.stderr
+    assert json.loads(physics.stdout)["parts"][0]["reason"]

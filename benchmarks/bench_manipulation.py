@@ -1,0 +1,106 @@
+"""Calibration of the kinematic manipulation proxy against the SAPIEN trial.
+
+Runs both on the same movable parts of designer rooms and of generated (perturbed
+designer) rooms, and prints their agreement (|p_phys − p_kin| ≤ 0.2; target ≥ 90%), a
+table of outcomes, and each one's time per part. ``--rates`` also reruns physics at
+other simulation rates on the first parts, to show that 100 Hz gives the outcomes of
+500 Hz.
+
+    python -m benchmarks.bench_manipulation [--parts 200] [--rates 500]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.generators import make_source
+from haisor_bench.geometry import Layout, kinematic_trials
+from haisor_bench.sim import Humanoid, PhysicsConfig, build_world, run_trial
+
+SOURCES = ("designer", "perturbed:designer")
+
+
+def parts_of_rooms(library, n_parts: int, seed: int = 11):
+    """(scene, layout, part index) of the first ``n_parts`` movable parts, alternating
+    sources and room types."""
+    sources = [make_source(s, library) for s in SOURCES]
+    out, index = [], 0
+    while len(out) < n_parts:
+        for source in sources:
+            for room in ("bedroom", "livingroom"):
+                scene = source.scene(room, seed, index)
+                layout = Layout(scene, library.parts)
+                out += [(scene, layout, t.part_index) for t in kinematic_trials(layout)]
+        index += 1
+    return out[:n_parts]
+
+
+def physics(cases, library, config: PhysicsConfig):
+    results, elapsed, worlds = [], 0.0, {}
+    for scene, layout, k in cases:
+        if id(scene) not in worlds:
+            world = build_world(scene, library, config)
+            worlds.clear()
+            worlds[id(scene)] = (world, Humanoid(world.scene))
+        world, humanoid = worlds[id(scene)]
+        t0 = time.perf_counter()
+        results.append(run_trial(world, humanoid, layout, k))
+        elapsed += time.perf_counter() - t0
+    return results, elapsed / len(cases)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--parts", type=int, default=200)
+    parser.add_argument("--rates", type=int, nargs="*", default=[500])
+    parser.add_argument("--rate-parts", type=int, default=40)
+    args = parser.parse_args()
+    library = AssetLibrary()
+    cases = parts_of_rooms(library, args.parts)
+    Humanoid(build_world(cases[0][0], library).scene)  # load the robot's meshes once
+
+    kinematic_trials(cases[0][1])  # compile
+    t0 = time.perf_counter()
+    by_layout = {}
+    for _, layout, _ in cases:
+        if id(layout) not in by_layout:
+            by_layout[id(layout)] = {t.part_index: t for t in kinematic_trials(layout)}
+    kinematic = [by_layout[id(layout)][k] for _, layout, k in cases]
+    t_kin = (time.perf_counter() - t0) / len(cases)
+    base = PhysicsConfig()
+    phys, t_phys = physics(cases, library, base)
+
+    p_kin = np.array([t.p for t in kinematic])
+    p_phys = np.array([r.p for r in phys])
+    agree = np.abs(p_kin - p_phys) <= 0.2
+    print(f"parts: {len(cases)} from {', '.join(SOURCES)} (bedrooms and living rooms)")
+    print(f"agreement |p_phys - p_kin| <= 0.2: {agree.mean() * 100:.1f}%   (target >= 90%)")
+    print(f"mean p: kinematic {p_kin.mean():.3f}, physics {p_phys.mean():.3f}; "
+          f"mean |difference| {np.abs(p_kin - p_phys).mean():.3f}")
+    print(f"time per part: kinematic {t_kin * 1e3:.2f} ms, physics {t_phys * 1e3:.1f} ms "
+          f"at {round(1 / base.timestep)} Hz (ratio {t_phys / t_kin:.0f}x)")
+    outcomes = collections.Counter((r.reason, "agree" if a else "differ") for r, a in zip(phys, agree))
+    print("physics outcomes:")
+    for (reason, verdict), n in sorted(outcomes.items()):
+        print(f"  {reason:34s} {verdict:6s} {n}")
+    kinds = collections.defaultdict(list)
+    for (scene, layout, k), a in zip(cases, agree):
+        kinds[layout.parts[k].joint.type].append(a)
+    print("agreement by joint: " + ", ".join(f"{j} {np.mean(v) * 100:.0f}% of {len(v)}" for j, v in kinds.items()))
+
+    subset = cases[: args.rate_parts]
+    for rate in args.rates:
+        other, t_other = physics(subset, library, replace(base, timestep=1.0 / rate))
+        same = np.abs(np.array([r.p for r in other]) - p_phys[: len(subset)]) <= 0.05
+        print(f"{rate} Hz on the first {len(subset)} parts: outcome within 0.05 of 100 Hz in "
+              f"{same.mean() * 100:.0f}%, {t_other * 1e3:.0f} ms per part")
+
+
+if __name__ == "__main__":
+    main()

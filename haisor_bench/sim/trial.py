@@ -1,0 +1,285 @@
+"""The physical manipulation trial of one movable part, the three steps of paper §5.1.
+
+The stand, grasp and pull rules are those of ``haisor_bench.geometry.manipulation``, shared
+with the kinematic proxy; here physics decides what happens.
+
+(a) **Stand.** The humanoid is placed at the standing point, square on or turned
+    sideways; where its footprint penetrates furniture or a wall either way (PhysX
+    contacts), the part scores 0.
+(b) **Reach.** At the grasp stances, in order, with the base held still (footprint clear),
+    IK (SAPIEN's Pinocchio model, damped least squares) looks for the hand on the handle
+    from several hand tilts; the move there from the standing point must be free of
+    collisions, checked in PhysX along the way.
+(c) **Pull.** The part is attached to the hand by a drive locked in every direction but a
+    turn about the handle's axis (parallel to a hinge's axis, across a slider's), the
+    hand's collisions with the part are filtered, and the hand rides the part's path: an
+    arc for hinges, a segment for sliders. The command never runs more than 3 cm (0.08 rad)
+    ahead of where the part measurably is, so a blocked part holds the body back too.
+    Whole-body IK takes the base plan (``body_plan``) as its null-space target; joints
+    are PD-driven with velocity feed-forward and gravity compensation.
+
+``p`` is the part's achieved joint travel over its full travel, as physics lets it happen.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import sapien
+
+from haisor_bench.geometry import Layout, body_plan, footprint_clear, grasp_stances, standing_pose
+from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame, stand_facing
+from haisor_bench.sim.frames import Y_UP_TO_Z_UP, points_from_sapien, points_to_sapien
+from haisor_bench.sim.humanoid import Humanoid
+from haisor_bench.sim.world import MovablePart, SimWorld
+from haisor_bench.spatial import matrix_to_quat, quat_to_matrix
+
+GRASP_TILTS = (0.0, 30.0, -30.0, 55.0, 80.0, -55.0)  # degrees the fingers point down into the face
+# Right-arm poses IK starts from: forearm forward, raised forward, reaching out sideways.
+ARM_SEEDS = ({"right_shoulder_pitch_joint": -0.3, "right_shoulder_roll_joint": -0.2,
+              "right_elbow_pitch_joint": 0.6},
+             {"right_shoulder_pitch_joint": -1.2, "right_elbow_pitch_joint": 0.3},
+             {"right_shoulder_pitch_joint": -0.6, "right_shoulder_roll_joint": -0.8,
+              "right_elbow_pitch_joint": 0.8})
+MAX_STANCES = 12  # clear grasp stances tried before a handle counts as out of reach
+CROUCH_BELOW = (0.9, 0.2)  # m: handles lower than the first are taken crouching, fully at the second
+GRASP_STANDOFF = 0.03  # m: the hand closes around the handle's bar, in front of the face
+PRE_GRASP = 0.12  # m further out: the hand comes there first, then straight in
+IGNORE_GRASPED = 2  # PhysX ignore-group bit shared by the hand and the part it holds
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    lead_slider: float = 0.03
+    """m the command may run ahead of the drawer's measured position."""
+    lead_hinge: float = 0.08
+    """rad the command may run ahead of the door's measured angle."""
+    max_time: float = 6.0
+    """s of simulated pulling at most."""
+    stall_time: float = 0.4
+    """s without progress that end a pull."""
+    stall_progress: float = 0.002
+    """fraction of the travel that counts as progress."""
+    penetration: float = 0.004
+    """m of contact depth that counts as a collision."""
+    ik_iterations: int = 60
+
+
+@dataclass
+class TrialResult:
+    p: float
+    stand_ok: bool
+    reason: str
+    trace: dict = field(default_factory=dict)
+
+
+def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: int,
+              config: TrialConfig = TrialConfig()) -> TrialResult:
+    """One part's trial in a world whose parts are closed; leaves them closed again. A
+    simulation that fails or diverges fails the part, with the reason recorded."""
+    try:
+        return _trial(world, humanoid, layout, part_index, config)
+    except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+        return TrialResult(0.0, False, f"simulation failed: {exc}")
+    finally:
+        world.close_all()
+
+
+def _trial(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int, cfg: TrialConfig) -> TrialResult:
+    part = layout.parts[k]
+    sim_part = world.parts[(int(layout.part_owner[k]), part.link)]
+    obj_rot, obj_pos, handle_w, normal_w = part_world_frame(layout, k)
+
+    # (a) Stand at the standing point, square on or turned sideways.
+    root, facing = standing_pose(handle_w, normal_w)
+    if not any(stand_facing(layout, root, angle, k) == angle
+               and not _touching(world, humanoid, humanoid.home(root[0], -root[1], -angle), cfg)
+               for angle in (facing, facing + math.pi / 2)):
+        return TrialResult(0.0, False, "cannot stand in front of the part")
+
+    # (b) Reach the handle from a grasp stance.
+    handle_s, normal_s = points_to_sapien(handle_w), points_to_sapien(normal_w)
+    ignore = {id(sim_part.component)}
+    stances = [s for s in grasp_stances(handle_w, normal_w) if footprint_clear(layout, *s, k)]
+    grasp = _grasp(world, humanoid, stances[:MAX_STANCES], handle_s, normal_s, ignore, cfg)
+    if grasp is None:
+        return TrialResult(0.0, True, "cannot reach the handle")
+
+    # (c) Attach and pull along the part's path.
+    return _pull(world, humanoid, sim_part, part, obj_rot, obj_pos, grasp, cfg)
+
+
+def _grasp(world, humanoid, stances, handle_s, normal_s, ignore, cfg):
+    """(q, hand pose, stance) at the first stance, tilt and arm seed that put the hand on
+    the handle with a collision-free reach."""
+    top, bottom = CROUCH_BELOW
+    crouch = -humanoid.config.crouch * float(np.clip((top - handle_s[2]) / (top - bottom), 0, 1))
+    for stance in stances:
+        root, facing = stance
+        # A step to the stance, arms at the sides (its footprint is clear); then the hand to
+        # just in front of the handle, and straight in: neither move may touch anything
+        # but the handle's part.
+        ready = humanoid.home(root[0], -root[1], -facing)
+        ready[humanoid.index["base_lift_joint"]] = crouch
+        for tilt in GRASP_TILTS:
+            target = _hand_target(handle_s, normal_s, math.radians(tilt))
+            approach = sapien.Pose(np.asarray(target.p) + np.asarray(normal_s) * PRE_GRASP, target.q)
+            free = quat_to_matrix(target.q)[:, 0]
+            for seed in ARM_SEEDS:
+                q0 = ready.copy()
+                for name, value in seed.items():
+                    q0[humanoid.index[name]] = value
+                q_pre, pos_err, ang_err = humanoid.solve_ik(q0, approach, q0, free_axis=free,
+                                                            iterations=cfg.ik_iterations, base_fixed=True)
+                if pos_err > 0.01 or ang_err > 0.1:
+                    continue
+                q, pos_err, ang_err = humanoid.solve_ik(q_pre, target, q_pre, free_axis=free,
+                                                        iterations=cfg.ik_iterations, base_fixed=True)
+                if pos_err > 0.01 or ang_err > 0.1:
+                    continue
+                path = [ready + (q_pre - ready) * t for t in (0.33, 0.67, 1.0)]
+                path += [q_pre + (q - q_pre) * t for t in (0.5, 1.0)]
+                if all(not _touching(world, humanoid, waypoint, cfg, ignore) for waypoint in path):
+                    return q, humanoid.tcp_pose(q), stance
+    return None
+
+
+def _touching(world: SimWorld, humanoid: Humanoid, q: np.ndarray, cfg: TrialConfig,
+              ignore: set | None = None) -> bool:
+    """Whether the humanoid in configuration ``q`` penetrates furniture or a wall: one
+    physics step with everything held still, then the state is restored."""
+    humanoid.set_state(q)
+    world.scene.step()
+    mine = {id(link) for link in humanoid.articulation.links}
+    hit = False
+    for contact in world.scene.get_contacts():
+        a, b = contact.bodies
+        if (id(a) in mine) == (id(b) in mine):
+            continue
+        other = b if id(a) in mine else a
+        if ignore and id(other) in ignore:
+            continue
+        if any(point.separation < -cfg.penetration for point in contact.points):
+            hit = True
+            break
+    humanoid.set_state(q)
+    world.close_all()
+    return hit
+
+
+def _hand_target(handle_s: np.ndarray, normal_s: np.ndarray, tilt: float) -> sapien.Pose:
+    """The fingers (tcp x) into the pulled face, tilted down by ``tilt``, thumb side up;
+    the hand just in front of the face."""
+    n = np.array([normal_s[0], normal_s[1], 0.0])
+    n = n / np.linalg.norm(n) if np.linalg.norm(n) > 0.5 else np.array([0.0, 0.0, 1.0])
+    x = -n * math.cos(tilt) + np.array([0.0, 0.0, -1.0]) * math.sin(tilt)
+    x /= np.linalg.norm(x)
+    up = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.95 else -n
+    z = up - x * np.dot(up, x)
+    z /= np.linalg.norm(z)
+    position = np.asarray(handle_s) + np.asarray(normal_s) * GRASP_STANDOFF
+    return sapien.Pose(position, matrix_to_quat(np.column_stack([x, np.cross(z, x), z])))
+
+
+def _pull(world, humanoid, sim_part, part, obj_rot, obj_pos, grasp, cfg) -> TrialResult:
+    q_grasp, hand0, stance = grasp
+    humanoid.set_state(q_grasp)
+    joint = part.joint
+    axis = obj_rot @ np.asarray(joint.direction)
+    if joint.type == "hinge":
+        handle_axis = axis  # the palm turns about a door handle parallel to the hinge
+    elif abs(axis[1]) < 0.9:
+        handle_axis = np.cross(axis, [0.0, 1.0, 0.0])  # a drawer's bar runs across its slide
+    else:
+        handle_axis = obj_rot @ np.array([1.0, 0.0, 0.0])
+    handle_axis = points_to_sapien(handle_axis / np.linalg.norm(handle_axis))
+    frame = _frame_with_x(handle_axis, hand0.p)
+    drive = world.scene.create_drive(humanoid.links["right_tcp_link"], hand0.inv() * frame,
+                                     sim_part.component, sim_part.component.entity_pose.inv() * frame)
+    for set_limit in (drive.set_limit_x, drive.set_limit_y, drive.set_limit_z):
+        set_limit(0.0, 0.0)
+    drive.set_limit_cone(0.0, 0.0)
+    saved = _ignore_grasped(humanoid, sim_part)
+    try:
+        return _control(world, humanoid, sim_part, part, obj_rot, obj_pos, q_grasp, hand0, stance,
+                        handle_axis, cfg)
+    finally:
+        for shape, groups in saved:
+            shape.set_collision_groups(groups)
+        drive.entity.remove_component(drive)  # the drive lives on the part's entity
+
+
+def _frame_with_x(x_axis: np.ndarray, position) -> sapien.Pose:
+    x = x_axis / np.linalg.norm(x_axis)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    y = np.cross(helper, x)
+    y /= np.linalg.norm(y)
+    return sapien.Pose(np.asarray(position, dtype=np.float32), matrix_to_quat(np.column_stack([x, y, np.cross(x, y)])))
+
+
+def _ignore_grasped(humanoid: Humanoid, sim_part: MovablePart):
+    """Filter the hand's collisions with the part it holds (PhysX ignore groups: same id,
+    a shared bit). Returns what to restore."""
+    saved = []
+    identity = humanoid.hand_shapes[0].collision_groups[3]
+    for shape in humanoid.hand_shapes:
+        g = list(shape.collision_groups)
+        saved.append((shape, g))
+        shape.set_collision_groups([g[0], g[1], g[2] | IGNORE_GRASPED, g[3]])
+    for shape in sim_part.component.collision_shapes:
+        g = list(shape.collision_groups)
+        saved.append((shape, g))
+        shape.set_collision_groups([g[0], g[1], IGNORE_GRASPED, identity])
+    return saved
+
+
+def _control(world, humanoid, sim_part, part, obj_rot, obj_pos, q_grasp, hand0, stance, handle_axis,
+             cfg) -> TrialResult:
+    joint = part.joint
+    dt = world.scene.timestep
+    lead = cfg.lead_hinge if joint.type == "hinge" else cfg.lead_slider
+    sign = 1.0 if joint.opened >= joint.closed else -1.0
+    art = humanoid.articulation
+    part_art = sim_part.articulation
+    q_target = q_grasp.copy()
+    hand_rot0 = quat_to_matrix(hand0.q)
+    best, still = 0.0, 0.0
+    trace = {"base": [], "hand": [], "q": []}
+    for step in range(int(cfg.max_time / dt)):
+        done = sign * (float(part_art.qpos[sim_part.dof_index]) - joint.closed)
+        fraction = done / joint.travel
+        if fraction >= 0.999:
+            break
+        if fraction > best + cfg.stall_progress:
+            best, still = fraction, 0.0
+        else:
+            still += dt
+            if still > cfg.stall_time:
+                break
+        # The hand rides on the part: the part's motion (world, SAPIEN) applied to its grasp.
+        q_cmd = joint.closed + sign * min(done + lead, joint.travel)
+        rot_w, t_w = part_motion_world(joint, q_cmd, obj_rot, obj_pos)
+        rot_s = Y_UP_TO_Z_UP @ rot_w @ Y_UP_TO_Z_UP.T
+        hand_p = rot_s @ np.asarray(hand0.p) + points_to_sapien(t_w)
+        target = sapien.Pose(hand_p.astype(np.float32), matrix_to_quat(rot_s @ hand_rot0).astype(np.float32))
+        # The base goes with the part, from where it grasped (x, y, yaw; SAPIEN y is −z).
+        plan, facing = body_plan(part, obj_rot, obj_pos, *stance, q_cmd)
+        q_rest = q_target.copy()
+        q_rest[:3] = plan[0], -plan[1], -facing
+        q_new, _, _ = humanoid.solve_ik(q_target, target, q_rest, free_axis=handle_axis, iterations=3,
+                                        rest_gain=0.5)
+        humanoid.drive(q_new, (q_new - q_target) / dt)
+        q_target = q_new
+        art.set_qf(art.compute_passive_force(gravity=True, coriolis_and_centrifugal=False))
+        world.scene.step()
+        if not np.isfinite(art.qpos).all():
+            raise RuntimeError("the simulation diverged (NaN)")
+        if step % 5 == 0:
+            trace["base"].append([float(art.qpos[0]), -float(art.qpos[1])])
+            trace["hand"].append(points_from_sapien(np.asarray(humanoid.links["right_tcp_link"].entity_pose.p))[[0, 2]].tolist())
+            trace["q"].append(done)
+    final = sign * (float(part_art.qpos[sim_part.dof_index]) - joint.closed) / joint.travel
+    p = float(np.clip(final, 0.0, 1.0))
+    return TrialResult(p, True, "opened" if p >= 0.999 else "stopped", trace)

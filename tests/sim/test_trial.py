@@ -1,0 +1,83 @@
+"""The physical manipulation trial in small rooms built for each case."""
+
+import math
+
+import numpy as np
+import pytest
+
+from haisor_bench.geometry import Layout, kinematic_trials
+from haisor_bench.sim import build_world, physics_trials, run_trial
+from haisor_bench.sim.humanoid import Humanoid
+from tests.conftest import make_scene
+
+BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]
+DRESSER = ("dresser", "dresser-01", (2.0, 2.0), 0.0, (0.8, 0.85, 0.506))  # 4 drawers, 0.34 m travel
+
+
+def trials(scene, library):
+    layout = Layout(scene, library.parts)
+    return {(layout.object_ids[t.object_index], layout.parts[t.part_index].link): t
+            for t in physics_trials(scene, library)}
+
+
+def test_free_drawers_and_doors_open(library):
+    scene = make_scene(BIG, [("dresser", "dresser-01", (1.5, 2.0), 0.3, (0.8, 0.85, 0.506)),
+                             ("wardrobe", "wardrobe-04", (4.0, 2.0), 0.0, (0.6, 1.9, 0.606)),
+                             ("nightstand", "nightstand-04", (2.0, 4.5), math.pi, (0.55, 0.52, 0.506))])
+    result = trials(scene, library)
+    assert len(result) == 7
+    assert all(t.stand_ok and t.p >= 0.95 for t in result.values()), result
+
+
+def test_part_facing_a_wall_at_a_quarter_metre_scores_zero(library):
+    scene = make_scene(BIG, [("dresser", "dresser-01", (2.0, 6 - 0.25 - 0.253), 0.0, (0.8, 0.85, 0.506))])
+    result = trials(scene, library)
+    assert result and all(not t.stand_ok and t.p == 0.0 for t in result.values())
+    assert {t.reason for t in result.values()} == {"cannot stand in front of the part"}
+
+
+def test_tall_obstacle_in_front_of_a_drawer_caps_it(library):
+    # A 1.5 m post 0.15 m in front of the dresser's drawer fronts (the box's front less
+    # the handles' 36 mm), at its left end: the person stands clear of it, the drawers run
+    # into it after 0.15 of their 0.34 m.
+    fronts = 2.0 + 0.253 - 0.036
+    scene = make_scene(BIG, [DRESSER, ("shelf", None, (1.7, fronts + 0.15 + 0.05), 0.0, (0.1, 1.5, 0.1))])
+    result = trials(scene, library)
+    assert all(t.p < 0.45 for t in result.values()), result
+    assert any(t.stand_ok and 0.3 < t.p < 0.45 for t in result.values()), result
+
+
+def test_a_neighbour_in_no_path_changes_nothing(library):
+    base = [DRESSER, ("wardrobe", "wardrobe-04", (4.0, 2.0), 0.0, (0.6, 1.9, 0.606))]
+    before = trials(make_scene(BIG, base), library)
+    after = trials(make_scene(BIG, base + [("sofa", None, (4.5, 5.0), 1.0, (2.0, 0.8, 0.9))]), library)
+    assert {k: round(t.p, 3) for k, t in before.items()} == {k: round(t.p, 3) for k, t in after.items()}
+
+
+def test_a_door_beside_a_cabinet_stops_part_way(library):
+    scene = make_scene(BIG, [("wardrobe", "wardrobe-04", (2.0, 1.0), 0.0, (0.6, 1.9, 0.606)),
+                             ("cabinet", None, (2.6, 1.7), 0.0, (0.4, 1.0, 0.4))])
+    (door,) = trials(scene, library).values()
+    assert door.stand_ok and 0.0 < door.p < 0.95
+
+
+def test_a_failing_simulation_fails_the_part_not_the_run(library, monkeypatch):
+    scene = make_scene(BIG, [DRESSER])
+    world = build_world(scene, library)
+    humanoid = Humanoid(world.scene)
+    layout = Layout(scene, library.parts)
+    monkeypatch.setattr(world.scene, "step", lambda: (_ for _ in ()).throw(RuntimeError("PhysX error")))
+    result = run_trial(world, humanoid, layout, 0)
+    assert result.p == 0.0 and "simulation failed" in result.reason
+
+
+def test_physics_and_the_kinematic_proxy_agree_on_a_designer_room(library):
+    from haisor_bench.generators import DesignerGenerator
+
+    scene = DesignerGenerator(library).scene("bedroom", 3, 1)
+    layout = Layout(scene, library.parts)
+    kinematic = {t.part_index: t.p for t in kinematic_trials(layout)}
+    physics = {t.part_index: t.p for t in physics_trials(scene, library)}
+    assert kinematic.keys() == physics.keys()
+    agree = np.mean([abs(kinematic[k] - physics[k]) <= 0.2 for k in kinematic])
+    assert agree >= 0.8
