@@ -11,14 +11,16 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch, Polygon, Wedge  # noqa: E402
+from matplotlib.patches import Ellipse, Patch, Polygon, Wedge  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 from haisor_bench.geometry import Layout, handle_point, kinematic_trials, openable  # noqa: E402
+from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_WIDTH  # noqa: E402
+from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame  # noqa: E402
 from haisor_bench.scene.categories import CATEGORIES  # noqa: E402
 from haisor_bench.scene.model import Scene  # noqa: E402
-from haisor_bench.spatial import rotate_xz  # noqa: E402
+from haisor_bench.spatial import quat_to_matrix, rotate_xz  # noqa: E402
 
 _PALETTE = plt.get_cmap("tab20").colors
 CATEGORY_COLORS = {c: _PALETTE[(i * 7) % 20] for i, c in enumerate(CATEGORIES)}
@@ -50,7 +52,7 @@ def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths:
     for i, obj in enumerate(scene.objects):
         x, _, z = obj.position
         ax.text(x, z, obj.id.replace("_", " "), fontsize=5.5, ha="center", va="center", zorder=10,
-                color="#111111")
+                color="#111111", clip_on=True)
     lo, hi = floor.min(axis=0), floor.max(axis=0)
     pad = 0.3
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
@@ -132,3 +134,81 @@ def render_scenes(scenes: list[Scene], parts_of, out: str | Path, titles: list[s
     fig.savefig(out, dpi=130)
     plt.close(fig)
     return out
+
+
+TRACE_COLORS = {"stand": "#7f7f7f", "stance": "#1f77b4", "base": "#1f77b4", "hand": "#9467bd",
+                "part": "#2e9d4a", "part_full": "#b0b0b0"}
+
+
+def render_trace(scene: Scene, parts_of, part_index: int, trace: dict, p: float, reason: str,
+                 out: str | Path) -> Path:
+    """One manipulation trial from above: the room, the footprint where the humanoid
+    stood and where it grasped, its base's and hand's paths while pulling, and the
+    handle's path (full travel grey, the travel achieved in green) with the part drawn
+    where it ended."""
+    out = Path(out)
+    layout = Layout(scene, parts_of)
+    part = layout.parts[part_index]
+    obj = scene.objects[int(layout.part_owner[part_index])]
+    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    draw_scene(ax, scene, parts_of, f"{obj.id} / {part.link} ({part.joint.type}): p = {p:.2f}, {reason}",
+               show_paths=False)
+    obj_rot, obj_pos, handle, _ = part_world_frame(layout, part_index)
+    joint = part.joint
+    sign = 1.0 if joint.opened >= joint.closed else -1.0
+
+    def handle_at(travel):
+        rot, t = part_motion_world(joint, joint.closed + sign * travel, obj_rot, obj_pos)
+        return (rot @ handle + t)[[0, 2]]
+
+    full = np.array([handle_at(t) for t in np.linspace(0.0, joint.travel, 40)])
+    ax.plot(full[:, 0], full[:, 1], color=TRACE_COLORS["part_full"], lw=2.5, zorder=11)
+    done = p * joint.travel
+    if done > 0:
+        achieved = np.array([handle_at(t) for t in np.linspace(0.0, done, 40)])
+        ax.plot(achieved[:, 0], achieved[:, 1], color=TRACE_COLORS["part"], lw=2.5, zorder=12)
+        center, extent, quat = part.box_at(joint.closed + sign * done)
+        signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+        corners = center + (signs * extent / 2) @ quat_to_matrix(quat).T
+        moved = (corners @ obj_rot.T + obj_pos)[:, [0, 2]]
+        ax.add_patch(Polygon(moved[_hull(moved)], closed=True, fill=False, edgecolor=TRACE_COLORS["part"],
+                             lw=1.2, zorder=12))
+    ax.plot(*handle[[0, 2]], "o", color=TRACE_COLORS["part"], ms=4, zorder=13)
+    for key in ("stand", "stance"):
+        if key in trace:
+            _footprint(ax, trace[key], TRACE_COLORS[key], ls=":" if key == "stand" else "-")
+    base = np.asarray(trace.get("base", []), dtype=float).reshape(-1, 3)
+    hand = np.asarray(trace.get("hand", []), dtype=float).reshape(-1, 2)
+    if len(base):
+        ax.plot(base[:, 0], base[:, 1], color=TRACE_COLORS["base"], lw=1.5, zorder=13)
+        _footprint(ax, base[-1], TRACE_COLORS["base"], ls="--")
+    if len(hand):
+        ax.plot(hand[:, 0], hand[:, 1], color=TRACE_COLORS["hand"], lw=1.5, zorder=14)
+    handles = [Line2D([], [], color=TRACE_COLORS["stand"], ls=":", label="footprint at the standing point"),
+               Line2D([], [], color=TRACE_COLORS["stance"], label="footprint at the grasp (start, end dashed)"),
+               Line2D([], [], color=TRACE_COLORS["base"], lw=1.5, label="base path"),
+               Line2D([], [], color=TRACE_COLORS["hand"], lw=1.5, label="hand path"),
+               Line2D([], [], color=TRACE_COLORS["part_full"], lw=2.5, label="handle path, full travel"),
+               Line2D([], [], color=TRACE_COLORS["part"], lw=2.5, label="handle path, achieved")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=7,
+              frameon=False)
+    # Close in on the trial: what it touched and 1 m around, within the room's drawing.
+    seen = [full, np.asarray(layout.part_poly[part_index]), base[:, :2], hand,
+            *[np.asarray(trace[key][:2])[None] for key in ("stand", "stance") if key in trace]]
+    seen = np.vstack([a for a in seen if len(a)])
+    (x0, x1), (z1, z0) = ax.get_xlim(), ax.get_ylim()
+    ax.set_xlim(max(x0, seen[:, 0].min() - 1.0), min(x1, seen[:, 0].max() + 1.0))
+    ax.set_ylim(min(z1, seen[:, 1].max() + 1.0), max(z0, seen[:, 1].min() - 1.0))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
+def _footprint(ax, pose, color: str, ls: str) -> None:
+    """The person's elliptic footprint at (x, z, facing): narrow along the facing."""
+    x, z, facing = (float(v) for v in pose)
+    ax.add_patch(Ellipse((x, z), HUMAN_DEPTH, HUMAN_WIDTH, angle=math.degrees(facing), fill=False,
+                         edgecolor=color, lw=1.4, ls=ls, zorder=13))
+    ax.arrow(x, z, 0.25 * math.cos(facing), 0.25 * math.sin(facing), color=color, width=0.01,
+             head_width=0.06, zorder=13, length_includes_head=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from haisor_bench.assets import AssetLibrary
+from haisor_bench.errors import InputError
 from haisor_bench.geometry import Layout, PartTrial, openable
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.humanoid import Humanoid, HumanoidConfig
@@ -26,5 +27,22 @@ def physics_trials(scene: Scene, library: AssetLibrary, physics: PhysicsConfig =
     return out
 
 
+def trial_of(scene: Scene, library: AssetLibrary, object_id: str, link: str,
+             physics: PhysicsConfig = PhysicsConfig(), trial: TrialConfig = TrialConfig()
+             ) -> tuple[TrialResult, int]:
+    """The physical trial of one part (object id, link name) alone in its room, with its
+    trace; returns it and the part's row in the scene's layout."""
+    layout = Layout(scene, library.parts)
+    ids = layout.object_ids
+    parts = {f"{ids[int(layout.part_owner[k])]}/{part.link}": k for k, part in enumerate(layout.parts)
+             if openable(part)}
+    k = parts.get(f"{object_id}/{link}")
+    if k is None:
+        known = ", ".join(parts) or "none"
+        raise InputError(f"{scene.id}: no movable part {object_id}/{link} (movable parts: {known})")
+    world = build_world(scene, library, physics)
+    return run_trial(world, Humanoid(world.scene), layout, k, trial), k
+
+
 __all__ = ["Humanoid", "HumanoidConfig", "PhysicsConfig", "SimWorld", "TrialConfig", "TrialResult",
-           "build_world", "physics_trials", "run_trial"]
+           "build_world", "physics_trials", "run_trial", "trial_of"]

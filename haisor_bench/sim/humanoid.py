@@ -38,6 +38,7 @@ TUCKED_LEFT_ARM = {"left_shoulder_pitch_joint": 0.0, "left_shoulder_roll_joint":
                    "left_elbow_pitch_joint": 1.5}
 TUCKED_RIGHT_ARM = {"right_shoulder_pitch_joint": 0.0, "right_shoulder_roll_joint": -0.25,
                     "right_elbow_pitch_joint": 1.5}
+ROOT_LINK = "base_anchor"
 HAND_LINKS_PREFIX = ("right_palm", "right_zero", "right_one", "right_two", "right_three", "right_four",
                      "right_five", "right_six", "right_tcp", "right_elbow_roll")
 HUMANOID_ID = 7  # PhysX id group (g3) shared by the humanoid's shapes
@@ -72,9 +73,10 @@ def _footprint_obj(path: str) -> None:
     write_obj(Path(path), Mesh(vertices, prism.faces[:, ::-1]), "humanoid footprint")
 
 
-def _combined_urdf(folder: str, config: HumanoidConfig) -> str:
-    """The G1 upper body (visuals left out: there is no render device) under the base
-    chain anchor → x → y → yaw (footprint) → lift → pelvis."""
+def write_humanoid_urdf(folder: str, config: HumanoidConfig = HumanoidConfig()) -> str:
+    """Write the humanoid's URDF into ``folder``: the G1 upper body (visuals left out:
+    there may be no render device) under the base chain anchor → x → y → yaw (footprint)
+    → lift → pelvis. Returns its path."""
     g1 = _g1_urdf()
     tree = ET.parse(g1)
     robot = tree.getroot()
@@ -108,9 +110,9 @@ def _combined_urdf(folder: str, config: HumanoidConfig) -> str:
         return el
 
     chain = [
-        link("base_anchor", 1.0), link("base_x", 5.0), link("base_y", 5.0),
+        link(ROOT_LINK, 1.0), link("base_x", 5.0), link("base_y", 5.0),
         link("base_yaw", 20.0, footprint), link("base_lift", 5.0),
-        joint("base_x_joint", "prismatic", "base_anchor", "base_x", "1 0 0", (-100, 100)),
+        joint("base_x_joint", "prismatic", ROOT_LINK, "base_x", "1 0 0", (-100, 100)),
         joint("base_y_joint", "prismatic", "base_x", "base_y", "0 1 0", (-100, 100)),
         joint("base_yaw_joint", "continuous", "base_y", "base_yaw", "0 0 1"),
         joint("base_lift_joint", "prismatic", "base_yaw", "base_lift", "0 0 1", (-config.crouch, 0.0)),
@@ -124,24 +126,36 @@ def _combined_urdf(folder: str, config: HumanoidConfig) -> str:
 
 
 class Humanoid:
-    """The articulated humanoid in a SAPIEN scene, with its kinematic model."""
+    """The humanoid's articulation with its kinematic model, IK and drives.
 
-    def __init__(self, scene: sapien.Scene, config: HumanoidConfig = HumanoidConfig()):
+    Args:
+        scene: the SAPIEN scene to build it in, or None when ``articulation`` is given.
+        articulation: an articulation already built from ``write_humanoid_urdf`` (by
+            ManiSkill, say); its collision groups and drives are set here.
+    """
+
+    def __init__(self, scene: sapien.Scene | None, config: HumanoidConfig = HumanoidConfig(),
+                 articulation: sapien.physx.PhysxArticulation | None = None):
         self.config = config
-        with tempfile.TemporaryDirectory() as folder:
-            loader = scene.create_urdf_loader()
-            loader.fix_root_link = True
-            (builder,), _, _ = loader.parse(_combined_urdf(folder, config))
-            for lb in builder.link_builders:
-                lb.visual_records = []
-                hand = lb.name.startswith(HAND_LINKS_PREFIX)
-                lb.collision_groups = [HAND if hand else HUMANOID, FURNITURE | WALL, 1, HUMANOID_ID]
-            self.articulation = builder.build()
-        self.articulation.name = "humanoid"
-        self.joint_names = [j.name for j in self.articulation.active_joints]
+        if articulation is None:
+            with tempfile.TemporaryDirectory() as folder:
+                loader = scene.create_urdf_loader()
+                loader.fix_root_link = True
+                (builder,), _, _ = loader.parse(write_humanoid_urdf(folder, config))
+                for lb in builder.link_builders:
+                    lb.visual_records = []
+                articulation = builder.build()
+        self.articulation = articulation
+        # ManiSkill prefixes every name with the sub-scene and robot uid
+        prefix = articulation.links[0].name.removesuffix(ROOT_LINK)
+        self.joint_names = [j.name.removeprefix(prefix) for j in self.articulation.active_joints]
         self.index = {name: k for k, name in enumerate(self.joint_names)}
-        self.link_names = [link.name for link in self.articulation.links]
-        self.links = {link.name: link for link in self.articulation.links}
+        self.link_names = [link.name.removeprefix(prefix) for link in self.articulation.links]
+        self.links = dict(zip(self.link_names, self.articulation.links))
+        for name, link in self.links.items():
+            group = HAND if name.startswith(HAND_LINKS_PREFIX) else HUMANOID
+            for shape in link.collision_shapes:
+                shape.set_collision_groups([group, FURNITURE | WALL, 1, HUMANOID_ID])
         self.tcp = self.link_names.index("right_tcp_link")
         self.model = self.articulation.create_pinocchio_model()
         self.limits = self.articulation.get_qlimits().astype(float)
@@ -149,8 +163,8 @@ class Humanoid:
         self.hand_shapes = [s for name, link in self.links.items() if name.startswith(HAND_LINKS_PREFIX)
                             for s in link.collision_shapes]
         self.footprint = self.links["base_yaw"]
-        for k, joint in enumerate(self.articulation.active_joints):
-            if joint.name in BASE_JOINTS:
+        for name, joint in zip(self.joint_names, self.articulation.active_joints):
+            if name in BASE_JOINTS:
                 joint.set_drive_properties(config.base_stiffness, config.base_damping)
             else:
                 joint.set_drive_properties(config.arm_stiffness, config.arm_damping, config.arm_force_limit)

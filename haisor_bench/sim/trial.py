@@ -73,6 +73,9 @@ class TrialResult:
     stand_ok: bool
     reason: str
     trace: dict = field(default_factory=dict)
+    """Scene-frame record for pictures: "stand" and "stance" (x, z, facing) where it stood
+    and grasped; every 50 ms of the pull, "base" (x, z, facing), "hand" (x, z) and "q"
+    (the part's joint travel so far)."""
 
 
 def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: int,
@@ -90,33 +93,68 @@ def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: i
 def _trial(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int, cfg: TrialConfig) -> TrialResult:
     part = layout.parts[k]
     sim_part = world.parts[(int(layout.part_owner[k]), part.link)]
-    obj_rot, obj_pos, handle_w, normal_w = part_world_frame(layout, k)
-
     # (a) Stand at the standing point, square on or turned sideways.
-    root, facing = standing_pose(handle_w, normal_w)
-    if not any(stand_facing(layout, root, angle, k) == angle
-               and not _touching(world, humanoid, humanoid.home(root[0], -root[1], -angle), cfg)
-               for angle in (facing, facing + math.pi / 2)):
-        return TrialResult(0.0, False, "cannot stand in front of the part")
-
+    root, facing = standing_pose(*part_world_frame(layout, k)[2:])
+    trace = {"stand": [float(root[0]), float(root[1]), facing]}
+    facing = stand_angle(world, humanoid, layout, k, cfg)
+    if facing is None:
+        return TrialResult(0.0, False, "cannot stand in front of the part", trace)
+    trace["stand"][2] = facing
     # (b) Reach the handle from a grasp stance.
+    grasp = plan_grasp(world, humanoid, layout, k, cfg)
+    if grasp is None:
+        return TrialResult(0.0, True, "cannot reach the handle", trace)
+    trace["stance"] = [float(grasp.stance[0][0]), float(grasp.stance[0][1]), float(grasp.stance[1])]
+    # (c) Attach and pull along the part's path.
+    humanoid.set_state(grasp.q)
+    attachment = attach(world, humanoid, sim_part, part, part_world_frame(layout, k)[0], grasp.hand_pose)
+    try:
+        result = _pull(world, humanoid, sim_part, PullController(humanoid, layout, k, grasp, attachment, cfg), cfg)
+    finally:
+        attachment.release()
+    result.trace = {**trace, **result.trace}
+    return result
+
+
+def stand_angle(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int,
+                cfg: TrialConfig = TrialConfig()) -> float | None:
+    """The facing (scene frame) at which the humanoid fits at part ``k``'s standing point,
+    square on or else turned sideways, or None: the shared stand rule, and no PhysX
+    contact deeper than ``cfg.penetration``."""
+    _, _, handle_w, normal_w = part_world_frame(layout, k)
+    root, facing = standing_pose(handle_w, normal_w)
+    for angle in (facing, facing + math.pi / 2):
+        if (stand_facing(layout, root, angle, k) == angle
+                and not _touching(world, humanoid, humanoid.home(root[0], -root[1], -angle), cfg)):
+            return angle
+    return None
+
+
+@dataclass
+class Grasp:
+    """A planned grasp: the configurations the humanoid passes through (the step to the
+    stance with its arms at its sides, the hand just in front of the handle, the hand on
+    it), the hand's pose at the end, and the stance (root x, z and facing, scene frame)."""
+
+    ready: np.ndarray
+    pre: np.ndarray
+    q: np.ndarray
+    hand_pose: sapien.Pose
+    stance: tuple
+
+
+def plan_grasp(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int,
+               cfg: TrialConfig = TrialConfig()) -> Grasp | None:
+    """The first grasp stance, tilt and arm seed that put the hand on part ``k``'s handle
+    with a collision-free reach, or None. Checks move the humanoid; restore it after."""
+    sim_part = world.parts[(int(layout.part_owner[k]), layout.parts[k].link)]
+    _, _, handle_w, normal_w = part_world_frame(layout, k)
     handle_s, normal_s = points_to_sapien(handle_w), points_to_sapien(normal_w)
     ignore = {id(sim_part.component)}
     stances = [s for s in grasp_stances(handle_w, normal_w) if footprint_clear(layout, *s, k)]
-    grasp = _grasp(world, humanoid, stances[:MAX_STANCES], handle_s, normal_s, ignore, cfg)
-    if grasp is None:
-        return TrialResult(0.0, True, "cannot reach the handle")
-
-    # (c) Attach and pull along the part's path.
-    return _pull(world, humanoid, sim_part, part, obj_rot, obj_pos, grasp, cfg)
-
-
-def _grasp(world, humanoid, stances, handle_s, normal_s, ignore, cfg):
-    """(q, hand pose, stance) at the first stance, tilt and arm seed that put the hand on
-    the handle with a collision-free reach."""
     top, bottom = CROUCH_BELOW
     crouch = -humanoid.config.crouch * float(np.clip((top - handle_s[2]) / (top - bottom), 0, 1))
-    for stance in stances:
+    for stance in stances[:MAX_STANCES]:
         root, facing = stance
         # A step to the stance, arms at the sides (its footprint is clear); then the hand to
         # just in front of the handle, and straight in: neither move may touch anything
@@ -142,7 +180,7 @@ def _grasp(world, humanoid, stances, handle_s, normal_s, ignore, cfg):
                 path = [ready + (q_pre - ready) * t for t in (0.33, 0.67, 1.0)]
                 path += [q_pre + (q - q_pre) * t for t in (0.5, 1.0)]
                 if all(not _touching(world, humanoid, waypoint, cfg, ignore) for waypoint in path):
-                    return q, humanoid.tcp_pose(q), stance
+                    return Grasp(ready, q_pre, q, humanoid.tcp_pose(q), stance)
     return None
 
 
@@ -183,32 +221,41 @@ def _hand_target(handle_s: np.ndarray, normal_s: np.ndarray, tilt: float) -> sap
     return sapien.Pose(position, matrix_to_quat(np.column_stack([x, np.cross(z, x), z])))
 
 
-def _pull(world, humanoid, sim_part, part, obj_rot, obj_pos, grasp, cfg) -> TrialResult:
-    q_grasp, hand0, stance = grasp
-    humanoid.set_state(q_grasp)
-    joint = part.joint
-    axis = obj_rot @ np.asarray(joint.direction)
-    if joint.type == "hinge":
-        handle_axis = axis  # the palm turns about a door handle parallel to the hinge
+@dataclass
+class Attachment:
+    """The hand locked to a part (free to turn about the handle's axis), the hand's
+    collisions with the part filtered; ``release`` undoes both."""
+
+    drive: sapien.physx.PhysxDriveComponent
+    saved_groups: list
+    hand_pose: sapien.Pose  # the hand's pose when it took the handle
+    handle_axis: np.ndarray  # SAPIEN frame
+
+    def release(self) -> None:
+        for shape, groups in self.saved_groups:
+            shape.set_collision_groups(groups)
+        self.drive.entity.remove_component(self.drive)  # the drive lives on the part's entity
+
+
+def attach(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, part, obj_rot: np.ndarray,
+           hand_pose: sapien.Pose) -> Attachment:
+    """Lock the hand, now at ``hand_pose``, to the part: every direction held but a turn
+    about the handle's axis, parallel to a hinge's axis or across a slider's (§5.1)."""
+    axis = obj_rot @ np.asarray(part.joint.direction)
+    if part.joint.type == "hinge":
+        handle_axis = axis
     elif abs(axis[1]) < 0.9:
         handle_axis = np.cross(axis, [0.0, 1.0, 0.0])  # a drawer's bar runs across its slide
     else:
         handle_axis = obj_rot @ np.array([1.0, 0.0, 0.0])
     handle_axis = points_to_sapien(handle_axis / np.linalg.norm(handle_axis))
-    frame = _frame_with_x(handle_axis, hand0.p)
-    drive = world.scene.create_drive(humanoid.links["right_tcp_link"], hand0.inv() * frame,
+    frame = _frame_with_x(handle_axis, hand_pose.p)
+    drive = world.scene.create_drive(humanoid.links["right_tcp_link"], hand_pose.inv() * frame,
                                      sim_part.component, sim_part.component.entity_pose.inv() * frame)
     for set_limit in (drive.set_limit_x, drive.set_limit_y, drive.set_limit_z):
         set_limit(0.0, 0.0)
     drive.set_limit_cone(0.0, 0.0)
-    saved = _ignore_grasped(humanoid, sim_part)
-    try:
-        return _control(world, humanoid, sim_part, part, obj_rot, obj_pos, q_grasp, hand0, stance,
-                        handle_axis, cfg)
-    finally:
-        for shape, groups in saved:
-            shape.set_collision_groups(groups)
-        drive.entity.remove_component(drive)  # the drive lives on the part's entity
+    return Attachment(drive, _ignore_grasped(humanoid, sim_part), hand_pose, handle_axis)
 
 
 def _frame_with_x(x_axis: np.ndarray, position) -> sapien.Pose:
@@ -235,21 +282,61 @@ def _ignore_grasped(humanoid: Humanoid, sim_part: MovablePart):
     return saved
 
 
-def _control(world, humanoid, sim_part, part, obj_rot, obj_pos, q_grasp, hand0, stance, handle_axis,
-             cfg) -> TrialResult:
-    joint = part.joint
+class PullController:
+    """Step (c)'s command: the hand rides on the part, the part's motion applied to its
+    grasp, never more than the lead ahead of where the part measurably is; whole-body IK
+    with the base plan (``body_plan``) as the null-space target."""
+
+    def __init__(self, humanoid: Humanoid, layout: Layout, k: int, grasp: Grasp, attachment: Attachment,
+                 cfg: TrialConfig = TrialConfig(), ik_iterations: int = 3):
+        self.humanoid = humanoid
+        self.ik_iterations = ik_iterations
+        self.part = layout.parts[k]
+        self.obj_rot, self.obj_pos, _, _ = part_world_frame(layout, k)
+        self.grasp = grasp
+        self.hand0 = attachment.hand_pose
+        self.handle_axis = attachment.handle_axis
+        joint = self.part.joint
+        self.lead = cfg.lead_hinge if joint.type == "hinge" else cfg.lead_slider
+        self.sign = 1.0 if joint.opened >= joint.closed else -1.0
+        self.q_target = grasp.q.copy()
+
+    def done(self, joint_value: float) -> float:
+        """The joint travel made so far."""
+        return self.sign * (joint_value - self.part.joint.closed)
+
+    def command(self, joint_value: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Joint targets and velocities for the next ``dt`` seconds, given the part's
+        measured joint value."""
+        joint = self.part.joint
+        q_cmd = joint.closed + self.sign * min(self.done(joint_value) + self.lead, joint.travel)
+        rot_w, t_w = part_motion_world(joint, q_cmd, self.obj_rot, self.obj_pos)
+        rot_s = Y_UP_TO_Z_UP @ rot_w @ Y_UP_TO_Z_UP.T
+        hand_p = rot_s @ np.asarray(self.hand0.p) + points_to_sapien(t_w)
+        target = sapien.Pose(hand_p.astype(np.float32),
+                             matrix_to_quat(rot_s @ quat_to_matrix(self.hand0.q)).astype(np.float32))
+        # The base goes with the part, from where it grasped (x, y, yaw; SAPIEN y is −z).
+        plan, facing = body_plan(self.part, self.obj_rot, self.obj_pos, *self.grasp.stance, q_cmd)
+        q_rest = self.q_target.copy()
+        q_rest[:3] = plan[0], -plan[1], -facing
+        q_new, _, _ = self.humanoid.solve_ik(self.q_target, target, q_rest, free_axis=self.handle_axis,
+                                             iterations=self.ik_iterations, rest_gain=0.5)
+        velocity = (q_new - self.q_target) / dt
+        self.q_target = q_new
+        return q_new, velocity
+
+
+def _pull(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, controller: PullController,
+          cfg: TrialConfig) -> TrialResult:
     dt = world.scene.timestep
-    lead = cfg.lead_hinge if joint.type == "hinge" else cfg.lead_slider
-    sign = 1.0 if joint.opened >= joint.closed else -1.0
+    travel = controller.part.joint.travel
     art = humanoid.articulation
     part_art = sim_part.articulation
-    q_target = q_grasp.copy()
-    hand_rot0 = quat_to_matrix(hand0.q)
     best, still = 0.0, 0.0
     trace = {"base": [], "hand": [], "q": []}
     for step in range(int(cfg.max_time / dt)):
-        done = sign * (float(part_art.qpos[sim_part.dof_index]) - joint.closed)
-        fraction = done / joint.travel
+        value = float(part_art.qpos[sim_part.dof_index])
+        fraction = controller.done(value) / travel
         if fraction >= 0.999:
             break
         if fraction > best + cfg.stall_progress:
@@ -258,28 +345,16 @@ def _control(world, humanoid, sim_part, part, obj_rot, obj_pos, q_grasp, hand0, 
             still += dt
             if still > cfg.stall_time:
                 break
-        # The hand rides on the part: the part's motion (world, SAPIEN) applied to its grasp.
-        q_cmd = joint.closed + sign * min(done + lead, joint.travel)
-        rot_w, t_w = part_motion_world(joint, q_cmd, obj_rot, obj_pos)
-        rot_s = Y_UP_TO_Z_UP @ rot_w @ Y_UP_TO_Z_UP.T
-        hand_p = rot_s @ np.asarray(hand0.p) + points_to_sapien(t_w)
-        target = sapien.Pose(hand_p.astype(np.float32), matrix_to_quat(rot_s @ hand_rot0).astype(np.float32))
-        # The base goes with the part, from where it grasped (x, y, yaw; SAPIEN y is −z).
-        plan, facing = body_plan(part, obj_rot, obj_pos, *stance, q_cmd)
-        q_rest = q_target.copy()
-        q_rest[:3] = plan[0], -plan[1], -facing
-        q_new, _, _ = humanoid.solve_ik(q_target, target, q_rest, free_axis=handle_axis, iterations=3,
-                                        rest_gain=0.5)
-        humanoid.drive(q_new, (q_new - q_target) / dt)
-        q_target = q_new
+        humanoid.drive(*controller.command(value, dt))
         art.set_qf(art.compute_passive_force(gravity=True, coriolis_and_centrifugal=False))
         world.scene.step()
         if not np.isfinite(art.qpos).all():
             raise RuntimeError("the simulation diverged (NaN)")
         if step % 5 == 0:
-            trace["base"].append([float(art.qpos[0]), -float(art.qpos[1])])
-            trace["hand"].append(points_from_sapien(np.asarray(humanoid.links["right_tcp_link"].entity_pose.p))[[0, 2]].tolist())
-            trace["q"].append(done)
-    final = sign * (float(part_art.qpos[sim_part.dof_index]) - joint.closed) / joint.travel
+            trace["base"].append([float(art.qpos[0]), -float(art.qpos[1]), -float(art.qpos[2])])
+            hand = points_from_sapien(np.asarray(humanoid.links["right_tcp_link"].entity_pose.p))
+            trace["hand"].append(hand[[0, 2]].tolist())
+            trace["q"].append(controller.done(value))
+    final = controller.done(float(part_art.qpos[sim_part.dof_index])) / travel
     p = float(np.clip(final, 0.0, 1.0))
     return TrialResult(p, True, "opened" if p >= 0.999 else "stopped", trace)

@@ -73,8 +73,15 @@ class SimWorld:
 
 
 def build_world(scene: Scene, library: AssetLibrary, config: PhysicsConfig = PhysicsConfig()) -> SimWorld:
+    """A new SAPIEN scene (PhysX on the CPU) holding the room."""
     sim = sapien.Scene([sapien.physx.PhysxCpuSystem()])
     sim.set_timestep(config.timestep)
+    return populate(sim, scene, library, config)
+
+
+def populate(sim: sapien.Scene, scene: Scene, library: AssetLibrary,
+             config: PhysicsConfig = PhysicsConfig()) -> SimWorld:
+    """Add the room (floor, walls, furniture) to an existing SAPIEN scene."""
     material = sapien.physx.PhysxMaterial(config.static_friction, config.dynamic_friction, 0.0)
     ground = sim.add_ground(0, render=False)
     for shape in ground.find_component_by_type(sapien.physx.PhysxRigidStaticComponent).collision_shapes:

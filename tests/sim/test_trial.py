@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from haisor_bench.geometry import Layout, kinematic_trials
 from haisor_bench.sim import build_world, physics_trials, run_trial
@@ -81,3 +80,18 @@ def test_physics_and_the_kinematic_proxy_agree_on_a_designer_room(library):
     assert kinematic.keys() == physics.keys()
     agree = np.mean([abs(kinematic[k] - physics[k]) <= 0.2 for k in kinematic])
     assert agree >= 0.8
+
+
+def test_models_in_the_data_set_layout_outside_the_bundled_library(fixtures):
+    # 92001 is a sample of the real data set, 8101 a cabinet with two doors and a drawer.
+    from haisor_bench.assets import AssetLibrary
+
+    library = AssetLibrary(fixtures / "partnet_mobility")
+    for model_id in ("92001", "8101"):
+        model = library.model(model_id)
+        free = make_scene(BIG, [(model.category, model_id, (2.5, 2.0), 0.4, model.size)])
+        against_wall = make_scene(BIG, [(model.category, model_id, (2.5, 6 - 0.25 - model.size[2] / 2), 0.0,
+                                         model.size)])
+        opened = trials(free, library)
+        assert len(opened) == model.n_movable and all(t.p >= 0.95 for t in opened.values()), opened
+        assert all(t.p == 0.0 and not t.stand_ok for t in trials(against_wall, library).values())
