@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -40,7 +41,7 @@ def run(args) -> int:
                     scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip)
     if not args.task:
         task = override(task, name=f"{task.generator}-{'-'.join(task.rooms) if args.room else 'all'}")
-    out = args.out or Path("runs") / f"{args.agent.replace(':', '.')}-{task.name}-seed{task.seed}"
+    out = args.out or Path("runs") / _slug(f"{args.agent}-{task.name}-seed{task.seed}")
     spec = RunSpec(task=task, agent=args.agent, out=out, assets=str(args.assets) if args.assets else None,
                    images=not args.no_images)
     run_benchmark(spec, workers=args.workers, backend=args.backend, resume=args.resume,
@@ -48,3 +49,8 @@ def run(args) -> int:
     print((out / "report.md").read_text(encoding="utf-8"))
     print(f"results in {out}")
     return 0
+
+
+def _slug(text: str) -> str:
+    """A directory name from agent and task names, which may hold ``module:Class`` or a path."""
+    return re.sub(r"[^A-Za-z0-9._-]+", ".", text).strip(".")

@@ -111,3 +111,10 @@ def test_report_merges_runs(tmp_path):
     assert [line.split(" | ")[0] for line in lines[1:]] == ["| Original (input)", "| heuristic", "| random"]
     assert "2 bedrooms, 2 living rooms" in text
     assert run_cli("report", tmp_path / "nope").returncode == 2
+
+
+def test_default_run_directories_are_plain_names():
+    from haisor_bench.cli.run_cmd import _slug
+
+    assert _slug("heuristic-perturbed:designer-all-seed0") == "heuristic-perturbed.designer-all-seed0"
+    assert "/" not in _slug("pkg.mod:Agent-3dfront:/data/rooms-all-seed1")
