@@ -4,6 +4,7 @@ distance between the box's surface and the model's, and pick one of the best ten
 from __future__ import annotations
 
 import zlib
+from collections import OrderedDict
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -14,6 +15,7 @@ from haisor_bench.assets.partnet import AssetModel, canonical_mesh
 
 TOP_K = 10  # paper §7.1
 SURFACE_SAMPLES = 1024
+RANK_CACHE = 4096  # boxes whose rankings are kept
 
 
 class Retriever:
@@ -31,10 +33,21 @@ class Retriever:
         self.top_k = top_k
         self.samples = samples
         self._surfaces: dict[str, np.ndarray] = {}
+        self._ranks: OrderedDict[tuple, list[tuple[str, float]]] = OrderedDict()
 
     def rank(self, category: str, size) -> list[tuple[str, float]]:
         """(model id, Chamfer distance) of every model of ``category``, best first."""
-        size = np.asarray(size, float)
+        key = (category, *map(float, size))
+        if key in self._ranks:  # placement retries ask again for the same box
+            self._ranks.move_to_end(key)
+            return self._ranks[key]
+        ranked = self._rank(category, np.asarray(size, float))
+        self._ranks[key] = ranked
+        if len(self._ranks) > RANK_CACHE:
+            self._ranks.popitem(last=False)
+        return ranked
+
+    def _rank(self, category: str, size: np.ndarray) -> list[tuple[str, float]]:
         box = sample_surface(box_mesh(-size / 2, size / 2), self.samples, _seed("box"))
         box_tree = cKDTree(box)
         scored = []
