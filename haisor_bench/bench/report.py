@@ -84,7 +84,8 @@ def write_report(rows: list[dict], path: Path, title: str) -> None:
     text = [f"# {title}", "",
             f"Scenes: {scenes}; manipulation measured by: {manip}. Mean ± 95% confidence",
             "half-width (Student's t); movable manipulation averages the scenes that have movable",
-            "parts; accuracy is n/a without a rationality regressor.", "", table1(rows), ""]
+            "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
+            "of the designer rooms than regressor A, which gives the agents' reward).", "", table1(rows), ""]
     write_text_atomic(path, "\n".join(text))
 
 

@@ -31,7 +31,8 @@ from haisor_bench.bench.tasks import Task
 from haisor_bench.env import EnvConfig, SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
-from haisor_bench.metrics import compute_metrics
+from haisor_bench.metrics import Rationality, compute_metrics, native_bfloat16
+from haisor_bench.metrics.rationality import file_sha256
 from haisor_bench.raster import render_scenes
 from haisor_bench.scene import save_scene
 from haisor_bench.scene.io import write_text_atomic
@@ -47,6 +48,7 @@ class RunSpec:
     out: Path
     assets: str | None = None
     images: bool = True
+    checkpoints: str | None = None  # folder of the rationality checkpoints (default: shipped)
 
 
 def episode_seed(task_seed: int, room: str, index: int) -> int:
@@ -63,6 +65,18 @@ class _Context:
         self.source = make_source(spec.task.generator, self.library)
         self.agent_cls = load_agent(spec.agent)
         self.agent_name = agent_name(self.agent_cls, spec.agent)
+        folder = Path(spec.checkpoints) if spec.checkpoints else None
+        self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
+        self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
+        for room in spec.task.rooms:  # a missing checkpoint stops the run before it starts
+            self.accuracy.regressor(room)
+            if spec.task.reward.rationality:
+                self.reward_rationality.regressor(room)
+
+    def checkpoints(self) -> dict[str, str]:
+        """SHA-256 of every checkpoint the run uses, by file name."""
+        used = [self.accuracy] + ([self.reward_rationality] if self.spec.task.reward.rationality else [])
+        return {path.name: file_sha256(path) for r in used for path in r.paths(self.spec.task.rooms).values()}
 
 
 _WORKER: _Context | None = None  # one per worker process, set by its initializer
@@ -86,13 +100,13 @@ def run_scene(ctx: _Context, room: str, index: int) -> list[dict]:
 
     def evaluate(s):
         return compute_metrics(s, manip=task.manip, free_space_sampling=task.free_space_sampling,
-                               seed=seed, library=ctx.library)
+                               seed=seed, library=ctx.library, rationality=ctx.accuracy)
 
     before = evaluate(scene)
     env = SceneOptEnv(scene=scene, library=ctx.library,
                       config=EnvConfig(max_steps=task.steps, manipulation=task.manip,
                                        free_space_sampling=task.free_space_sampling),
-                      reward=task.reward)
+                      reward=task.reward, rationality=ctx.reward_rationality)
     env.reset(seed=seed)
     agent = ctx.agent_cls()
     t0 = time.perf_counter()
@@ -136,7 +150,7 @@ def run_benchmark(spec: RunSpec, workers: int = 1, backend: str = "local", resum
     out = spec.out
     results = out / "results.jsonl"
     ctx = _Context(spec)  # fails here, with one message, on a bad agent, generator or library
-    config = _config(spec, ctx.library, command)
+    config = _config(spec, ctx, command)
     done: set[tuple[str, int]] = set()
     if results.exists() and results.stat().st_size:
         if not resume:
@@ -204,7 +218,8 @@ def _read_rows(path: Path) -> list[dict]:
     return rows
 
 
-def _config(spec: RunSpec, library: AssetLibrary, command) -> dict:
+def _config(spec: RunSpec, ctx: _Context, command) -> dict:
+    library = ctx.library
     return {
         "task": spec.task.to_dict(),
         "agent": spec.agent,
@@ -213,7 +228,7 @@ def _config(spec: RunSpec, library: AssetLibrary, command) -> dict:
         "command": command or [],
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),
-        "checkpoints": {},
+        "checkpoints": ctx.checkpoints(),
     }
 
 

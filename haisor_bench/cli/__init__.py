@@ -13,7 +13,7 @@ import traceback
 from haisor_bench import __version__
 from haisor_bench.cli import (
     agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd,
-    run_cmd, trace_cmd, validate_cmd,
+    run_cmd, stats_cmd, trace_cmd, train_cmd, validate_cmd,
 )
 from haisor_bench.errors import HaisorError, InputError
 
@@ -25,10 +25,12 @@ COMMANDS = [
     ("agents", "list the agents that can be named", agents_cmd),
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
     ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd),
+    ("gen-stats", "a scene source's rooms against designer rooms: categories, diversity, flaws", stats_cmd),
     ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd),
     ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd),
     ("manip-trace", "one physical drawer or door trial drawn from above", trace_cmd),
     ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd),
+    ("train", "train a model the benchmark ships (rationality regressors, generators)", train_cmd),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
 ]
 

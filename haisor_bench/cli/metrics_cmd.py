@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option, print_json
-from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS, compute_metrics
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, print_json
+from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS, Rationality, compute_metrics
 from haisor_bench.scene import load_scene
 
 
@@ -19,14 +19,17 @@ def configure(parser) -> None:
     parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING, default="random",
                         help="one random point per grid cell, or the cell centres (default: random)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
+    parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
     add_assets_option(parser)
+    add_checkpoints_option(parser)
 
 
 def run(args) -> int:
     library = AssetLibrary(args.assets)
     scene = load_scene(args.scene, asset_ids=library.ids)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
-                              seed=args.seed, library=library)
+                              seed=args.seed, library=library, accuracy=not args.no_accuracy,
+                              rationality=Rationality("B", args.checkpoints))
     if args.json:
         print_json(metrics)
         return 0

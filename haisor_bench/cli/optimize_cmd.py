@@ -7,10 +7,10 @@ from pathlib import Path
 
 from haisor_bench.agents import load_agent
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option
 from haisor_bench.env import EnvConfig, SceneOptEnv
 from haisor_bench.errors import InputError
-from haisor_bench.metrics import MANIPULATION_LEVELS
+from haisor_bench.metrics import MANIPULATION_LEVELS, Rationality, native_bfloat16
 from haisor_bench.scene import load_scene, save_scene
 from haisor_bench.scene.io import write_text_atomic
 
@@ -24,6 +24,7 @@ def configure(parser) -> None:
     parser.add_argument("--steps", type=int, default=80)
     parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default="kinematic")
     add_assets_option(parser)
+    add_checkpoints_option(parser)
 
 
 def run(args) -> int:
@@ -32,7 +33,8 @@ def run(args) -> int:
     library = AssetLibrary(args.assets)
     scene = load_scene(args.scene, asset_ids=library.ids)
     env = SceneOptEnv(scene=scene, library=library,
-                      config=EnvConfig(max_steps=args.steps, manipulation=args.manip))
+                      config=EnvConfig(max_steps=args.steps, manipulation=args.manip),
+                      rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
     env.reset(seed=args.seed)
     agent = load_agent(args.agent)()
     agent.reset(env, args.seed)

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from haisor_bench.bench import RunSpec, Task, load_task, override, run_benchmark
-from haisor_bench.cli.common import add_assets_option
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option
 from haisor_bench.metrics import MANIPULATION_LEVELS
 from haisor_bench.scene import ROOM_TYPES
 
@@ -32,6 +32,7 @@ def configure(parser) -> None:
                         help="movable-manipulation fidelity of evaluation and final reward (default: physics)")
     parser.add_argument("--no-images", action="store_true", help="skip the before/after pictures")
     add_assets_option(parser)
+    add_checkpoints_option(parser)
 
 
 def run(args) -> int:
@@ -43,6 +44,7 @@ def run(args) -> int:
         task = override(task, name=f"{task.generator}-{'-'.join(task.rooms) if args.room else 'all'}")
     out = args.out or Path("runs") / _slug(f"{args.agent}-{task.name}-seed{task.seed}")
     spec = RunSpec(task=task, agent=args.agent, out=out, assets=str(args.assets) if args.assets else None,
+                   checkpoints=str(args.checkpoints) if args.checkpoints else None,
                    images=not args.no_images)
     run_benchmark(spec, workers=args.workers, backend=args.backend, resume=args.resume,
                   command=sys.argv)

@@ -16,7 +16,7 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.env.config import EnvConfig, RewardConfig
 from haisor_bench.geometry import MOVE_DIRECTIONS, GraphBuilder, Layout, SceneGeometry
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
-from haisor_bench.metrics import manipulation_trials
+from haisor_bench.metrics import Rationality, manipulation_trials, native_bfloat16
 from haisor_bench.scene.model import Scene
 
 N_DIRECTIONS = len(MOVE_DIRECTIONS)
@@ -40,7 +40,7 @@ class SceneOptEnv(gym.Env):
     score (−80 × mean part IoU) and of the free-space reward (15 × free space), and +20 the
     first time the collision count reaches 0. At the end (stop or truncation): the collision
     score, the free-space reward, the manipulation reward (−5 per part nobody can stand at,
-    else 5p − 5) and the rationality reward (100 · p_real, 0 without a regressor).
+    else 5p − 5) and the rationality reward (100 · p_real from regressor A).
 
     **Termination.** A stop action terminates; ``max_steps`` (80) actions truncate.
 
@@ -49,7 +49,9 @@ class SceneOptEnv(gym.Env):
         source: a scene source to draw a scene from at each reset (with ``room``,
             ``source_seed`` and ``scene_pool``: scene index drawn from the reset seed).
         library: the asset library of the scenes' assets.
-        rationality: ``(layout, room_type) → p_real``, regressor A.
+        rationality: ``(layout, room_type) → p_real``; by default the shipped regressors
+            A (``haisor_bench.metrics.Rationality("A")``, in bfloat16 where the CPU has
+            it), loaded at the first episode end.
         options of ``reset``: ``{"scene": Scene}`` or ``{"index": int}``.
     """
 
@@ -65,7 +67,7 @@ class SceneOptEnv(gym.Env):
         self.library = library or AssetLibrary()
         self.config = config
         self.reward_config = reward
-        self.rationality = rationality
+        self.rationality = rationality if rationality is not None else Rationality("A", bfloat16=native_bfloat16())
         self.source = source
         self.room = scene.room_type if scene is not None else room
         self.source_seed = source_seed
@@ -150,7 +152,7 @@ class SceneOptEnv(gym.Env):
                                              self.library):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
-        if rc.rationality and self.rationality is not None:
+        if rc.rationality:
             terms["rationality"] = rc.rationality_weight * float(self.rationality(self.geometry.layout, self.room))
         return terms
 

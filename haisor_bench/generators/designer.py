@@ -155,6 +155,20 @@ class Plan:
         return out
 
 
+def sample_floor(room_type: str, rng: np.random.Generator, cfg: DesignerConfig = DesignerConfig()) -> np.ndarray:
+    """A floor polygon (V, 2) of the designer's distribution: a rectangle, or an L with a
+    corner cut away."""
+    lo, hi = cfg.bedroom_side if room_type == "bedroom" else cfg.livingroom_side
+    w, d = (round(float(rng.uniform(lo, hi)), 2) for _ in range(2))
+    if rng.random() < cfg.l_shape_probability and min(w, d) >= cfg.min_arm + 1.0:
+        cw = round(float(rng.uniform(1.0, w - cfg.min_arm)), 2)
+        cd = round(float(rng.uniform(1.0, d - cfg.min_arm)), 2)
+        floor = [(0, 0), (w, 0), (w, d - cd), (w - cw, d - cd), (w - cw, d), (0, d)]
+    else:
+        floor = [(0, 0), (w, 0), (w, d), (0, d)]
+    return np.array(floor, dtype=float)
+
+
 class DesignerGenerator:
     """``--gen designer``: procedural, functional bedrooms and living rooms."""
 
@@ -199,15 +213,7 @@ class _Room:
 
     # -- the floor --------------------------------------------------------------------
     def _floor(self) -> np.ndarray:
-        lo, hi = self.cfg.bedroom_side if self.room_type == "bedroom" else self.cfg.livingroom_side
-        w, d = (round(float(self.rng.uniform(lo, hi)), 2) for _ in range(2))
-        if self.rng.random() < self.cfg.l_shape_probability and min(w, d) >= self.cfg.min_arm + 1.0:
-            cw = round(float(self.rng.uniform(1.0, w - self.cfg.min_arm)), 2)
-            cd = round(float(self.rng.uniform(1.0, d - self.cfg.min_arm)), 2)
-            floor = [(0, 0), (w, 0), (w, d - cd), (w - cw, d - cd), (w - cw, d), (0, d)]
-        else:
-            floor = [(0, 0), (w, 0), (w, d), (0, d)]
-        return np.array(floor, dtype=float)
+        return sample_floor(self.room_type, self.rng, self.cfg)
 
     # -- objects ----------------------------------------------------------------------
     def make(self, category: str, center, yaw: float, size=None) -> Object:

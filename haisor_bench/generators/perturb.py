@@ -1,34 +1,14 @@
-"""Perturbed rooms (paper §7.3): every object moved along the floor in a random direction
-by the same distance d_rand · d_max, d_rand ~ U(0, 1). The rationality regressors learn
-from such rooms (score 1 − d_rand), and ``--gen perturbed:SOURCE`` gives agents flawed
-rooms to repair before any learned generator is at hand."""
+"""``--gen perturbed:SOURCE``: the rooms of another source, perturbed as in paper §7.3
+(``haisor_bench.scene.perturb``)."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
-
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.scene.model import Scene
-
-D_MAX = {"bedroom": 0.35, "livingroom": 1.00}  # metres (§7.3)
-
-
-def perturb(scene: Scene, rng: np.random.Generator, d_rand: float | None = None) -> tuple[Scene, float]:
-    """The scene with every object moved by ``d_rand · d_max`` in its own random direction;
-    returns it with ``d_rand`` (drawn from U(0, 1) when not given)."""
-    if d_rand is None:
-        d_rand = float(rng.uniform(0.0, 1.0))
-    distance = d_rand * D_MAX[scene.room_type]
-    angles = rng.uniform(0.0, 2 * np.pi, size=len(scene.objects))
-    objects = []
-    for obj, angle in zip(scene.objects, angles):
-        x, y, z = obj.position
-        objects.append(replace(obj, position=(x + distance * float(np.cos(angle)), y,
-                                              z + distance * float(np.sin(angle)))))
-    return replace(scene, objects=tuple(objects)), d_rand
+from haisor_bench.scene.perturb import perturb
 
 
 class PerturbedSource:

@@ -10,7 +10,11 @@ import numpy as np
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.geometry import Layout, PartTrial, SceneGeometry, kinematic_trials, openable
+from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
 from haisor_bench.scene.model import Scene
+
+__all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "Rationality", "RationalityRegressor", "compute_metrics",
+           "manipulation_trials", "native_bfloat16"]
 
 MANIPULATION_LEVELS = ("physics", "kinematic", "none")
 FREE_SPACE_SAMPLING = ("random", "center")
@@ -32,7 +36,8 @@ def manipulation_trials(layout: Layout, level: str, scene: Scene | None = None,
 
 
 def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling: str = "random",
-                    seed: int = 0, library: AssetLibrary | None = None) -> dict[str, Any]:
+                    seed: int = 0, library: AssetLibrary | None = None, accuracy: bool = True,
+                    rationality: Rationality | None = None) -> dict[str, Any]:
     """All metrics of one scene.
 
     Args:
@@ -42,11 +47,14 @@ def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling:
             the cell centres ("center").
         seed: seed of the free-space sampling.
         library: the asset library the scene's assets come from (default: bundled).
+        accuracy: score rationality (False: null).
+        rationality: the regressors B that give the accuracy (default: the shipped ones;
+            pass one instance to score many scenes without reloading).
     Returns:
         ``n_wall``, ``n_obj``, ``collision`` (3·n_wall + n_obj), ``free_space``,
         ``free_area`` (m²), ``movable_manipulation`` (mean p over openable parts; null
         when there are none or manip is "none"), ``n_movable``, ``parts`` (one entry per
-        openable part) and ``accuracy`` (null until a rationality regressor is given).
+        openable part) and ``accuracy`` (100 × regressor B's score).
     """
     if manip not in MANIPULATION_LEVELS:
         raise ValueError(f"unknown manipulation level {manip!r} (one of {MANIPULATION_LEVELS})")
@@ -69,5 +77,5 @@ def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling:
         "movable_manipulation": float(np.mean([p["p"] for p in parts])) if parts else None,
         "n_movable": n_movable,
         "parts": parts,
-        "accuracy": None,
+        "accuracy": 100.0 * (rationality or Rationality("B"))(layout, scene.room_type) if accuracy else None,
     }

@@ -59,11 +59,13 @@ def test_reward_terms_by_hand():
     env.step(env.encode(1, 1))
     _, _, _, _, info = env.step(env.encode(1, 0))
     assert info["reward_terms"]["first_clear"] == 0.0
-    # Stop: the final terms, with no movable parts and no regressor.
+    # Stop: the final terms, with no movable parts; the shipped regressor A scores the room.
     _, reward, terminated, _, info = env.step(env.stop_actions[2])
     terms = info["reward_terms"]
     assert terminated
-    assert terms["final_collision"] == 0.0 and terms["manipulation"] == 0.0 and terms["rationality"] == 0.0
+    assert terms["final_collision"] == 0.0 and terms["manipulation"] == 0.0
+    assert terms["rationality"] == pytest.approx(100 * env.rationality(env.geometry.layout, env.room), abs=1e-4)
+    assert 0.0 < terms["rationality"] < 100.0
     assert terms["final_free_space"] == pytest.approx(15 * fs1, abs=15 * 0.02)
 
 

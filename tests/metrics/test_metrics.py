@@ -21,7 +21,8 @@ def test_metric_document(library):
     assert set(m) == {"n_wall", "n_obj", "collision", "free_space", "free_area",
                       "movable_manipulation", "n_movable", "parts", "accuracy"}
     assert (m["n_wall"], m["n_obj"], m["collision"]) == (1, 1, 4)
-    assert m["accuracy"] is None
+    assert 0 < m["accuracy"] < 100  # the shipped regressor B of bedrooms
+    assert compute_metrics(SCENE, manip="none", library=library, accuracy=False)["accuracy"] is None
     assert m["n_movable"] == 5 and len(m["parts"]) == 5
     assert m["movable_manipulation"] == pytest.approx(sum(p["p"] for p in m["parts"]) / 5)
     assert {p["object"] for p in m["parts"]} == {"dresser_0", "wardrobe_1"}

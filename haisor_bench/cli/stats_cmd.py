@@ -1,0 +1,51 @@
+"""``gen-stats --gen NAME --room ROOM -n N``: a scene source's rooms against designer rooms."""
+
+from __future__ import annotations
+
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.cli.common import add_assets_option, print_json, progress
+from haisor_bench.errors import InputError
+from haisor_bench.generators import GENERATORS, make_source
+from haisor_bench.generators.stats import compare
+from haisor_bench.scene import ROOM_TYPES
+
+ROWS = [("objects per room", "objects_per_room", "{:.1f}"), ("distinct rooms", "distinct_rooms", "{:d}"),
+        ("distinct category sets", "distinct_category_sets", "{:d}"),
+        ("furnished share", "furnished_share", "{:.0%}"), ("bedrooms with a bed", "bedrooms_with_bed", "{:.0%}"),
+        ("collision (mean)", "collision", "{:.2f}"), ("rooms with a collision", "rooms_with_collision", "{:.0%}"),
+        ("free space (mean)", "free_space", "{:.3f}"),
+        ("movable manipulation (kinematic)", "movable_manipulation", "{:.3f}")]
+
+
+def configure(parser) -> None:
+    parser.add_argument("--gen", required=True, metavar="NAME",
+                        help=f"scene source to measure: {', '.join(GENERATORS)}")
+    parser.add_argument("--ref", default="designer", metavar="NAME", help="reference source (default: designer)")
+    parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+    parser.add_argument("-n", type=int, default=40, metavar="N", help="rooms of each source (default: 40)")
+    parser.add_argument("--seed", type=int, default=1000, help="seed of both sources' rooms (default: 1000)")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    add_assets_option(parser)
+
+
+def run(args) -> int:
+    if args.n < 1:
+        raise InputError("gen-stats: -n must be at least 1")
+    library = AssetLibrary(args.assets)
+    sources = {name: make_source(name, library) for name in (args.gen, args.ref)}
+    rooms = {name: [source.scene(args.room, args.seed, i) for i in progress(range(args.n), f"{name} {args.room}s")]
+             for name, source in sources.items()}
+    result = compare(rooms[args.gen], rooms[args.ref], library)
+    if args.json:
+        print_json(result)
+        return 0
+    print(f"{args.gen} against {args.ref}: {args.n} {args.room}s each, seed {args.seed}")
+    print(f"  category-frequency KL({args.ref} ‖ {args.gen})   {result['kl_category']:.3f}")
+    width = max(len(label) for label, _, _ in ROWS)
+    print(f"  {'':{width}s}  {args.gen:>12s}  {args.ref:>12s}")
+    for label, key, fmt in ROWS:
+        cells = [result[side][key] for side in ("generated", "reference")]
+        if all(c is None for c in cells):
+            continue
+        print(f"  {label:{width}s}  " + "  ".join(f"{'n/a' if c is None else fmt.format(c):>12s}" for c in cells))
+    return 0

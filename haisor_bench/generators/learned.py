@@ -1,0 +1,229 @@
+"""What the learned generators share: rooms as normalised arrays, the floor plan as an
+image, the mixture-of-logistics distribution, turning sampled boxes into furnished scenes,
+and their checkpoints.
+
+A room's objects become rows ``(x, z, w, h, d, yaw)`` in [-1, 1]: positions relative to the
+floor's bounding-box centre over the room type's raster window (the frame of the top-down
+channels), sizes over ``SIZE_MAX``, yaw over π. The floor is the raster's floor channel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from haisor_bench.assets import Retriever
+from haisor_bench.errors import InputError
+from haisor_bench.manifest import checkpoints_dir
+from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
+from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
+from haisor_bench.scene.model import Object, Room, Scene
+
+SIZE_MAX = 3.0  # m: the largest furniture dimension a generator can produce
+FLOOR_RES = 32  # pixels of the floor image (19 cm in a bedroom: enough to see its shape)
+ATTRIBUTES = 6  # x, z, w, h, d, yaw
+
+
+@dataclass
+class RoomArrays:
+    """One room for a learned generator."""
+
+    room_type: str
+    floor: np.ndarray  # (V, 2) polygon, metres
+    categories: np.ndarray  # (n,) category indices
+    boxes: np.ndarray  # (n, 6) normalised attributes
+
+    @property
+    def center(self) -> np.ndarray:
+        return (self.floor.min(axis=0) + self.floor.max(axis=0)) / 2
+
+
+def encode_scene(scene: Scene) -> RoomArrays:
+    floor = np.asarray(scene.room.vertices, dtype=float)
+    center = (floor.min(axis=0) + floor.max(axis=0)) / 2
+    half = WINDOW_HALF_EXTENT[scene.room_type]
+    rows = []
+    for obj in scene.objects:
+        x, _, z = obj.position
+        rows.append([(x - center[0]) / half, (z - center[1]) / half,
+                     *(2 * np.asarray(obj.size) / SIZE_MAX - 1), _wrap(obj.yaw) / math.pi])
+    boxes = np.clip(np.asarray(rows, dtype=np.float32).reshape(-1, ATTRIBUTES), -1, 1)
+    categories = np.array([CATEGORY_INDEX[o.category] for o in scene.objects], dtype=np.int64)
+    return RoomArrays(scene.room_type, floor, categories, boxes)
+
+
+def transformed(room: RoomArrays, quarter_turns: int, mirror: bool) -> RoomArrays:
+    """The room turned by ``quarter_turns`` × 90° about +y (and mirrored in x first), its
+    objects with it: a data augmentation that keeps every room plausible."""
+    center = room.center
+    floor = room.floor - center
+    boxes = room.boxes.copy()
+    if mirror:
+        floor[:, 0] *= -1
+        boxes[:, 0] *= -1
+        boxes[:, 5] = -boxes[:, 5]
+        floor = floor[::-1]  # keep the polygon counter-clockwise
+    angle = quarter_turns * math.pi / 2
+    c, s = round(math.cos(angle)), round(math.sin(angle))
+    rot = np.array([[c, s], [-s, c]], dtype=float)  # about +y in (x, z)
+    floor = floor @ rot.T
+    boxes[:, :2] = boxes[:, :2] @ rot.T  # the window is square: positions stay in range
+    boxes[:, 5] = np.array([_wrap(math.pi * v + angle) / math.pi for v in boxes[:, 5]], dtype=np.float32)
+    return RoomArrays(room.room_type, floor + center, room.categories, boxes)
+
+
+def floor_image(floor: np.ndarray, room_type: str, resolution: int = FLOOR_RES) -> np.ndarray:
+    """(R, R) float32 mask of the floor in the room type's window."""
+    raster = rasterize_polygons(floor, np.zeros((0, 4, 2)), np.zeros(0, dtype=np.int64), room_type, resolution)
+    return raster[FLOOR].astype(np.float32) / 255.0
+
+
+def decode_boxes(room_type: str, floor: np.ndarray, categories, boxes: np.ndarray) -> list[tuple]:
+    """(category, position, yaw, size) of sampled rows, in metres and radians."""
+    center = (floor.min(axis=0) + floor.max(axis=0)) / 2
+    half = WINDOW_HALF_EXTENT[room_type]
+    out = []
+    for c, row in zip(categories, np.asarray(boxes, dtype=float)):
+        x, z = center + row[:2] * half
+        size = tuple(round(max(0.05, float(v)), 3) for v in (row[2:5] + 1) * SIZE_MAX / 2)
+        out.append((CATEGORIES[int(c)], (round(float(x), 4), 0.0, round(float(z), 4)),
+                    round(float(_wrap(row[5] * math.pi)), 4), size))
+    return out
+
+
+def furnish(scene_id: str, room_type: str, floor: np.ndarray, boxes: list[tuple], retriever: Retriever,
+            rng: np.random.Generator) -> Scene:
+    """A scene of the boxes, each furnished with one of the ``retriever``'s best models for
+    it, picked at random (paper §7.1); ids numbered per category."""
+    numbered: dict[str, int] = {}
+    objects = []
+    for category, position, yaw, size in boxes:
+        k = numbered[category] = numbered.get(category, -1) + 1
+        objects.append(Object(f"{category}_{k}", category, position, yaw, size,
+                              retriever.pick(category, size, rng)))
+    return Scene(scene_id, room_type, Room(tuple(map(tuple, np.round(floor, 4).tolist()))), tuple(objects))
+
+
+# -- the mixture of discretised logistics (PixelCNN++, as ATISS) ----------------------
+class MixtureOfLogistics:
+    """K logistics over [-1, 1] discretised into ``bins`` bins: parameters (…, 3K) are
+    mixture logits, means and log scales."""
+
+    def __init__(self, components: int = 10, bins: int = 256):
+        self.k = components
+        self.bins = bins
+
+    @property
+    def n_params(self) -> int:
+        return 3 * self.k
+
+    def split(self, params: torch.Tensor):
+        logits, means, log_scales = params.split(self.k, dim=-1)
+        return logits, torch.tanh(means), log_scales.clamp(min=-7.0)
+
+    def log_prob(self, params: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
+        """Log probability of the bin of ``x`` (…,)."""
+        logits, means, log_scales = self.split(params)
+        x = x.unsqueeze(-1)
+        centered = x - means
+        inv = torch.exp(-log_scales)
+        half_bin = 1.0 / (self.bins - 1)
+        cdf_plus = torch.sigmoid(inv * (centered + half_bin))
+        cdf_min = torch.sigmoid(inv * (centered - half_bin))
+        log_cdf_plus = F.logsigmoid(inv * (centered + half_bin))  # the bin at -1 takes all below
+        log_one_minus_cdf_min = -F.softplus(inv * (centered - half_bin))  # the bin at 1 all above
+        mid = inv * centered
+        log_pdf_mid = mid - log_scales - 2.0 * F.softplus(mid)  # the density, for tiny bins
+        inner = torch.where(cdf_plus - cdf_min > 1e-5, torch.log((cdf_plus - cdf_min).clamp(min=1e-12)),
+                            log_pdf_mid + math.log(2 * half_bin))
+        log_probs = torch.where(x < -0.999, log_cdf_plus, torch.where(x > 0.999, log_one_minus_cdf_min, inner))
+        return torch.logsumexp(log_probs + F.log_softmax(logits, dim=-1), dim=-1)
+
+    def sample(self, params: torch.Tensor, rng: np.random.Generator, temperature: float = 1.0) -> np.ndarray:
+        """One sample per row of ``params`` (B, 3K), drawn with ``rng``."""
+        logits, means, log_scales = (t.double().numpy() for t in self.split(params))
+        weights = np.exp((logits - logits.max(-1, keepdims=True)) / temperature)
+        weights /= weights.sum(-1, keepdims=True)
+        out = np.empty(len(weights))
+        for b in range(len(weights)):
+            k = rng.choice(self.k, p=weights[b])
+            u = rng.uniform(1e-5, 1 - 1e-5)
+            out[b] = means[b, k] + math.exp(log_scales[b, k]) * (math.log(u) - math.log(1 - u))
+        return np.clip(out, -1.0, 1.0)
+
+
+class FourierFeatures(nn.Module):
+    """Sinusoids of a scalar at ``n`` frequencies (ATISS's fixed positional encoding)."""
+
+    def __init__(self, n: int = 32):
+        super().__init__()
+        self.register_buffer("freqs", 2.0 ** torch.linspace(0, 7, n) * math.pi / 2, persistent=False)
+        self.dim = 2 * n
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        angles = x.unsqueeze(-1) * self.freqs
+        return torch.cat([angles.sin(), angles.cos()], dim=-1)
+
+
+class FloorEncoder(nn.Module):
+    """A small CNN over the floor image: (B, 32, 32) → (B, out)."""
+
+    def __init__(self, out: int):
+        super().__init__()
+        layers, c_in = [], 1
+        for c_out in (16, 32, 64):  # 32² → 16² → 8² → 4²
+            layers += [nn.Conv2d(c_in, c_out, 3, 2, 1), nn.GroupNorm(8, c_out), nn.ReLU(inplace=True)]
+            c_in = c_out
+        self.conv = nn.Sequential(*layers)
+        self.head = nn.Linear(c_in * 16, out)
+
+    def forward(self, mask: torch.Tensor) -> torch.Tensor:
+        return self.head(self.conv(mask.unsqueeze(1)).flatten(1))
+
+
+# -- checkpoints -----------------------------------------------------------------------
+def generator_checkpoint(kind: str, room_type: str, folder: Path | None = None) -> Path:
+    return (folder or checkpoints_dir()) / f"{kind}-{room_type}.pt"
+
+
+def save_generator(path: Path, kind: str, room_type: str, config: dict, model: nn.Module, extra: dict) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    torch.save({"format": f"haisor-{kind}/1", "room_type": room_type, "config": config,
+                "state_dict": model.state_dict(), **extra}, tmp)
+    tmp.replace(path)
+
+
+def load_generator(path: Path, kind: str) -> dict:
+    """A checkpoint's contents; a missing or unreadable one is bad input naming the path
+    and the command that makes it."""
+    path = Path(path)
+    room = path.stem.split("-", 1)[-1]
+    remedy = f" (make it with: python -m haisor_bench train {kind} --room {room})"
+    if not path.is_file():
+        raise InputError(f"{path}: no {kind} checkpoint{remedy}")
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=True)
+        if data.get("format") != f"haisor-{kind}/1":
+            raise ValueError(f"format is {data.get('format')!r}")
+    except Exception as exc:
+        raise InputError(f"{path}: not a usable {kind} checkpoint ({exc}){remedy}") from exc
+    return data
+
+
+def _wrap(angle: float) -> float:
+    """An angle in (-π, π]."""
+    wrapped = math.remainder(float(angle), 2 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+__all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "MixtureOfLogistics",
+           "RoomArrays", "decode_boxes", "encode_scene", "floor_image", "furnish", "generator_checkpoint",
+           "load_generator", "save_generator", "transformed"]

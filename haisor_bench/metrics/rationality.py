@@ -1,0 +1,158 @@
+"""Rationality regressors (paper §5.2 (5), §7.3): ResNet-18 on the 22-channel top-down
+raster, scoring how realistic a layout is in [0, 1].
+
+Two regressors per room type, trained on disjoint halves of the designer rooms: A gives
+the reward ``R_ra = 100 · p_real`` (Eq. 5), B the benchmark's Accuracy (× 100), so an agent
+is never scored by the model it optimised against. Checkpoints live in
+``assets/checkpoints/rationality-ROOM-HALF.pt``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from haisor_bench.errors import InputError
+from haisor_bench.geometry.layout import Layout
+from haisor_bench.metrics.resnet import ResNet18, fold_batchnorm
+from haisor_bench.manifest import checkpoints_dir
+from haisor_bench.raster.channels import N_CHANNELS, rasterize_layout
+from haisor_bench.scene.categories import ROOM_TYPES
+
+CHECKPOINT_FORMAT = "haisor-rationality/1"
+HALVES = ("A", "B")
+BATCH = 128  # rasters per forward pass
+
+
+@dataclass(frozen=True)
+class RegressorConfig:
+    resolution: int = 64
+    """pixels of the raster's side."""
+    width: int = 32
+    """channels of ResNet-18's first stage (64 in the original; 32 is enough at 64²)."""
+
+
+def native_bfloat16() -> bool:
+    """Whether this CPU multiplies bfloat16 natively (AVX512-BF16 or AMX): then bfloat16
+    inference is about twice as fast as float32."""
+    return bool(torch.cpu._is_avx512_bf16_supported() or torch.cpu._is_amx_tile_supported())
+
+
+def checkpoint_path(room_type: str, half: str, folder: Path | None = None) -> Path:
+    return (folder or checkpoints_dir()) / f"rationality-{room_type}-{half}.pt"
+
+
+def train_command(room_type: str, half: str) -> str:
+    return f"python -m haisor_bench train rationality --room {room_type} --half {half}"
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+class RationalityRegressor:
+    """One trained regressor: rasters or layouts in, scores in [0, 1] out, in batches.
+
+    ``bfloat16`` trades exact repeatability across machines for speed (scores move by
+    about 0.002): right for tree search, wrong for a reported metric.
+    """
+
+    def __init__(self, model: ResNet18, config: RegressorConfig, room_type: str, half: str,
+                 bfloat16: bool = False):
+        self.config = config
+        self.room_type = room_type
+        self.half = half
+        self.bfloat16 = bfloat16
+        self.model = fold_batchnorm(model).to(memory_format=torch.channels_last)
+
+    @classmethod
+    def load(cls, path: Path, bfloat16: bool = False) -> "RationalityRegressor":
+        """A checkpoint written by ``save_checkpoint``; a missing or unreadable file is bad
+        input naming the path and the command that makes it."""
+        path = Path(path)
+        room, half = _names_from(path)
+        remedy = f" (make it with: {train_command(room, half)})" if room else ""
+        if not path.is_file():
+            raise InputError(f"{path}: no rationality checkpoint{remedy}")
+        try:
+            data = torch.load(path, map_location="cpu", weights_only=True)
+            if data.get("format") != CHECKPOINT_FORMAT:
+                raise ValueError(f"format is {data.get('format')!r}, not {CHECKPOINT_FORMAT}")
+            config = RegressorConfig(**data["config"])
+            model = ResNet18(N_CHANNELS, config.width)
+            model.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
+        except Exception as exc:  # a truncated file, another format, other weights
+            raise InputError(f"{path}: not a usable rationality checkpoint ({exc}){remedy}") from exc
+        return cls(model, config, data["room_type"], data["half"], bfloat16)
+
+    @torch.inference_mode()
+    def score_rasters(self, rasters: np.ndarray) -> np.ndarray:
+        """(B, 22, R, R) uint8 rasters → (B,) scores."""
+        out = []
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=self.bfloat16):
+            for start in range(0, len(rasters), BATCH):
+                x = torch.from_numpy(np.ascontiguousarray(rasters[start:start + BATCH])).float().div_(255.0)
+                logits = self.model(x.contiguous(memory_format=torch.channels_last))
+                out.append(torch.sigmoid(logits.float()).numpy())
+        return np.concatenate(out) if out else np.zeros(0, dtype=np.float32)
+
+    def score_layouts(self, layouts: list[Layout]) -> np.ndarray:
+        res = self.config.resolution
+        rasters = np.stack([rasterize_layout(layout, self.room_type, res) for layout in layouts]) if layouts \
+            else np.zeros((0, N_CHANNELS, res, res), dtype=np.uint8)
+        return self.score_rasters(rasters)
+
+    def __call__(self, layout: Layout, room_type: str) -> float:
+        if room_type != self.room_type:
+            raise ValueError(f"a {self.room_type} regressor cannot score a {room_type}")
+        return float(self.score_layouts([layout])[0])
+
+
+class Rationality:
+    """The regressors of one half for every room type, loaded when first needed: the
+    environment's ``(layout, room_type) → p_real`` (half A) or the Accuracy (half B)."""
+
+    def __init__(self, half: str, folder: Path | None = None, bfloat16: bool = False):
+        if half not in HALVES:
+            raise ValueError(f"half must be A or B, not {half!r}")
+        self.half = half
+        self.folder = folder
+        self.bfloat16 = bfloat16
+        self._regressors: dict[str, RationalityRegressor] = {}
+
+    def regressor(self, room_type: str) -> RationalityRegressor:
+        if room_type not in ROOM_TYPES:
+            raise ValueError(f"unknown room type {room_type!r}")
+        if room_type not in self._regressors:
+            self._regressors[room_type] = RationalityRegressor.load(
+                checkpoint_path(room_type, self.half, self.folder), self.bfloat16)
+        return self._regressors[room_type]
+
+    def paths(self, room_types=ROOM_TYPES) -> dict[str, Path]:
+        return {room: checkpoint_path(room, self.half, self.folder) for room in room_types}
+
+    def __call__(self, layout: Layout, room_type: str) -> float:
+        return self.regressor(room_type)(layout, room_type)
+
+
+def save_checkpoint(model: ResNet18, config: RegressorConfig, room_type: str, half: str, path: Path) -> None:
+    """Weights in half precision (half the bytes; scores move by under 0.002, far less than
+    the regressor's error), written atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    state = {k: (v.half() if v.is_floating_point() else v) for k, v in model.state_dict().items()}
+    tmp = path.with_suffix(".tmp")
+    torch.save({"format": CHECKPOINT_FORMAT, "room_type": room_type, "half": half, "config": asdict(config),
+                "state_dict": state}, tmp)
+    tmp.replace(path)
+
+
+def _names_from(path: Path) -> tuple[str | None, str | None]:
+    parts = path.stem.split("-")
+    if len(parts) == 3 and parts[0] == "rationality" and parts[1] in ROOM_TYPES and parts[2] in HALVES:
+        return parts[1], parts[2]
+    return None, None

@@ -1,0 +1,117 @@
+"""The learned generators: room encoding, the mixture distribution, training end to end,
+sampling, and the shipped checkpoints."""
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from haisor_bench.generators.learned import (
+    MixtureOfLogistics, decode_boxes, encode_scene, floor_image, transformed,
+)
+from tests.conftest import make_scene, run_cli
+
+
+@pytest.fixture(scope="module")
+def designer_rooms(library):
+    from haisor_bench.generators import DesignerGenerator
+
+    designer = DesignerGenerator(library)
+    return [designer.scene("bedroom", 0, i) for i in range(24)]
+
+
+def test_encoding_round_trips(designer_rooms):
+    scene = designer_rooms[0]
+    room = encode_scene(scene)
+    assert room.boxes.shape == (len(scene.objects), 6) and np.all(np.abs(room.boxes) <= 1)
+    decoded = decode_boxes("bedroom", room.floor, room.categories, room.boxes)
+    for obj, (category, position, yaw, size) in zip(scene.objects, decoded):
+        assert category == obj.category
+        assert np.allclose(position, obj.position, atol=1e-3)
+        assert np.allclose(size, obj.size, atol=1e-3)
+        assert abs(math.remainder(yaw - obj.yaw, 2 * math.pi)) < 1e-3
+
+
+def test_turning_a_room_turns_its_objects_with_it():
+    floor = [(0, 0), (4, 0), (4, 3), (0, 3)]
+    scene = make_scene(floor, [("wardrobe", None, (0.4, 1.5), math.pi / 2, (1.0, 2.0, 0.6))])
+    room = encode_scene(scene)
+    turned = transformed(room, 1, False)
+    # A quarter turn about +y takes (x, z) to (z, −x) about the centre (2, 1.5).
+    (category, position, yaw, size), = decode_boxes("bedroom", turned.floor, turned.categories, turned.boxes)
+    assert np.allclose(position, (2 + (1.5 - 1.5), 0, 1.5 - (0.4 - 2)), atol=1e-3)
+    assert math.isclose(yaw, math.pi, abs_tol=1e-3) or math.isclose(yaw, -math.pi, abs_tol=1e-3)
+    assert size == (1.0, 2.0, 0.6)
+    mirrored = transformed(room, 0, True)
+    (_, position, yaw, _), = decode_boxes("bedroom", mirrored.floor, mirrored.categories, mirrored.boxes)
+    assert np.allclose(position, (3.6, 0, 1.5), atol=1e-3) and math.isclose(yaw, -math.pi / 2, abs_tol=1e-3)
+    # The floor image turns with the room (the window is centred on the floor).
+    a, b = floor_image(room.floor, "bedroom"), floor_image(turned.floor, "bedroom")
+    assert not np.array_equal(a, b) and any(np.array_equal(np.rot90(a, k), b) for k in (1, 3))
+
+
+def test_mixture_of_logistics_is_a_distribution_and_samples_follow_it():
+    mol = MixtureOfLogistics(components=3)
+    params = torch.tensor([[0.0, 1.0, -1.0, -0.5, 0.2, 0.8, -3.0, -2.5, -3.5]])
+    grid = torch.linspace(-1, 1, 256)
+    probs = mol.log_prob(params.expand(256, -1), grid).exp()
+    assert probs.sum().item() == pytest.approx(1.0, abs=0.02)
+    samples = mol.sample(params.expand(4000, -1), np.random.default_rng(0))
+    assert np.all(np.abs(samples) <= 1)
+    # The mixture's mean matches the samples' mean.
+    mean = float((probs * grid).sum() / probs.sum())
+    assert samples.mean() == pytest.approx(mean, abs=0.03)
+
+
+@pytest.mark.parametrize("kind", ["atiss", "sync2gen"])
+def test_train_tiny_and_generate(kind, tmp_path):
+    out = tmp_path / "ckpt"
+    done = run_cli("train", kind, "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
+                   "--out", out)
+    assert done.returncode == 0, done.stderr
+    assert f"{kind} bedrooms against designer rooms" in done.stdout
+    path = out / f"{kind}-bedroom.pt"
+    assert path.is_file() and (out / f"{kind}-bedroom.png").is_file()
+    scenes = tmp_path / "scenes"
+    done = run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "-n", "3", "--out", scenes)
+    assert done.returncode == 0, done.stderr
+    again = tmp_path / "again"
+    assert run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "-n", "2", "--out", again).returncode == 0
+    for f in sorted(again.iterdir()):  # scene i depends only on (generator, room, seed, i)
+        assert f.read_text() == (scenes / f.name).read_text()
+
+
+def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
+    done = run_cli("gen", "--gen", f"atiss:{tmp_path / 'atiss-bedroom.pt'}", "--room", "bedroom", "-n", "1",
+                   "--out", tmp_path / "x")
+    assert done.returncode == 2
+    assert "python -m haisor_bench train atiss --room bedroom" in done.stderr
+
+
+@pytest.mark.parametrize("kind", ["atiss", "sync2gen"])
+def test_an_interrupted_generator_training_resumes_to_the_same_weights(kind, tmp_path, designer_rooms):
+    if kind == "atiss":
+        from haisor_bench.generators.atiss import AtissConfig as Net, AtissTrainConfig as Cfg, train_atiss as train
+        net_cfg = Net(d_model=32, layers=1, heads=2, feedforward=32)
+    else:
+        from haisor_bench.generators.sync2gen import Sync2GenConfig as Net, Sync2GenTrainConfig as Cfg
+        from haisor_bench.generators.sync2gen import train_sync2gen as train
+        net_cfg = Net(latent=8, hidden=64)
+    rooms = [encode_scene(s) for s in designer_rooms]
+    cfg = Cfg(epochs=3, batch_size=8, val_every=1)
+    whole, history = train(rooms[:20], rooms[20:], cfg, net_cfg, log=lambda line: None)
+    assert [row["epoch"] for row in history] == [1, 2, 3]
+    state = tmp_path / "state"
+
+    def stop_after_first(line):
+        if line.startswith("epoch 1:"):
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        train(rooms[:20], rooms[20:], cfg, net_cfg, state_path=state, log=stop_after_first)
+    lines = []
+    resumed, _ = train(rooms[:20], rooms[20:], cfg, net_cfg, state_path=state, log=lines.append)
+    assert lines[0].startswith("resuming after epoch 1")
+    for key, value in whole.state_dict().items():
+        assert torch.equal(value, resumed.state_dict()[key]), key

@@ -1,0 +1,102 @@
+"""The shipped regressors: present, recorded, and as good on held-out rooms as the
+manifest says; used by the metrics, the reward and the runs."""
+
+import json
+
+import numpy as np
+import pytest
+
+from haisor_bench.geometry import Layout
+from haisor_bench.manifest import checkpoints_dir, read_manifest
+from haisor_bench.metrics import Rationality, compute_metrics
+from haisor_bench.metrics.rationality import HALVES, RationalityRegressor, checkpoint_path, file_sha256
+from haisor_bench.metrics.rationality_train import PerturbedRooms, evaluate
+from haisor_bench.scene import ROOM_TYPES
+from tests.conftest import run_cli
+
+CHECKPOINTS = [(room, half) for room in ROOM_TYPES for half in HALVES]
+
+
+@pytest.mark.parametrize("room, half", CHECKPOINTS)
+def test_every_checkpoint_is_shipped_small_and_recorded(room, half):
+    path = checkpoint_path(room, half)
+    entry = read_manifest()[path.name]
+    assert path.stat().st_size < 10e6
+    assert entry["sha256"] == file_sha256(path)
+    assert entry["command"].startswith(f"python -m haisor_bench train rationality --room {room} --half {half}")
+    assert entry["metrics"]["held_out_spearman"] >= 0.8
+    assert entry["metrics"]["held_out_unperturbed_mean"] >= 0.8
+    regressor = RationalityRegressor.load(path)
+    assert (regressor.room_type, regressor.half) == (room, half)
+
+
+@pytest.mark.parametrize("room", ROOM_TYPES)
+def test_regressor_b_ranks_rooms_it_never_saw(room, library):
+    # Designer seed 4242 is neither the training seed (0) nor the manifest's held-out seed.
+    from haisor_bench.generators import DesignerGenerator
+
+    designer = DesignerGenerator(library)
+    layouts = [Layout(designer.scene(room, 4242, i), library.parts) for i in range(24)]
+    test = PerturbedRooms(layouts, room, 64).fixed(copies=3, seed=4242)
+    result = evaluate(Rationality("B").regressor(room).score_rasters(test.rasters), test)
+    assert result["spearman"] >= 0.75, result
+    assert result["unperturbed_mean"] >= 0.75, result
+
+
+def test_metrics_give_accuracy_and_the_reward_uses_regressor_a(library):
+    from haisor_bench.env import RewardConfig, SceneOptEnv
+    from haisor_bench.generators import DesignerGenerator
+
+    scene = DesignerGenerator(library).scene("bedroom", 4242, 0)
+    metrics = compute_metrics(scene, manip="none", library=library)
+    layout = Layout(scene, library.parts)
+    assert metrics["accuracy"] == pytest.approx(100 * Rationality("B")(layout, "bedroom"))
+    assert compute_metrics(scene, manip="none", library=library, accuracy=False)["accuracy"] is None
+    env = SceneOptEnv(scene=scene, library=library)
+    env.reset(seed=0)
+    _, _, terminated, _, info = env.step(env.stop_actions[0])
+    assert terminated
+    assert info["reward_terms"]["rationality"] == pytest.approx(100 * Rationality("A")(layout, "bedroom"), abs=0.5)
+    off = SceneOptEnv(scene=scene, library=library, reward=RewardConfig(rationality=False))
+    off.reset(seed=0)
+    assert off.step(off.stop_actions[0])[4]["reward_terms"]["rationality"] == 0.0
+
+
+def test_a_missing_checkpoint_is_bad_input_with_the_remedy(tmp_path):
+    from haisor_bench.scene import save_scene
+    from tests.conftest import make_scene
+
+    scene = tmp_path / "room.json"
+    save_scene(make_scene([(0, 0), (4, 0), (4, 4), (0, 4)], []), scene)
+    done = run_cli("metrics", scene, "--manip", "none", "--checkpoints", tmp_path / "none")
+    assert done.returncode == 2
+    assert "rationality-bedroom-B.pt" in done.stderr
+    assert "python -m haisor_bench train rationality --room bedroom --half B" in done.stderr
+    assert run_cli("metrics", scene, "--manip", "none", "--no-accuracy",
+                   "--checkpoints", tmp_path / "none").returncode == 0
+    done = run_cli("run", "--agent", "random", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
+                   "--manip", "none", "--checkpoints", tmp_path / "none", "--out", tmp_path / "run")
+    assert done.returncode == 2 and "rationality-bedroom-B.pt" in done.stderr
+    assert not (tmp_path / "run" / "results.jsonl").exists()
+
+
+def test_runs_record_the_checkpoints_they_used(tmp_path):
+    done = run_cli("run", "--agent", "random", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
+                   "--steps", "3", "--manip", "none", "--no-images", "--out", tmp_path / "run")
+    assert done.returncode == 0, done.stderr
+    config = json.loads((tmp_path / "run" / "config.json").read_text())
+    assert config["checkpoints"] == {
+        f"rationality-livingroom-{h}.pt": file_sha256(checkpoints_dir() / f"rationality-livingroom-{h}.pt")
+        for h in HALVES}
+    row = json.loads((tmp_path / "run" / "results.jsonl").read_text().splitlines()[0])
+    assert 0.0 <= row["accuracy"] <= 100.0
+
+
+def test_bfloat16_search_scores_stay_close_to_the_float32_metric(library):
+    from haisor_bench.generators import DesignerGenerator
+
+    designer = DesignerGenerator(library)
+    layouts = [Layout(designer.scene("livingroom", 4242, i), library.parts) for i in range(8)]
+    exact = Rationality("A").regressor("livingroom").score_layouts(layouts)
+    fast = Rationality("A", bfloat16=True).regressor("livingroom").score_layouts(layouts)
+    assert np.abs(exact - fast).max() < 0.01
