@@ -111,8 +111,10 @@ class Sync2GenVAE(nn.Module):
         """(B, n_slots, 8): existence logits, then attributes."""
         return self.decoder(torch.cat([z, self.floor(floor)], dim=-1)).view(len(z), self.layout.n_slots, SLOT_FEATURES)
 
-    def loss(self, slots: torch.Tensor, floor: torch.Tensor, beta: float,
+    def loss(self, slots: torch.Tensor, floor: torch.Tensor,
              generator: torch.Generator | None = None) -> dict[str, torch.Tensor]:
+        """Per-room means of the existence cross-entropy, the squared attribute error of
+        the slots that exist, and the KL divergence of the posterior from N(0, I)."""
         mean, log_var = self.encode(slots, floor)
         z = mean + torch.randn(mean.shape, generator=generator) * torch.exp(0.5 * log_var)
         out = self.decode(z, floor)
@@ -120,8 +122,7 @@ class Sync2GenVAE(nn.Module):
         existence = F.binary_cross_entropy_with_logits(out[..., 0], exists, reduction="sum") / len(slots)
         attributes = ((out[..., 1:] - slots[..., 1:]) ** 2).sum(-1).mul(exists).sum() / len(slots)
         kl = (-0.5 * (1 + log_var - mean ** 2 - log_var.exp())).sum() / len(slots)
-        return {"existence": existence, "attributes": attributes, "kl": kl,
-                "total": existence + attributes * 10.0 + beta * kl}
+        return {"existence": existence, "attributes": attributes, "kl": kl}
 
 
 class Sync2GenGenerator:
@@ -179,8 +180,14 @@ class Sync2GenTrainConfig:
     batch_size: int = 128
     learning_rate: float = 1e-3
     weight_decay: float = 1e-4
+    existence_weight: float = 10.0
+    """the existence term outweighs the rest, so the latent encodes which objects a room has
+    (at 1 the decoder falls back to the average room and rare categories never pass 0.5)."""
+    attribute_weight: float = 10.0
+    kl_weight: float = 1.0
+    """the KL term's weight after warm-up (1: the evidence bound)."""
     kl_warmup: float = 0.3
-    """share of the epochs over which the KL weight grows from 0 to 1."""
+    """share of the epochs over which the KL weight grows from 0 to ``kl_weight``."""
     val_every: int = 10
     seed: int = 0
     threads: int = 2
@@ -205,6 +212,10 @@ def _train(train, val, cfg, net_cfg, state_path, progress, log):
     torch.manual_seed(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
     noise = torch.Generator().manual_seed(cfg.seed)
+
+    def objective(loss: dict[str, torch.Tensor], beta: float) -> torch.Tensor:
+        return cfg.existence_weight * loss["existence"] + cfg.attribute_weight * loss["attributes"] + beta * loss["kl"]
+
     layout = SlotLayout.fit(train, net_cfg.max_slots)
     net = Sync2GenVAE(layout, net_cfg)
     optimizer = torch.optim.AdamW(net.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
@@ -225,15 +236,16 @@ def _train(train, val, cfg, net_cfg, state_path, progress, log):
         epochs = progress(epochs, "sync2gen epochs")
     sums = []
     for epoch in epochs:
-        beta = min(1.0, (epoch + 1) / max(1.0, cfg.kl_warmup * cfg.epochs))
+        warm = min(1.0, (epoch + 1) / max(1.0, cfg.kl_warmup * cfg.epochs))
+        beta = cfg.kl_weight * warm
         net.train()
         order = rng.permutation(len(train))
         for step in range(steps_per_epoch):
             slots, floors = _batch(layout, [train[i] for i in order[step * cfg.batch_size:(step + 1) * cfg.batch_size]],
                                    rng)
-            loss = net.loss(slots, floors, beta, noise)
+            loss = net.loss(slots, floors, noise)
             optimizer.zero_grad(set_to_none=True)
-            loss["total"].backward()
+            objective(loss, beta).backward()
             nn.utils.clip_grad_norm_(net.parameters(), 5.0)
             optimizer.step()
             scheduler.step()
@@ -242,18 +254,18 @@ def _train(train, val, cfg, net_cfg, state_path, progress, log):
             continue
         net.eval()
         with torch.inference_mode():
-            v = net.loss(*val_batch, 1.0, torch.Generator().manual_seed(cfg.seed + 1))
+            v = net.loss(*val_batch, torch.Generator().manual_seed(cfg.seed + 1))
         train_mean = np.mean(sums, axis=0)
         sums = []
         row = {"epoch": epoch + 1, "beta": beta, "train_existence": float(train_mean[0]),
                "train_attributes": float(train_mean[1]), "train_kl": float(train_mean[2]),
                "val_existence": v["existence"].item(), "val_attributes": v["attributes"].item(),
                "val_kl": v["kl"].item(), "seconds": round(time.perf_counter() - t0, 1)}
-        # The evidence bound at full KL weight decides which weights are kept (after warm-up).
-        row["val_loss"] = row["val_existence"] + 10.0 * row["val_attributes"] + row["val_kl"]
+        # The objective at full KL weight decides which weights are kept (after warm-up).
+        row["val_loss"] = objective(v, cfg.kl_weight).item()
         history.append(row)
-        if best["state"] is None or (beta >= 1.0 and row["val_loss"] < best["loss"]):
-            best = {"loss": row["val_loss"] if beta >= 1.0 else math.inf, "epoch": epoch + 1,
+        if best["state"] is None or (warm >= 1.0 and row["val_loss"] < best["loss"]):
+            best = {"loss": row["val_loss"] if warm >= 1.0 else math.inf, "epoch": epoch + 1,
                     "state": {k: t.clone() for k, t in net.state_dict().items()}}
         if state_path is not None:
             save_state(state_path, net, optimizer, scheduler, rng, settings,

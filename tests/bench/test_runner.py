@@ -2,7 +2,7 @@ import json
 
 import pytest
 
-from haisor_bench.bench import RunSpec, Task, load_task, run_benchmark, table1, task_from_dict
+from haisor_bench.bench import RunSpec, Task, available_tasks, load_task, run_benchmark, table1, task_from_dict
 from haisor_bench.errors import InputError
 from tests.conftest import run_cli
 
@@ -70,6 +70,17 @@ def test_task_files(tmp_path):
         task_from_dict({"reward": {"colision": False}})
     result = run_cli("run", "--agent", "random", "--task", "no-such-task")
     assert result.returncode == 2 and "unknown task" in result.stderr
+
+
+@pytest.mark.parametrize("name", sorted(available_tasks()))
+def test_every_shipped_task_makes_its_scenes(name, library):
+    from haisor_bench.generators import make_source
+
+    task = load_task(name)
+    source = make_source(task.generator, library)
+    for room in task.rooms:
+        scene = source.scene(room, task.seed, 0)
+        assert scene.room_type == room and scene.objects
 
 
 def test_table_layout():

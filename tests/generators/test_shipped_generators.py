@@ -1,0 +1,40 @@
+"""The shipped generators against designer rooms: the quality bar their manifest entries
+record, measured again on rooms of another seed."""
+
+import pytest
+
+from haisor_bench.generators import make_source
+from haisor_bench.generators.learned import generator_checkpoint
+from haisor_bench.generators.stats import compare
+from haisor_bench.manifest import read_manifest
+from haisor_bench.metrics.rationality import file_sha256
+from haisor_bench.scene import ROOM_TYPES
+
+KINDS = ("atiss", "sync2gen")
+N = 40
+SEED = 2024  # neither the training seed nor the manifest's measuring seed
+
+
+@pytest.fixture(scope="module")
+def designer_rooms(library):
+    designer = make_source("designer", library)
+    return {room: [designer.scene(room, SEED, i) for i in range(N)] for room in ROOM_TYPES}
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("room", ROOM_TYPES)
+def test_generated_rooms_resemble_designer_rooms_but_have_flaws(kind, room, library, designer_rooms):
+    path = generator_checkpoint(kind, room)
+    entry = read_manifest()[path.name]
+    assert entry["sha256"] == file_sha256(path) and path.stat().st_size < 10e6
+    assert entry["command"].startswith(f"python -m haisor_bench train {kind} --room {room}")
+    source = make_source(kind, library)
+    generated = [source.scene(room, SEED, i) for i in range(N)]
+    stats = compare(generated, designer_rooms[room], library)
+    g, d = stats["generated"], stats["reference"]
+    assert stats["kl_category"] <= 0.25, stats
+    assert g["distinct_rooms"] >= 35
+    assert g["furnished_share"] >= 0.7
+    if room == "bedroom":
+        assert g["bedrooms_with_bed"] >= 0.9
+    assert g["collision"] > d["collision"]
