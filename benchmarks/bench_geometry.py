@@ -1,9 +1,16 @@
-"""Speed of the geometry core.
+"""Speed of the geometry core, and of the metrics around it.
 
-For 100 designer rooms (50 bedrooms, 50 living rooms): the time of ``compute_metrics(..., manip="none")`` against a plain
-shapely implementation of the same definitions (``shapely_reference.py``), measured in the
-same run, and their ratio (target ≥ 50×). Then the time of one environment step on a
-12-object designer living room: move one object, then read the collisions and free space (target < 1 ms).
+For 100 designer rooms (50 bedrooms, 50 living rooms):
+
+1. geometry: ``compute_metrics(..., manip="none", accuracy=False)`` (collisions, free
+   space) against a plain shapely implementation of the same definitions
+   (``shapely_reference.py``), measured in the same run, and their ratio (target ≥ 50×);
+2. the accuracy alone: regressor B scoring the same rooms one by one;
+3. ``compute_metrics`` with its default arguments (kinematic manipulation and accuracy),
+   as a loop over scenes calls it, and its parts.
+
+Then the time of one environment step on a 12-object designer living room: move one
+object, then read the collisions and free space (target < 1 ms).
 
     python -m benchmarks.bench_geometry [--rooms 100]
 """
@@ -18,8 +25,8 @@ import numpy as np
 from benchmarks import shapely_reference as ref
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators import DesignerGenerator
-from haisor_bench.geometry import SceneGeometry
-from haisor_bench.metrics import compute_metrics
+from haisor_bench.geometry import Layout, SceneGeometry, kinematic_trials
+from haisor_bench.metrics import Rationality, compute_metrics
 from haisor_bench.scene import Scene
 
 
@@ -38,30 +45,48 @@ def twelve_object_room(library: AssetLibrary) -> Scene:
     raise RuntimeError("no designer living room with 12 objects")
 
 
+def timed(fn, rooms: list[Scene]) -> float:
+    t0 = time.perf_counter()
+    for scene in rooms:
+        fn(scene)
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rooms", type=int, default=100)
     args = parser.parse_args()
-    library = AssetLibrary()
+    library = AssetLibrary.bundled()
     rooms = designer_rooms(args.rooms, library)
-    compute_metrics(rooms[0], manip="none", library=library)  # compile and warm caches
+    for scene in rooms:  # load every model and the regressors, compile the kernels
+        compute_metrics(scene, library=library)
 
-    t0 = time.perf_counter()
-    ours = [compute_metrics(s, manip="none", library=library) for s in rooms]
-    t_ours = time.perf_counter() - t0
+    t_ours = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), rooms)
     t0 = time.perf_counter()
     theirs = [(ref.collisions(s, library), ref.free_space(s, library)) for s in rooms]
     t_ref = time.perf_counter() - t0
+    ours = [compute_metrics(s, manip="none", accuracy=False, library=library) for s in rooms]
 
     same = sum((m["n_wall"], m["n_obj"]) == c for m, (c, _) in zip(ours, theirs))
     close = sum(abs(m["free_space"] - f[1]) <= 0.02 for m, (_, f) in zip(ours, theirs))
     parts = np.mean([sum(len(library.parts(o)) for o in s.objects) for s in rooms])
-    print(f"rooms: {len(rooms)}  mean objects: {np.mean([len(s.objects) for s in rooms]):.1f}  "
-          f"mean parts: {parts:.1f}")
-    print(f"compute_metrics(manip='none'): {t_ours / len(rooms) * 1e3:8.2f} ms per room")
-    print(f"shapely reference:            {t_ref / len(rooms) * 1e3:8.2f} ms per room")
-    print(f"speed-up (reference / ours):  {t_ref / t_ours:8.1f}x   (target >= 50x)")
-    print(f"agreement: collisions equal in {same}/{len(rooms)}, free space within 0.02 in {close}/{len(rooms)}")
+    n = len(rooms)
+    print(f"rooms: {n}  mean objects: {np.mean([len(s.objects) for s in rooms]):.1f}  mean parts: {parts:.1f}")
+    print("geometry (collisions and free space):")
+    print(f"  compute_metrics(manip='none', accuracy=False): {t_ours / n * 1e3:8.2f} ms per room")
+    print(f"  shapely reference:                             {t_ref / n * 1e3:8.2f} ms per room")
+    print(f"  speed-up (reference / ours):                   {t_ref / t_ours:8.1f}x   (target >= 50x)")
+    print(f"  agreement: collisions equal in {same}/{n}, free space within 0.02 in {close}/{n}")
+
+    accuracy = Rationality("B")
+    t_acc = timed(lambda s: accuracy(Layout(s, library.parts), s.room_type), rooms)
+    t_kin = timed(lambda s: kinematic_trials(Layout(s, library.parts)), rooms)
+    t_default = timed(compute_metrics, rooms)
+    print("the other metrics, per room:")
+    print(f"  accuracy (regressor B, one room at a time):    {t_acc / n * 1e3:8.2f} ms")
+    print(f"  kinematic manipulation proxy:                  {t_kin / n * 1e3:8.2f} ms")
+    print(f"  compute_metrics(scene), default arguments:     {t_default / n * 1e3:8.2f} ms "
+          f"({n} calls: {t_default:.2f} s)")
 
     room = twelve_object_room(library)
     geo = SceneGeometry.from_scene(room, library.parts)

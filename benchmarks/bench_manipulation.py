@@ -21,7 +21,10 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators import make_source
 from haisor_bench.geometry import Layout, kinematic_trials
-from haisor_bench.sim import Humanoid, PhysicsConfig, build_world, run_trial
+from haisor_bench.sim import PhysicsConfig
+from haisor_bench.sim.humanoid import Humanoid
+from haisor_bench.sim.trial import run_trial
+from haisor_bench.sim.world import build_world
 
 SOURCES = ("designer", "perturbed:designer")
 

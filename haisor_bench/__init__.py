@@ -1,8 +1,10 @@
 """haisor-bench: a benchmark suite for human-aware indoor scene optimization.
 
 Data flows one way through the subpackages:
-``scene`` → ``assets`` → ``geometry`` → ``raster`` → ``sim`` → ``metrics`` → ``env``
-→ ``agents`` → ``generators`` → ``bench`` → ``cli``. Lower layers never import higher ones.
+``scene`` → ``assets`` → ``geometry`` → ``raster`` → ``sim`` → ``metrics`` → ``generators``
+→ ``env`` → ``agents`` → ``bench`` → ``cli``. Lower layers never import higher ones; beneath
+them all are the shared pieces (errors, paths, the registry type, typed settings, the
+manifest and ``training``).
 
 Importing the package registers the Gymnasium environment ``haisor_bench/SceneOpt-v0``
 (by name only: nothing else is imported until it is made).
@@ -13,4 +15,4 @@ import gymnasium
 __version__ = "0.1.0"
 
 if "haisor_bench/SceneOpt-v0" not in gymnasium.registry:
-    gymnasium.register("haisor_bench/SceneOpt-v0", entry_point="haisor_bench.bench.gym_entry:make_scene_opt")
+    gymnasium.register("haisor_bench/SceneOpt-v0", entry_point="haisor_bench.env.scene_opt:SceneOptEnv")

@@ -3,6 +3,7 @@ checkpoint the command, seed, data and metrics that produced it, and its hash.""
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 from typing import Any
@@ -14,6 +15,10 @@ MANIFEST = "manifest.json"
 
 def checkpoints_dir() -> Path:
     return assets_dir() / "checkpoints"
+
+
+def file_sha256(path: Path) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def read_manifest(folder: Path | None = None) -> dict[str, Any]:

@@ -55,6 +55,10 @@ class Registry(Generic[T]):
         hint = f"; did you mean {close[0]!r}?" if close else ""
         return f"unknown {self.kind} {name!r}{hint} (known: {', '.join(known) or 'none'})"
 
+    def entries(self) -> list[T]:
+        """The entries in the order they were registered."""
+        return list(self._entries.values())
+
     def description(self, name: str) -> str:
         return self._descriptions[name]
 

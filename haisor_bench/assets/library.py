@@ -4,7 +4,7 @@ default, or the real data set), with our category for each and cached loading.""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from pathlib import Path
 
 from haisor_bench.assets.partnet import AssetModel, load_partnet_model, read_json
@@ -38,6 +38,12 @@ class AssetLibrary:
             raise AssetError(f"{self.directory}: asset library folder does not exist")
         self._models: dict[str, AssetModel] = {}
         self._parts: dict[tuple, tuple[Part, ...]] = {}
+
+    @staticmethod
+    def bundled() -> AssetLibrary:
+        """The bundled library, one instance per process: what every function given no
+        library uses, so that models load once however often it is called."""
+        return _bundled()
 
     @cached_property
     def infos(self) -> dict[str, ModelInfo]:
@@ -74,6 +80,11 @@ class AssetLibrary:
             else:
                 self._parts[key] = self.model(obj.asset).scaled(obj.size)
         return self._parts[key]
+
+
+@cache
+def _bundled() -> AssetLibrary:
+    return AssetLibrary()
 
 
 def read_model_info(model_dir: Path) -> ModelInfo:

@@ -1,5 +1,5 @@
-"""Triangle meshes: Wavefront OBJ reading and writing, and the primitives the furniture
-builder is made of."""
+"""Triangle meshes: Wavefront OBJ reading (trimesh) and writing, and the primitives the
+furniture builder is made of."""
 
 from __future__ import annotations
 
@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import trimesh
+
+from haisor_bench.errors import AssetError
 
 
 @dataclass(frozen=True)
@@ -23,28 +26,21 @@ class Mesh:
         return 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
 
 
-def read_obj(path: Path, faces: bool = True) -> Mesh:
-    """Read vertices (and triangulated faces) of an OBJ file. Texture and normal indices
-    ("f 1/2/3 ...") and negative indices are understood; polygons are fanned."""
-    vertex_rows: list[str] = []
-    face_rows: list[list[str]] = []
-    with open(path, encoding="utf-8", errors="replace") as fh:
-        for line in fh:
-            if line.startswith("v "):
-                vertex_rows.append(line[2:])
-            elif faces and line.startswith("f "):
-                face_rows.append(line[2:].split())
-    if vertex_rows:
-        vertices = np.array([row.split()[:3] for row in vertex_rows], dtype=float)
-    else:
-        vertices = np.zeros((0, 3))
-    tris: list[tuple[int, int, int]] = []
-    n = len(vertices)
-    for row in face_rows:
-        idx = [int(tok.split("/")[0]) for tok in row]
-        idx = [i - 1 if i > 0 else n + i for i in idx]
-        tris.extend((idx[0], idx[k], idx[k + 1]) for k in range(1, len(idx) - 1))
-    return Mesh(vertices, np.array(tris, dtype=np.int64).reshape(-1, 3))
+def read_obj(path: Path) -> Mesh:
+    """Vertices and triangles of a Wavefront OBJ file, read with trimesh in the file's own
+    vertex order (polygons are triangulated; texture and normal indices are ignored). A
+    file trimesh cannot read is an ``AssetError`` naming it."""
+    try:
+        mesh = trimesh.load(path, file_type="obj", process=False, force="mesh", maintain_order=True)
+        vertices = np.asarray(mesh.vertices, dtype=float)
+        faces = np.asarray(mesh.faces, dtype=np.int64).reshape(-1, 3)
+        if len(vertices) and (vertices.ndim != 2 or vertices.shape[1] != 3):
+            raise ValueError("vertices need three coordinates")
+        if not np.isfinite(vertices).all():
+            raise ValueError("a vertex coordinate is not finite")
+    except Exception as exc:  # noqa: BLE001 - a malformed mesh is bad input, whatever trimesh raises
+        raise AssetError(f"{path}: not a readable OBJ mesh ({type(exc).__name__}: {exc})") from None
+    return Mesh(vertices.reshape(-1, 3), faces)
 
 
 def write_obj(path: Path, mesh: Mesh, comment: str) -> None:

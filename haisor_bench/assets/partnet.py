@@ -99,7 +99,7 @@ def load_partnet_model(model_dir: str | Path, category: str | None = None) -> As
 
     frames = mesh_frames(urdf)
     links = []  # (name, entry, joint, closed-state vertices in the mesh frame)
-    for name, mesh in rest_link_meshes(urdf, urdf_path, faces=False).items():
+    for name, mesh in rest_link_meshes(urdf, urdf_path).items():
         entry = annotations.get(name, {})
         joint = _mesh_joint(urdf, name, entry, frames, urdf_path)
         links.append((name, entry, joint, rest_to_closed(joint, mesh.vertices)))
@@ -138,7 +138,7 @@ def mesh_frames(urdf: Urdf) -> dict[str, Transform]:
     return {name: mesh_from_base @ t for name, t in urdf.link_frames().items()}
 
 
-def link_visual_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, list[Mesh]]:
+def link_visual_meshes(urdf: Urdf, urdf_path: Path) -> dict[str, list[Mesh]]:
     """Every visual mesh of every link, at rest, in the mesh frame."""
     frames = mesh_frames(urdf)
     out = {}
@@ -147,7 +147,7 @@ def link_visual_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, li
         for vis in visuals:
             if not vis.mesh.is_file():
                 raise AssetError(f"{urdf_path}: link {name!r}: missing mesh {vis.mesh.name}")
-            mesh = read_obj(vis.mesh, faces=faces)
+            mesh = read_obj(vis.mesh)
             if len(mesh.vertices):
                 meshes.append(Mesh(frames[name].apply(vis.origin.apply(mesh.vertices * vis.scale)), mesh.faces))
         if meshes:
@@ -155,11 +155,11 @@ def link_visual_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, li
     return out
 
 
-def rest_link_meshes(urdf: Urdf, urdf_path: Path, faces: bool) -> dict[str, Mesh]:
+def rest_link_meshes(urdf: Urdf, urdf_path: Path) -> dict[str, Mesh]:
     """The visual geometry of every link with any, at rest, in the mesh frame, one mesh
     per link."""
     out = {}
-    for name, meshes in link_visual_meshes(urdf, urdf_path, faces).items():
+    for name, meshes in link_visual_meshes(urdf, urdf_path).items():
         offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
         out[name] = Mesh(np.concatenate([m.vertices for m in meshes]),
                          np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]))
@@ -180,7 +180,7 @@ def canonical_mesh(model: AssetModel) -> Mesh:
     urdf_path = model.path / "mobility.urdf"
     joints = {p.link: p.joint for p in model.parts}
     vertices, faces, offset = [], [], 0
-    for link, mesh in rest_link_meshes(parse_urdf(urdf_path), urdf_path, faces=True).items():
+    for link, mesh in rest_link_meshes(parse_urdf(urdf_path), urdf_path).items():
         v = rest_to_closed(joints.get(link), model.mesh_to_canonical.apply(mesh.vertices))
         vertices.append(v)
         faces.append(mesh.faces + offset)

@@ -10,14 +10,9 @@ import numpy as np
 from scipy import stats
 
 from haisor_bench.errors import InputError
+from haisor_bench.metrics import table_metrics
 from haisor_bench.scene.io import write_text_atomic
 
-COLUMNS = (
-    ("accuracy", "Accuracy (%, ↑)"),
-    ("collision", "Collision (↓)"),
-    ("free_space", "Free Space (↑)"),
-    ("movable_manipulation", "Movable Manipulation (↑)"),
-)
 ROOM_TITLES = {"bedroom": "Bedroom", "livingroom": "Living Room"}
 
 
@@ -37,8 +32,8 @@ def summarize(rows: list[dict]) -> dict[tuple[str, str, str], tuple[float, float
     groups: dict[tuple[str, str], list[dict]] = {}
     for row in rows:
         groups.setdefault((row["agent"], row["room_type"]), []).append(row)
-    return {(agent, room, key): mean_ci(r[key] for r in group)
-            for (agent, room), group in groups.items() for key, _ in COLUMNS}
+    return {(agent, room, m.name): mean_ci(r[m.name] for r in group)
+            for (agent, room), group in groups.items() for m in table_metrics()}
 
 
 def _cell(stat: tuple[float, float, int], digits: int) -> str:
@@ -54,16 +49,17 @@ def table1(rows: list[dict]) -> str:
     summary = summarize(rows)
     agents = ["input"] + sorted({r["agent"] for r in rows} - {"input"}, key=_first_seen(rows))
     rooms = [r for r in ROOM_TITLES if any(row["room_type"] == r for row in rows)]
-    head = ["Agent"] + [f"{ROOM_TITLES[room]}: {title}" for room in rooms for _, title in COLUMNS]
+    columns = table_metrics()
+    head = ["Agent"] + [f"{ROOM_TITLES[room]}: {m.heading}" for room in rooms for m in columns]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for agent in agents:
-        if not any((agent, room, "collision") in summary for room in rooms):
+        if not any((agent, room, columns[0].name) in summary for room in rooms):
             continue
         cells = [agent if agent != "input" else "Original (input)"]
         for room in rooms:
-            for key, _ in COLUMNS:
-                stat = summary.get((agent, room, key), (math.nan, math.nan, 0))
-                cells.append(_cell(stat, 1 if key == "accuracy" else 2))
+            for m in columns:
+                stat = summary.get((agent, room, m.name), (math.nan, math.nan, 0))
+                cells.append(_cell(stat, m.digits))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -86,7 +82,27 @@ def write_report(rows: list[dict], path: Path, title: str) -> None:
             "half-width (Student's t); movable manipulation averages the scenes that have movable",
             "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
             "of the designer rooms than regressor A, which gives the agents' reward).", "", table1(rows), ""]
+    failures = failure_table(rows)
+    if failures:
+        text += ["Failed scenes (left out of the means; each row's `error` and the run's `errors/` say why):", "",
+                 failures, ""]
     write_text_atomic(path, "\n".join(text))
+
+
+def failure_table(rows: list[dict]) -> str:
+    """Markdown table of failed scenes per agent and room type; empty when none failed."""
+    if not any(r.get("status") == "failed" for r in rows):
+        return ""
+    rooms = [r for r in ROOM_TITLES if any(row["room_type"] == r for row in rows)]
+    lines = ["| Agent | " + " | ".join(ROOM_TITLES[r] for r in rooms) + " |", "|" + "---|" * (len(rooms) + 1)]
+    for agent in sorted({r["agent"] for r in rows}, key=_first_seen(rows)):
+        cells = []
+        for room in rooms:
+            mine = [r for r in rows if r["agent"] == agent and r["room_type"] == room]
+            failed = sum(r.get("status") == "failed" for r in mine)
+            cells.append(f"{failed} of {len(mine)}")
+        lines.append(f"| {agent} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def merge_runs(sources: list[tuple[Path, list[dict]]]) -> list[dict]:

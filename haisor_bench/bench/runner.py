@@ -3,20 +3,24 @@
 A run directory holds ``config.json`` (everything needed to repeat the run),
 ``results.jsonl`` (one row per scene × agent, the input scene's row included, appended as
 each scene finishes), ``report.md`` (the paper's Table 1 layout), ``images/`` (before and
-after pictures), ``scenes/`` (the optimised scenes) and ``actions/`` (every step taken).
+after pictures), ``scenes/`` (the optimised scenes), ``actions/`` (every step taken) and,
+for scenes that failed, ``errors/`` (the traceback).
+
+A scene fails alone: an exception in its generator, its evaluation (a physics trial) or
+its episode (the agent's ``reset`` or ``act``, the environment's reward) becomes a row
+with ``status: "failed"``, the stage and the error's last line, and the run goes on.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
-import multiprocessing
 import os
 import platform
 import sys
-import time
+import traceback
 import zlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime, timezone
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -24,26 +28,25 @@ from pathlib import Path
 from tqdm import tqdm
 
 from haisor_bench import __version__
-from haisor_bench.agents import agent_name, load_agent
+from haisor_bench.agents import agent_name, load_agent, make_agent, resolve_settings, run_episode
 from haisor_bench.assets import AssetLibrary
+from haisor_bench.bench.executors import Executor, SerialExecutor
 from haisor_bench.bench.report import write_report
 from haisor_bench.bench.tasks import Task
-from haisor_bench.env import EnvConfig, SceneOptEnv
+from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
-from haisor_bench.metrics import Rationality, compute_metrics, native_bfloat16
-from haisor_bench.metrics.rationality import file_sha256
+from haisor_bench.manifest import file_sha256
+from haisor_bench.metrics import METRICS, Rationality, compute_metrics, native_bfloat16
 from haisor_bench.raster import render_scenes
 from haisor_bench.scene import save_scene
 from haisor_bench.scene.io import write_text_atomic
-
-METRIC_FIELDS = ("accuracy", "collision", "n_wall", "n_obj", "free_space", "movable_manipulation",
-                 "n_movable")
 
 
 @dataclass(frozen=True)
 class RunSpec:
     task: Task
+    """The task, with the agent's settings in ``task.agent``."""
     agent: str
     out: Path
     assets: str | None = None
@@ -56,15 +59,18 @@ def episode_seed(task_seed: int, room: str, index: int) -> int:
     return zlib.crc32(f"{task_seed}/{room}/{index}".encode())
 
 
-class _Context:
-    """What a worker builds once: the library, the scene source and the agent class."""
+class RunContext:
+    """What a worker builds once: the library, the scene source, the agent class and the
+    regressors. Building it checks the run's inputs (agent, settings, generator, library,
+    checkpoints), so a bad one stops the run before any scene."""
 
     def __init__(self, spec: RunSpec):
         self.spec = spec
-        self.library = AssetLibrary(spec.assets)
+        self.library = AssetLibrary(spec.assets) if spec.assets else AssetLibrary.bundled()
         self.source = make_source(spec.task.generator, self.library)
         self.agent_cls = load_agent(spec.agent)
         self.agent_name = agent_name(self.agent_cls, spec.agent)
+        self.settings = resolve_settings(self.agent_cls, spec.task.agent, self.agent_name)  # bad ones fail here
         folder = Path(spec.checkpoints) if spec.checkpoints else None
         self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
         self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
@@ -78,78 +84,79 @@ class _Context:
         used = [self.accuracy] + ([self.reward_rationality] if self.spec.task.reward.rationality else [])
         return {path.name: file_sha256(path) for r in used for path in r.paths(self.spec.task.rooms).values()}
 
-
-_WORKER: _Context | None = None  # one per worker process, set by its initializer
-
-
-def _init_worker(spec: RunSpec) -> None:
-    global _WORKER
-    _WORKER = _Context(spec)
+    def evaluate(self, scene, seed: int) -> dict:
+        task = self.spec.task
+        return compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
+                               seed=seed, library=self.library, rationality=self.accuracy, physics=task.physics,
+                               trial=task.trial)
 
 
-def _job(job: tuple[str, int]) -> list[dict]:
-    return run_scene(_WORKER, *job)
-
-
-def run_scene(ctx: _Context, room: str, index: int) -> list[dict]:
+def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
     """Evaluate one scene, let the agent optimise it, evaluate the result; write the
-    pictures, the optimised scene and the action log; return the two result rows."""
-    task = ctx.spec.task
+    pictures, the optimised scene and the action log; return the input's row and the
+    agent's."""
+    room, index = job
+    task, out = ctx.spec.task, ctx.spec.out
     seed = episode_seed(task.seed, room, index)
-    scene = ctx.source.scene(room, task.seed, index)
-
-    def evaluate(s):
-        return compute_metrics(s, manip=task.manip, free_space_sampling=task.free_space_sampling,
-                               seed=seed, library=ctx.library, rationality=ctx.accuracy)
-
-    before = evaluate(scene)
-    env = SceneOptEnv(scene=scene, library=ctx.library,
-                      config=EnvConfig(max_steps=task.steps, manipulation=task.manip,
-                                       free_space_sampling=task.free_space_sampling),
-                      reward=task.reward, rationality=ctx.reward_rationality)
-    env.reset(seed=seed)
-    agent = ctx.agent_cls()
-    t0 = time.perf_counter()
-    agent.reset(env, seed)
-    log, total, stopped, illegal = [], 0.0, False, 0
-    while True:
-        action = int(agent.act(env))
-        _, reward, terminated, truncated, info = env.step(action)
-        total += reward
-        illegal += info["illegal"]
-        log.append({"step": env.steps, "action": action, "reward": reward,
-                    "collision": info["collision"], "free_space": info["free_space"],
-                    "illegal": info["illegal"]})
-        if terminated or truncated:
-            stopped = terminated
-            break
-    elapsed = time.perf_counter() - t0
-    after_scene = env.scene
-    after = evaluate(after_scene)
-    out = ctx.spec.out
+    common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
+              "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip}
+    try:
+        scene = ctx.source.scene(room, task.seed, index)
+    except Exception as exc:  # noqa: BLE001 - a scene fails alone
+        return [_failed(common, agent, "generator", exc, out) for agent in ("input", ctx.agent_name)]
+    common["scene_id"] = scene.id
+    try:
+        before = ctx.evaluate(scene, seed)
+        input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0, "wall_time_s": 0.0}
+    except Exception as exc:  # noqa: BLE001
+        before, input_row = None, _failed(common, "input", "evaluation", exc, out)
+    try:
+        env = SceneOptEnv(scene=scene, library=ctx.library, config=task.env, reward=task.reward,
+                          physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
+        episode = run_episode(env, make_agent(ctx.agent_cls, ctx.settings, ctx.agent_name), seed)
+        after_scene = env.scene
+    except Exception as exc:  # noqa: BLE001
+        return [input_row, _failed(common, ctx.agent_name, "episode", exc, out)]
     save_scene(after_scene, out / "scenes" / f"{scene.id}.json")
-    write_text_atomic(out / "actions" / f"{scene.id}.json", json.dumps(log) + "\n")
+    write_text_atomic(out / "actions" / f"{scene.id}.json", json.dumps(episode.log()) + "\n")
+    try:
+        after = ctx.evaluate(after_scene, seed)
+    except Exception as exc:  # noqa: BLE001
+        return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, out)]
     if ctx.spec.images:
         render_scenes([scene, after_scene], ctx.library.parts, out / "images" / f"{scene.id}.png",
-                      titles=[f"input · collision {before['collision']}",
+                      titles=[f"input · collision {before['collision'] if before else '?'}",
                               f"{ctx.agent_name} · collision {after['collision']}"])
-    common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
-              "scene_id": scene.id, "seed": seed, "manip": task.manip}
-    moves = len(log) - (1 if stopped else 0)
-    return [
-        {**common, "agent": "input", **{k: before[k] for k in METRIC_FIELDS}, "steps": 0,
-         "wall_time_s": 0.0},
-        {**common, "agent": ctx.agent_name, **{k: after[k] for k in METRIC_FIELDS}, "steps": moves,
-         "illegal_actions": illegal, "return": total, "wall_time_s": elapsed},
-    ]
+    agent_row = {**common, "agent": ctx.agent_name, "status": "ok", **_metrics(after), "steps": episode.moves,
+                 "illegal_actions": episode.illegal, "return": episode.total_return,
+                 "stop_reason": episode.stop_reason, "wall_time_s": episode.wall_time_s}
+    return [input_row, agent_row]
 
 
-def run_benchmark(spec: RunSpec, workers: int = 1, backend: str = "local", resume: bool = False,
+def _metrics(values: dict) -> dict:
+    return {m.name: values[m.name] for m in METRICS.entries()}
+
+
+def _failed(common: dict, agent: str, stage: str, exc: Exception, out: Path) -> dict:
+    """The row of a scene that failed at ``stage``; the traceback goes to ``errors/``."""
+    error = traceback.format_exception_only(exc)[-1].strip()
+    text = "".join(traceback.format_exception(exc))
+    write_text_atomic(out / "errors" / f"{common['scene_id']}.{agent}.txt", f"{stage}: {text}")
+    return {**common, "agent": agent, "status": "failed", "stage": stage, "error": error,
+            **{m.name: None for m in METRICS.entries()}}
+
+
+def failed_rows(rows: list[dict]) -> list[dict]:
+    return [r for r in rows if r.get("status") == "failed"]
+
+
+def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool = False,
                   show_progress: bool = True, command: list[str] | None = None) -> Path:
-    """Run ``spec`` and return the run directory."""
+    """Run ``spec`` on ``executor`` (default: serial) and return the run directory."""
+    executor = executor or SerialExecutor()
     out = spec.out
     results = out / "results.jsonl"
-    ctx = _Context(spec)  # fails here, with one message, on a bad agent, generator or library
+    ctx = RunContext(spec)  # fails here, with one message, on a bad agent, generator or library
     config = _config(spec, ctx, command)
     done: set[tuple[str, int]] = set()
     if results.exists() and results.stat().st_size:
@@ -159,7 +166,7 @@ def run_benchmark(spec: RunSpec, workers: int = 1, backend: str = "local", resum
         previous = json.loads((out / "config.json").read_text(encoding="utf-8"))
         if previous.get("task") != config["task"] or previous.get("agent") != config["agent"]:
             raise InputError(f"{out}: --resume with another task or agent than the run there")
-        rows = _read_rows(results)
+        rows = read_rows(out)
         done = {(r["room_type"], r["scene_index"]) for r in rows if r["agent"] != "input"}
         # Keep complete scenes only: a kill may have cut the last line or a scene's rows.
         kept = [r for r in rows if (r["room_type"], r["scene_index"]) in done]
@@ -171,45 +178,21 @@ def run_benchmark(spec: RunSpec, workers: int = 1, backend: str = "local", resum
     bar = tqdm(total=len(jobs), unit="scene", desc=f"{spec.agent} on {spec.task.name}",
                disable=not show_progress, file=sys.stderr, dynamic_ncols=True)
     with open(results, "a", encoding="utf-8") as fh:
-        for rows in _execute(ctx, jobs, workers, backend):
+        for rows in executor.map(run_scene, jobs, setup=RunContext, setup_arg=spec, ordered=False):
             for row in rows:
                 fh.write(json.dumps(row) + "\n")
             fh.flush()
             os.fsync(fh.fileno())
             bar.update(1)
     bar.close()
-    write_report(_read_rows(results), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
+    write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
     return out
 
 
-def _execute(ctx: _Context, jobs, workers: int, backend: str):
-    spec = ctx.spec
-    if backend not in ("local", "ray"):
-        raise InputError(f"unknown backend {backend!r} (local or ray)")
-    if backend == "local" and workers <= 1:
-        for job in jobs:
-            yield run_scene(ctx, *job)
-        return
-    if backend == "ray":
-        try:
-            from ray.util.multiprocessing import Pool
-        except ImportError:
-            raise InputError("--backend ray needs ray installed (pip install 'ray[default]'); "
-                             "--backend local runs on this machine") from None
-        pool = Pool(processes=workers, initializer=_init_worker, initargs=(spec,))
-    else:
-        # Fresh interpreters: no state shared with the parent (and none of its threads).
-        pool = multiprocessing.get_context("spawn").Pool(workers, _init_worker, (spec,))
-    try:
-        yield from pool.imap_unordered(_job, jobs)
-    finally:
-        pool.terminate()
-        pool.join()
-
-
-def _read_rows(path: Path) -> list[dict]:
+def read_rows(out: Path) -> list[dict]:
+    """The result rows of a run directory."""
     rows = []
-    for line in path.read_text(encoding="utf-8").splitlines():
+    for line in (out / "results.jsonl").read_text(encoding="utf-8").splitlines():
         if line.strip():
             try:
                 rows.append(json.loads(line))
@@ -218,11 +201,12 @@ def _read_rows(path: Path) -> list[dict]:
     return rows
 
 
-def _config(spec: RunSpec, ctx: _Context, command) -> dict:
+def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
     library = ctx.library
     return {
-        "task": spec.task.to_dict(),
+        "task": replace(spec.task, agent=ctx.settings).to_dict(),  # the agent's settings as typed
         "agent": spec.agent,
+        "agent_name": ctx.agent_name,
         "assets": str(library.directory),
         "asset_library_sha256": library_fingerprint(library.directory),
         "command": command or [],
@@ -244,7 +228,7 @@ def library_fingerprint(directory: Path) -> str:
 
 def _versions() -> dict:
     out = {"haisor_bench": __version__, "python": platform.python_version()}
-    for package in ("numpy", "torch", "sapien", "mani-skill", "gymnasium", "torch-geometric", "numba"):
+    for package in ("numpy", "torch", "sapien", "mani-skill", "gymnasium", "torch-geometric", "numba", "trimesh"):
         try:
             out[package] = version(package)
         except PackageNotFoundError:

@@ -1,21 +1,31 @@
 """Benchmark tasks: where the scenes come from, how many, and how they are scored.
 
-A task file is TOML with the fields of ``Task`` (``tasks/*.toml``); a ``[reward]`` table
-sets fields of ``RewardConfig`` (the ablation switches of Table 3). Unknown keys are errors.
+A task file is TOML (``tasks/*.toml``): the top-level keys are the fields of ``Task``
+(``generator``, ``rooms``, ``scenes``, ``seed``), and strict tables set the configs passed
+down: ``[env]`` (``EnvConfig``: step budget, manipulation fidelity, free-space sampling),
+``[reward]`` (``RewardConfig``: the ablation switches of Table 3), ``[physics]``
+(``PhysicsConfig``), ``[trial]`` (``TrialConfig``) and ``[agent]`` (the agent's settings,
+checked against the agent when a run starts). A misspelt key is an error.
 """
 
 from __future__ import annotations
 
 import tomllib
-from dataclasses import asdict, dataclass, field, fields, replace
+import typing
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
+from typing import Any
 
-from haisor_bench.env import RewardConfig
+from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.errors import InputError
-from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
+from haisor_bench.generators import DEFAULT_GENERATOR
 from haisor_bench.paths import repo_root
 from haisor_bench.registry import Registry
-from haisor_bench.scene import ROOM_TYPES
+from haisor_bench.scene import ROOM_TYPES, RoomType
+from haisor_bench.sim.config import PhysicsConfig, TrialConfig
+from haisor_bench.typed import coerce, dataclass_from_mapping, to_plain
+
+TABLES = {"env": EnvConfig, "reward": RewardConfig, "physics": PhysicsConfig, "trial": TrialConfig}
 
 
 @dataclass(frozen=True)
@@ -23,58 +33,53 @@ class Task:
     """One benchmark task."""
 
     name: str = "custom"
-    generator: str = "designer"
+    generator: str = DEFAULT_GENERATOR
     """Scene source (``--gen``)."""
-    rooms: tuple[str, ...] = ROOM_TYPES
+    rooms: tuple[RoomType, ...] = ROOM_TYPES
     """Room types, each with its own column group in the report."""
     scenes: int = 10
     """Scenes per room type: indices 0 … scenes − 1 of the source."""
     seed: int = 0
     """Seed of the scene source and of every agent episode."""
-    steps: int = 80
-    """Step budget of an episode (§7.2)."""
-    manip: str = "physics"
-    """Fidelity of movable manipulation in the evaluation and the final reward: the SAPIEN
-    humanoid (physics, the reference) or the fast proxy (kinematic)."""
-    free_space_sampling: str = "random"
+    env: EnvConfig = field(default_factory=EnvConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    trial: TrialConfig = field(default_factory=TrialConfig)
+    agent: dict[str, Any] = field(default_factory=dict)
+    """Settings of the agent that runs the task (``--agent-arg`` adds to and overrides them)."""
 
     def __post_init__(self):
         bad = [r for r in self.rooms if r not in ROOM_TYPES]
         if bad:
             raise InputError(f"task {self.name}: unknown room type {bad[0]!r} (known: {', '.join(ROOM_TYPES)})")
-        if self.scenes < 1 or self.steps < 1:
+        if self.scenes < 1 or self.env.steps < 1:
             raise InputError(f"task {self.name}: scenes and steps must be positive")
-        if self.manip not in MANIPULATION_LEVELS:
-            raise InputError(f"task {self.name}: manip must be one of {', '.join(MANIPULATION_LEVELS)}")
-        if self.free_space_sampling not in FREE_SPACE_SAMPLING:
-            raise InputError(f"task {self.name}: free_space_sampling must be random or center")
 
     def to_dict(self) -> dict:
-        data = asdict(self)
-        data["rooms"] = list(self.rooms)
-        return data
+        return to_plain(self)
 
 
 def task_from_dict(data: dict, source: str = "<task>") -> Task:
     """A task from a decoded file, strictly: a misspelt key is an error."""
     data = dict(data)
-    reward = data.pop("reward", {})
-    known = {f.name for f in fields(Task)} - {"reward"}
-    for key in data:
+    values: dict[str, Any] = {}
+    for table, cls in TABLES.items():
+        if table in data:
+            values[table] = dataclass_from_mapping(cls, data.pop(table), f"{source}: [{table}]")
+    agent = data.pop("agent", {})
+    if not isinstance(agent, dict):
+        raise InputError(f"{source}: [agent] must be a table of settings")
+    values["agent"] = agent
+    if isinstance(data.get("rooms"), str):
+        data["rooms"] = [data["rooms"]]
+    hints = typing.get_type_hints(Task)
+    known = [f.name for f in fields(Task) if f.name not in TABLES and f.name != "agent"]
+    for key, value in data.items():
         if key not in known:
-            raise InputError(f"{source}: unknown task key {key!r} (known: {', '.join(sorted(known))})")
-    reward_known = {f.name for f in fields(RewardConfig)}
-    for key in reward:
-        if key not in reward_known:
-            raise InputError(f"{source}: unknown [reward] key {key!r} (known: {', '.join(sorted(reward_known))})")
-    if "rooms" in data:
-        rooms = data["rooms"]
-        data["rooms"] = (rooms,) if isinstance(rooms, str) else tuple(rooms)
-    try:
-        return Task(**data, reward=RewardConfig(**reward))
-    except TypeError as exc:
-        raise InputError(f"{source}: {exc}") from None
+            tables = ", ".join(f"[{t}]" for t in (*TABLES, "agent"))
+            raise InputError(f"{source}: unknown task key {key!r} (known: {', '.join(known)}; tables: {tables})")
+        values[key] = coerce(value, hints[key], f"{source}: {key}")
+    return Task(**values)
 
 
 def tasks_dir() -> Path:
@@ -102,7 +107,7 @@ def load_task(spec: str | Path) -> Task:
         path = _discover().get(str(spec))
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise InputError(f"{path}: cannot read task: {exc}") from None
     data.setdefault("name", path.stem)
     return task_from_dict(data, str(path))
@@ -114,5 +119,13 @@ def available_tasks() -> dict[str, str]:
 
 
 def override(task: Task, **changes) -> Task:
-    """The task with the given fields replaced (None leaves a field as it is)."""
-    return replace(task, **{k: v for k, v in changes.items() if v is not None})
+    """The task with the given fields replaced (None leaves a field as it is); ``steps``,
+    ``manip`` and ``free_space_sampling`` go to its ``env``, ``agent`` settings are added
+    to the task's own."""
+    changes = {k: v for k, v in changes.items() if v is not None}
+    env = {k: changes.pop(k) for k in ("steps", "manip", "free_space_sampling") if k in changes}
+    if env:
+        changes["env"] = replace(task.env, **env)
+    if "agent" in changes:
+        changes["agent"] = {**task.agent, **changes["agent"]}
+    return replace(task, **changes)

@@ -1,7 +1,7 @@
 """The command line: ``python -m haisor_bench SUBCOMMAND ...``.
 
-Exit status 0 on success, 2 on bad input (one line on stderr, no traceback), 1 on an
-internal failure.
+Exit status 0 on success, 2 on bad input (one line on stderr, no traceback), 3 when a run
+finished but some scenes failed, 1 on an internal failure, 130 on interrupt.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ import traceback
 
 from haisor_bench import __version__
 from haisor_bench.cli import (
-    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd,
-    run_cmd, stats_cmd, trace_cmd, train_cmd, validate_cmd,
+    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
+    trace_cmd, train_cmd, validate_cmd,
 )
 from haisor_bench.errors import HaisorError, InputError
 
@@ -56,8 +56,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
         args = parser.parse_args(argv)
+        args.command_line = ["python", "-m", "haisor_bench", *argv]  # what manifests and run configs record
         if args.command is None:
             parser.print_help()
             return 2

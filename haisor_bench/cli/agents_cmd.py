@@ -1,18 +1,30 @@
-"""``agents``: every agent that can be named, with what it does."""
+"""``agents [NAME]``: every agent that can be named, with what it does; one agent's
+settings."""
 
 from __future__ import annotations
 
-from haisor_bench.agents import available_agents
+import inspect
+
+from haisor_bench.agents import available_agents, describe_settings, load_agent
 
 
 def configure(parser) -> None:
-    pass
+    parser.add_argument("name", nargs="?", default=None, metavar="NAME",
+                        help="show this agent's description and settings")
 
 
 def run(args) -> int:
+    if args.name:
+        cls = load_agent(args.name)
+        print(f"{args.name}: {inspect.getdoc(cls) or '(no description)'}")
+        settings = describe_settings(cls)
+        print("\nsettings (--agent-arg KEY=VALUE, or a task's [agent] table):" if settings else "\nno settings")
+        for line in settings:
+            print(f"  {line}")
+        return 0
     agents = available_agents()
     width = max(map(len, agents), default=0)
     for name, description in agents.items():
         print(f"{name:{width}s}  {description}")
-    print("\nAny agent class can also be named as package.module:ClassName.")
+    print("\nAny agent class can also be named as package.module:ClassName; `agents NAME` lists its settings.")
     return 0

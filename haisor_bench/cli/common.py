@@ -8,6 +8,35 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from haisor_bench.env import EnvConfig
+from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
+
+
+def add_agent_options(parser) -> None:
+    parser.add_argument("--agent", required=True, metavar="NAME",
+                        help="a registered agent (see `agents`) or package.module:ClassName")
+    parser.add_argument("--agent-arg", action="append", default=[], metavar="KEY=VALUE",
+                        help="a setting of the agent, repeatable (`agents NAME` lists them)")
+
+
+def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
+    """``--steps``, ``--manip`` and ``--free-space-sampling``, defaulting to ``EnvConfig``;
+    with ``override`` they default to None (a task file's values stand unless given)."""
+    env = EnvConfig()
+
+    def default(value):
+        return None if override else value
+
+    if steps:
+        parser.add_argument("--steps", type=int, default=default(env.steps),
+                            help=f"step budget per scene (default: {env.steps})")
+    parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default=default(env.manip),
+                        help="movable-manipulation fidelity: the SAPIEN humanoid (physics, the reference), the "
+                             f"fast proxy (kinematic) or none (default: {env.manip})")
+    parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING,
+                        default=default(env.free_space_sampling),
+                        help=f"one random point per grid cell, or the cell centres (default: {env.free_space_sampling})")
+
 
 def add_assets_option(parser) -> None:
     parser.add_argument("--assets", type=Path, default=None, metavar="DIR",

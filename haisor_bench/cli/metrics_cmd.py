@@ -5,19 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, print_json
-from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS, Rationality, compute_metrics
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
+from haisor_bench.metrics import Rationality, compute_metrics
 from haisor_bench.scene import load_scene
 
 
 def configure(parser) -> None:
     parser.add_argument("scene", type=Path, metavar="SCENE.json")
     parser.add_argument("--json", action="store_true", help="print JSON")
-    parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default="physics",
-                        help="movable-manipulation fidelity: the SAPIEN humanoid (physics, the "
-                             "reference; default), the fast proxy (kinematic) or none")
-    parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING, default="random",
-                        help="one random point per grid cell, or the cell centres (default: random)")
+    add_env_options(parser, steps=False)
     parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
     add_assets_option(parser)

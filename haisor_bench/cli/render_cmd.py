@@ -33,7 +33,7 @@ def run(args) -> int:
     if args.channels:
         if len(scenes) != 1:
             raise InputError("--channels draws one scene")
-        _channel_sheet(rasterize(scenes[0], library.parts, args.resolution), args.out)
+        _channel_sheet(rasterize(scenes[0], args.resolution, library.parts), args.out)
     else:
         render_scenes(scenes, library.parts, args.out, show_paths=not args.no_paths)
     print(f"wrote {args.out}")

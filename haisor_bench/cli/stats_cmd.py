@@ -8,6 +8,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators import GENERATORS, make_source
 from haisor_bench.generators.stats import compare
 from haisor_bench.scene import ROOM_TYPES
+from haisor_bench.training import HELD_OUT_SEED
 
 ROWS = [("objects per room", "objects_per_room", "{:.1f}"), ("distinct rooms", "distinct_rooms", "{:d}"),
         ("distinct category sets", "distinct_category_sets", "{:d}"),
@@ -23,7 +24,8 @@ def configure(parser) -> None:
     parser.add_argument("--ref", default="designer", metavar="NAME", help="reference source (default: designer)")
     parser.add_argument("--room", required=True, choices=ROOM_TYPES)
     parser.add_argument("-n", type=int, default=40, metavar="N", help="rooms of each source (default: 40)")
-    parser.add_argument("--seed", type=int, default=1000, help="seed of both sources' rooms (default: 1000)")
+    parser.add_argument("--seed", type=int, default=HELD_OUT_SEED,
+                        help=f"seed of both sources' rooms (default: {HELD_OUT_SEED}, the held-out rooms)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_assets_option(parser)
 

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from haisor_bench.geometry import FreeSpaceSampling
+from haisor_bench.metrics import Fidelity
+
 
 @dataclass(frozen=True)
 class RewardConfig:
@@ -36,16 +39,20 @@ class RewardConfig:
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """The action space and episode of the optimisation task."""
+    """The action space and episode of the optimisation task: a task file's ``[env]``
+    table, and the defaults of every command's ``--steps``, ``--manip`` and
+    ``--free-space-sampling``."""
 
     step_size: float = 0.1
     """Eq. 3: every action moves one object 0.1 m along ±x or ±z."""
-    max_steps: int = 80
-    """§7.2: the episode is truncated after 80 actions."""
+    steps: int = 80
+    """§7.2: the step budget; the episode is truncated after 80 actions."""
     max_objects: int = 24
     """Objects the action space has room for: 4 · (max_objects + 1) actions (the last
     object is the virtual stop object, whose 4 actions follow the real objects')."""
-    manipulation: str = "kinematic"
-    """Fidelity of the final manipulation reward: "kinematic", "physics" or "none"."""
-    free_space_sampling: str = "random"
+    manip: Fidelity = "physics"
+    """Fidelity of movable manipulation in the final reward and in a run's evaluation:
+    "physics" (the SAPIEN humanoid, the reference), "kinematic" (the fast proxy, for
+    training and search) or "none"."""
+    free_space_sampling: FreeSpaceSampling = "random"
     """Free-space grid points: "random" (drawn at reset from the episode seed) or "center"."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Callable
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -14,10 +15,16 @@ from gymnasium.spaces import GraphInstance
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env.config import EnvConfig, RewardConfig
-from haisor_bench.geometry import MOVE_DIRECTIONS, GraphBuilder, Layout, SceneGeometry
+from haisor_bench.errors import InputError
+from haisor_bench.generators import DEFAULT_GENERATOR, SceneSource, make_source
+from haisor_bench.geometry import (
+    DIRECTION_NAMES, MOVE_DIRECTIONS, FreeSpaceSampling, GraphBuilder, Layout, SceneGeometry,
+)
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
-from haisor_bench.metrics import Rationality, manipulation_trials, native_bfloat16
+from haisor_bench.metrics import Fidelity, Rationality, manipulation_trials, native_bfloat16
+from haisor_bench.scene.categories import RoomType
 from haisor_bench.scene.model import Scene
+from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
 N_DIRECTIONS = len(MOVE_DIRECTIONS)
 
@@ -42,13 +49,25 @@ class SceneOptEnv(gym.Env):
     score, the free-space reward, the manipulation reward (−5 per part nobody can stand at,
     else 5p − 5) and the rationality reward (100 · p_real from regressor A).
 
-    **Termination.** A stop action terminates; ``max_steps`` (80) actions truncate.
+    **Termination.** A stop action terminates; ``steps`` (80) actions truncate.
+
+    The keywords are the command line's words (``gym.make("haisor_bench/SceneOpt-v0",
+    gen="atiss", room="livingroom", manip="kinematic")`` passes them here); each given
+    one overrides its field of ``config``.
 
     Args:
-        scene: the scene every episode starts from.
-        source: a scene source to draw a scene from at each reset (with ``room``,
-            ``source_seed`` and ``scene_pool``: scene index drawn from the reset seed).
-        library: the asset library of the scenes' assets.
+        scene: the scene every episode starts from; without it, every reset draws a scene
+            of ``gen``.
+        gen: a scene source's name (``--gen``: ``atiss``, ``designer``, ``file:PATH``, …) or a
+            source object; default ``atiss``.
+        room: the room type drawn from ``gen``.
+        seed: the source's seed; a reset draws scene ``0 … scene_pool − 1`` from the reset seed.
+        steps, manip, free_space_sampling: ``EnvConfig`` fields (``--steps``, ``--manip``,
+            ``--free-space-sampling``).
+        assets: an asset library folder (``--assets``), or ``library`` an ``AssetLibrary``
+            (default: the bundled library).
+        reward: the reward terms and their ablation switches.
+        physics, trial: the SAPIEN trial's settings when ``manip`` is "physics".
         rationality: ``(layout, room_type) → p_real``; by default the shipped regressors
             A (``haisor_bench.metrics.Rationality("A")``, in bfloat16 where the CPU has
             it), loaded at the first episode end.
@@ -57,23 +76,32 @@ class SceneOptEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, scene: Scene | None = None, source=None, room: str = "bedroom",
-                 library: AssetLibrary | None = None, config: EnvConfig = EnvConfig(),
-                 reward: RewardConfig = RewardConfig(),
-                 rationality: Callable[[Layout, str], float] | None = None,
-                 source_seed: int = 0, scene_pool: int = 1000):
-        if scene is None and source is None:
-            raise ValueError("SceneOptEnv needs a scene or a scene source")
-        self.library = library or AssetLibrary()
-        self.config = config
+    def __init__(self, scene: Scene | None = None, *, gen: str | SceneSource | None = None,
+                 room: RoomType = "bedroom", seed: int = 0, scene_pool: int = 1000, steps: int | None = None,
+                 manip: Fidelity | None = None, free_space_sampling: FreeSpaceSampling | None = None,
+                 assets: str | Path | None = None, library: AssetLibrary | None = None,
+                 config: EnvConfig = EnvConfig(), reward: RewardConfig = RewardConfig(),
+                 physics: PhysicsConfig = PhysicsConfig(), trial: TrialConfig = TrialConfig(),
+                 rationality: Callable[[Layout, str], float] | None = None):
+        if assets is not None and library is not None:
+            raise InputError("SceneOptEnv takes assets (a folder) or library, not both")
+        self.library = library or (AssetLibrary(assets) if assets is not None else AssetLibrary.bundled())
+        words = {"steps": steps, "manip": manip, "free_space_sampling": free_space_sampling}
+        self.config = replace(config, **{k: v for k, v in words.items() if v is not None})
         self.reward_config = reward
+        self.physics = physics
+        self.trial = trial
         self.rationality = rationality if rationality is not None else Rationality("A", bfloat16=native_bfloat16())
-        self.source = source
+        if scene is None:
+            gen = DEFAULT_GENERATOR if gen is None else gen
+            self.source = make_source(gen, self.library) if isinstance(gen, str) else gen
+        else:
+            self.source = None
         self.room = scene.room_type if scene is not None else room
-        self.source_seed = source_seed
+        self.source_seed = seed
         self.scene_pool = scene_pool
         self._initial = scene
-        v = config.max_objects
+        v = self.config.max_objects
         self.action_space = spaces.Discrete(N_DIRECTIONS * (v + 1))
         box = lambda n: spaces.Box(-np.inf, np.inf, (n,), np.float32)  # noqa: E731
         self.observation_space = spaces.Dict({
@@ -95,7 +123,7 @@ class SceneOptEnv(gym.Env):
             index = int(options.get("index", self.np_random.integers(self.scene_pool)))
             scene = self.source.scene(self.room, self.source_seed, index)
         if len(scene.objects) > self.config.max_objects:
-            raise ValueError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
+            raise InputError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
                              f"for {self.config.max_objects} (EnvConfig.max_objects)")
         self._scene = scene
         grid_seed = int(self.np_random.integers(2**31))
@@ -107,7 +135,7 @@ class SceneOptEnv(gym.Env):
         self._cleared = False
         self._phi_collision = self._collision_potential()
         self._phi_free = self._free_potential()
-        return self._observation(), self._info()
+        return self.observation(), self._info()
 
     def step(self, action):
         if self.geometry is None:
@@ -119,7 +147,7 @@ class SceneOptEnv(gym.Env):
         terminated = action in self.stop_actions
         legal = True
         if not terminated:
-            legal = bool(self.action_mask()[action])
+            legal = 0 <= action < self.action_space.n and bool(self.action_mask()[action])
             if legal:
                 i, d = divmod(action, N_DIRECTIONS)
                 dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
@@ -133,13 +161,13 @@ class SceneOptEnv(gym.Env):
                 terms["first_clear"] = rc.first_clear_bonus
                 self._cleared = True
             self._collisions = collisions
-        truncated = not terminated and self.steps >= self.config.max_steps
+        truncated = not terminated and self.steps >= self.config.steps
         if terminated or truncated:
             terms.update(self.final_reward_terms())
         info = self._info()
         info["reward_terms"] = terms
         info["illegal"] = not legal
-        return self._observation(), float(sum(terms.values())), terminated, truncated, info
+        return self.observation(), float(sum(terms.values())), terminated, truncated, info
 
     def final_reward_terms(self) -> dict[str, float]:
         """The end-of-episode rewards of the current state (§5.2)."""
@@ -147,9 +175,9 @@ class SceneOptEnv(gym.Env):
         terms = {"final_collision": self._collision_potential(), "final_free_space": self._free_potential(),
                  "manipulation": 0.0, "rationality": 0.0}
         if rc.manipulation:
-            scene = self.scene if self.config.manipulation == "physics" else None
-            for trial in manipulation_trials(self.geometry.layout, self.config.manipulation, scene,
-                                             self.library):
+            scene = self.scene if self.config.manip == "physics" else None
+            for trial in manipulation_trials(self.geometry.layout, self.config.manip, scene, self.library,
+                                             self.physics, self.trial):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
         if rc.rationality:
@@ -157,6 +185,18 @@ class SceneOptEnv(gym.Env):
         return terms
 
     # -- what agents read -------------------------------------------------------------
+    def observation(self) -> dict[str, Any]:
+        """What ``reset`` and ``step`` return: the two-layer scene graph of the current
+        state (§4.1), as described in the class docstring."""
+        g = self._graphs.build(self.geometry.layout, self.geometry.wall_distances())
+        f32 = np.float32
+        return {
+            "objects": GraphInstance(g.obj_x.astype(f32), g.obj_edge_attr.astype(f32), g.obj_edge_index.T.copy()),
+            "parts": GraphInstance(g.part_x.astype(f32), g.part_edge_attr.astype(f32), g.part_edge_index.T.copy()),
+            "part_owner": g.part_owner.copy(),
+            "wall": g.wall.astype(f32),
+        }
+
     @property
     def n_objects(self) -> int:
         return self.geometry.layout.n_objects
@@ -178,6 +218,16 @@ class SceneOptEnv(gym.Env):
     @staticmethod
     def encode(i: int, direction: int) -> int:
         return i * N_DIRECTIONS + direction
+
+    def describe_action(self, action: int) -> tuple[str | None, str | None]:
+        """(object id, direction name) of a move, ("stop", None) of a stop action,
+        (None, None) of an action that names no object."""
+        i, d = divmod(int(action), N_DIRECTIONS)
+        if action < 0 or i > self.n_objects:
+            return None, None
+        if i == self.n_objects:
+            return "stop", None
+        return self._scene.objects[i].id, DIRECTION_NAMES[d]
 
     @property
     def scene(self) -> Scene:
@@ -202,16 +252,6 @@ class SceneOptEnv(gym.Env):
     def _free_potential(self) -> float:
         rc = self.reward_config
         return rc.free_space_weight * self.geometry.free_space if rc.free_space else 0.0
-
-    def _observation(self) -> dict[str, Any]:
-        g = self._graphs.build(self.geometry.layout, self.geometry.wall_distances())
-        f32 = np.float32
-        return {
-            "objects": GraphInstance(g.obj_x.astype(f32), g.obj_edge_attr.astype(f32), g.obj_edge_index.T.copy()),
-            "parts": GraphInstance(g.part_x.astype(f32), g.part_edge_attr.astype(f32), g.part_edge_index.T.copy()),
-            "part_owner": g.part_owner.copy(),
-            "wall": g.wall.astype(f32),
-        }
 
     def _info(self) -> dict[str, Any]:
         geo = self.geometry

@@ -15,8 +15,6 @@ then furnished by retrieval (top-10 by Chamfer distance, one picked at random: p
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -25,17 +23,13 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from haisor_bench.assets import AssetLibrary, Retriever
-from haisor_bench.errors import InputError
-from haisor_bench.generators.base import GENERATORS, scene_rng
-from haisor_bench.generators.designer import DesignerConfig, sample_floor
+from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators.learned import (
-    ATTRIBUTES, FLOOR_RES, FloorEncoder, FourierFeatures, MixtureOfLogistics, RoomArrays, decode_boxes, floor_image, furnish,
-    generator_checkpoint, load_generator, save_generator, transformed,
+    ATTRIBUTES, FLOOR_RES, FloorEncoder, FourierFeatures, LearnedGenerator, LearnedGeneratorTrainer,
+    MixtureOfLogistics, RoomArrays, floor_image, register_learned, save_generator, transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
-from haisor_bench.scene.model import Scene
-from haisor_bench.training import load_state, save_state, torch_threads
+from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
 
 N_CATEGORIES = len(CATEGORIES)
 END = N_CATEGORIES  # the category index that ends a room
@@ -121,7 +115,7 @@ def _mlp(n_in: int, n_out: int, hidden: int = 128) -> nn.Sequential:
 
 
 # -- sampling -------------------------------------------------------------------------
-class AtissGenerator:
+class AtissGenerator(LearnedGenerator):
     """``--gen atiss``: rooms sampled from the trained network, on floors of the designer's
     distribution, furnished by retrieval."""
 
@@ -129,30 +123,14 @@ class AtissGenerator:
 
     def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None,
                  temperature: float = 1.0, top_k: int = 10):
-        self.library = library or AssetLibrary()
-        self.retriever = Retriever(self.library, top_k=top_k)
-        self.checkpoints = checkpoints
+        super().__init__(library, checkpoints, top_k)
         self.temperature = temperature
-        self._networks: dict[str, AtissNetwork] = {}
 
-    def network(self, room_type: str) -> AtissNetwork:
-        if room_type not in self._networks:
-            path = Path(self.checkpoints) if self.checkpoints and Path(self.checkpoints).suffix == ".pt" \
-                else generator_checkpoint("atiss", room_type, self.checkpoints)
-            data = load_generator(path, "atiss")
-            if data["room_type"] != room_type:
-                raise InputError(f"{path} generates {data['room_type']}s, not {room_type}s")
-            net = AtissNetwork(AtissConfig(**data["config"]))
-            net.load_state_dict(data["state_dict"])
-            self._networks[room_type] = net.eval()
-        return self._networks[room_type]
+    def build(self, data: dict) -> AtissNetwork:
+        return AtissNetwork(AtissConfig(**data["config"]))
 
-    def scene(self, room_type: str, seed: int, index: int) -> Scene:
-        rng = scene_rng(self.name, room_type, seed, index)
-        floor = sample_floor(room_type, rng, DesignerConfig())
-        categories, boxes = sample_room(self.network(room_type), room_type, floor, rng, self.temperature)
-        objects = decode_boxes(room_type, floor, categories, boxes)
-        return furnish(f"atiss-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+    def sample(self, net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.random.Generator):
+        return sample_room(net, room_type, floor, rng, self.temperature)
 
 
 @torch.inference_mode()
@@ -181,10 +159,7 @@ def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.ra
     return categories, boxes
 
 
-@GENERATORS.register("atiss", "ATISS-style autoregressive transformer trained on designer rooms (atiss:CHECKPOINT "
-                              "for another)")
-def _atiss(argument: str | None, library: AssetLibrary) -> AtissGenerator:
-    return AtissGenerator(library, Path(argument) if argument else None)
+register_learned(AtissGenerator, "ATISS-style autoregressive transformer trained on designer rooms")
 
 
 # -- training -------------------------------------------------------------------------
@@ -230,75 +205,59 @@ def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool)
     return tuple(torch.from_numpy(a) for a in (floors, categories, boxes, mask, next_category, next_box))
 
 
+class AtissLearner(Learner):
+    """The next object's negative log-likelihood (category, then attributes) given a
+    random subset of its room; the lowest validation NLL is kept."""
+
+    clip_grad_norm = 1.0
+
+    def __init__(self, train: list[RoomArrays], val: list[RoomArrays], cfg: AtissTrainConfig, net_cfg: AtissConfig):
+        self.model = AtissNetwork(net_cfg)
+        self.train, self.cfg = train, cfg
+        self.epochs, self.val_every = cfg.epochs, cfg.val_every
+        self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
+        self.steps_per_epoch = max(1, len(train) // cfg.batch_size)
+        self.val_batches = [make_batch(val[i:i + 256], np.random.default_rng(cfg.seed + 1 + i), augment=False)
+                            for i in range(0, len(val), 256)]
+        self.title = "atiss: negative log-likelihood"
+
+    def lr_factor(self, step: int) -> float:
+        return cosine_with_ramp(step, self.cfg.epochs * self.steps_per_epoch, ramp=500)
+
+    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
+        self.order = rng.permutation(len(self.train))
+
+    def training_step(self, epoch: int, step: int, rng: np.random.Generator):
+        size = self.cfg.batch_size
+        batch = make_batch([self.train[i] for i in self.order[step * size:(step + 1) * size]], rng, augment=True)
+        loss = self.model.loss(*batch)
+        return loss["total"], {"category": loss["category"].item(), "attributes": loss["attributes"].item()}
+
+    def validate(self, epoch: int) -> dict[str, float]:
+        parts = [self.model.loss(*batch) for batch in self.val_batches]
+        weights = [len(batch[0]) for batch in self.val_batches]
+        category = float(np.average([p["category"].item() for p in parts], weights=weights))
+        attributes = float(np.average([p["attributes"].item() for p in parts], weights=weights))
+        return {"val_category": category, "val_attributes": attributes, "val_loss": category + attributes}
+
+
 def train_atiss(train: list[RoomArrays], val: list[RoomArrays], cfg: AtissTrainConfig = AtissTrainConfig(),
-                net_cfg: AtissConfig = AtissConfig(), state_path: Path | None = None, progress=None,
-                log=print) -> tuple[AtissNetwork, list[dict]]:
-    """Train the network; resumes from ``state_path`` (saved at every validation)."""
-    with torch_threads(cfg.threads):
-        return _train(train, val, cfg, net_cfg, state_path, progress, log)
-
-
-def _train(train, val, cfg, net_cfg, state_path, progress, log):
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    net = AtissNetwork(net_cfg)
-    optimizer = torch.optim.AdamW(net.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
-    steps_per_epoch = max(1, len(train) // cfg.batch_size)
-    total = cfg.epochs * steps_per_epoch
-    scheduler = torch.optim.lr_scheduler.LambdaLR(
-        optimizer, lambda step: min(1.0, (step + 1) / 500) * 0.5 * (1 + math.cos(math.pi * min(1.0, step / total))))
-    val_batches = [make_batch(val[i:i + 256], np.random.default_rng(cfg.seed + 1 + i), augment=False)
-                   for i in range(0, len(val), 256)]
-    history, best, start, elapsed = [], {"loss": math.inf, "epoch": 0, "state": None}, 0, 0.0
-    settings = {"model": asdict(net_cfg), "training": asdict(cfg)}
-    saved = load_state(state_path, net, optimizer, scheduler, rng, settings)
-    if saved is not None:
-        history, best, start, elapsed = saved["history"], saved["best"], saved["epoch"], saved["seconds"]
-        log(f"resuming after epoch {start} from {state_path}")
-    t0 = time.perf_counter() - elapsed
-    epochs = range(start, cfg.epochs)
-    if progress is not None:
-        epochs = progress(epochs, "atiss epochs")
-    losses = []
-    for epoch in epochs:
-        net.train()
-        order = rng.permutation(len(train))
-        for step in range(steps_per_epoch):
-            batch = make_batch([train[i] for i in order[step * cfg.batch_size:(step + 1) * cfg.batch_size]], rng,
-                               augment=True)
-            loss = net.loss(*batch)
-            optimizer.zero_grad(set_to_none=True)
-            loss["total"].backward()
-            nn.utils.clip_grad_norm_(net.parameters(), 1.0)
-            optimizer.step()
-            scheduler.step()
-            losses.append([loss["category"].item(), loss["attributes"].item()])
-        if (epoch + 1) % cfg.val_every and epoch + 1 != cfg.epochs:
-            continue
-        net.eval()
-        with torch.inference_mode():
-            parts = [net.loss(*batch) for batch in val_batches]
-        weights = [len(batch[0]) for batch in val_batches]
-        val_cat = float(np.average([p["category"].item() for p in parts], weights=weights))
-        val_attr = float(np.average([p["attributes"].item() for p in parts], weights=weights))
-        train_cat, train_attr = np.mean(losses, axis=0)
-        losses = []
-        row = {"epoch": epoch + 1, "train_category": float(train_cat), "train_attributes": float(train_attr),
-               "val_category": val_cat, "val_attributes": val_attr, "val_loss": val_cat + val_attr,
-               "seconds": round(time.perf_counter() - t0, 1)}
-        history.append(row)
-        if row["val_loss"] < best["loss"]:
-            best = {"loss": row["val_loss"], "epoch": epoch + 1,
-                    "state": {k: v.clone() for k, v in net.state_dict().items()}}
-        if state_path is not None:
-            save_state(state_path, net, optimizer, scheduler, rng, settings,
-                       {"history": history, "best": best, "epoch": epoch + 1, "seconds": time.perf_counter() - t0})
-        log(f"epoch {epoch + 1}: train NLL category {train_cat:.3f} attributes {train_attr:.3f}; "
-            f"validation {val_cat:.3f} / {val_attr:.3f}")
-    net.load_state_dict(best["state"])
-    return net.eval(), history
+                net_cfg: AtissConfig = AtissConfig(), files: TrainFiles | None = None, state_path: Path | None = None,
+                progress: bool = False, log=print) -> FitResult:
+    """Train the network with the shared loop; resumes from its state file (saved at every
+    validation)."""
+    return fit_configs(lambda: AtissLearner(train, val, cfg, net_cfg), net_cfg, cfg, files=files,
+                       state_path=state_path, progress=progress, log=log)
 
 
 def save_atiss(net: AtissNetwork, room_type: str, path: Path) -> None:
     save_generator(path, "atiss", room_type, asdict(net.cfg), net, {})
 
+
+@register_trainer("atiss")
+class AtissTrainer(LearnedGeneratorTrainer):
+    description = "the ATISS-style autoregressive transformer (--gen atiss)"
+    generator = AtissGenerator
+    train_config = AtissTrainConfig
+    train = staticmethod(train_atiss)
+    save = staticmethod(save_atiss)

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from haisor_bench.assets import AssetLibrary, Retriever
+from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.sizes import sample_size
 from haisor_bench.geometry import SceneGeometry, handle_point, kinematic_trials, openable
@@ -175,13 +176,13 @@ class DesignerGenerator:
     name = "designer"
 
     def __init__(self, library: AssetLibrary | None = None, config: DesignerConfig | None = None):
-        self.library = library or AssetLibrary()
+        self.library = library or AssetLibrary.bundled()
         self.config = config or DesignerConfig()
         self.retriever = Retriever(self.library, top_k=self.config.retrieval_top_k)
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         if room_type not in ("bedroom", "livingroom"):
-            raise ValueError(f"the designer makes bedrooms and livingrooms, not {room_type!r}")
+            raise InputError(f"the designer makes bedrooms and livingrooms, not {room_type!r}")
         rng = scene_rng(self.name, room_type, seed, index)
         best, best_score = None, None
         for _ in range(self.config.attempts):
@@ -610,5 +611,5 @@ class _Room:
 @GENERATORS.register("designer", "procedural, functional bedrooms and living rooms (the default training data)")
 def _designer(argument: str | None, library: AssetLibrary) -> DesignerGenerator:
     if argument:
-        raise ValueError("the designer takes no argument")
+        raise InputError(f"the designer takes no argument (given designer:{argument})")
     return DesignerGenerator(library)

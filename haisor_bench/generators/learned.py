@@ -1,6 +1,8 @@
 """What the learned generators share: rooms as normalised arrays, the floor plan as an
 image, the mixture-of-logistics distribution, turning sampled boxes into furnished scenes,
-and their checkpoints.
+their checkpoints, the ``LearnedGenerator`` scene source and the training recipe
+``LearnedGeneratorTrainer``. ATISS and Sync2Gen keep only what differs: their network,
+how it samples a room, and how it learns.
 
 A room's objects become rows ``(x, z, w, h, d, yaw)`` in [-1, 1]: positions relative to the
 floor's bounding-box centre over the room type's raster window (the frame of the top-down
@@ -10,20 +12,27 @@ channels), sizes over ``SIZE_MAX``, yaw over π. The floor is the raster's floor
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import torch
 from torch import nn
 from torch.nn import functional as F
 
-from haisor_bench.assets import Retriever
+from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
+from haisor_bench.generators.base import GENERATORS, scene_rng
+from haisor_bench.generators.designer import DesignerConfig, sample_floor
+from haisor_bench.generators.stats import compare
 from haisor_bench.manifest import checkpoints_dir
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
+from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
 from haisor_bench.scene.model import Object, Room, Scene
+from haisor_bench.training import HELD_OUT_SEED, FitResult, TrainContext, Trainer, TrainFiles, refuse_held_out
 
 SIZE_MAX = 3.0  # m: the largest furniture dimension a generator can produce
 FLOOR_RES = 32  # pixels of the floor image (19 cm in a bedroom: enough to see its shape)
@@ -218,12 +227,135 @@ def load_generator(path: Path, kind: str) -> dict:
     return data
 
 
+# -- the scene source -------------------------------------------------------------------
+class LearnedGenerator:
+    """A scene source sampling a trained network: rooms on floors of the designer's
+    distribution, the network's boxes furnished by retrieval (top-k by Chamfer distance,
+    one picked at random: paper §7.1). Subclasses name themselves, build their network
+    from a checkpoint and sample a room's boxes.
+
+    Args:
+        library: the asset library that furnishes the boxes (default: bundled).
+        checkpoints: a checkpoint file (``.pt``) or a folder of ``KIND-ROOM.pt`` files
+            (default: the shipped ones).
+    """
+
+    name: ClassVar[str]
+    network_class: ClassVar[type[nn.Module]]
+
+    def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10):
+        self.library = library or AssetLibrary.bundled()
+        self.retriever = Retriever(self.library, top_k=top_k)
+        self.checkpoints = Path(checkpoints) if checkpoints else None
+        self._networks: dict[str, nn.Module] = {}
+
+    def network(self, room_type: str) -> nn.Module:
+        """The room type's network, loaded once."""
+        if room_type not in self._networks:
+            folder = self.checkpoints
+            path = folder if folder is not None and folder.suffix == ".pt" \
+                else generator_checkpoint(self.name, room_type, folder)
+            data = load_generator(path, self.name)
+            if data["room_type"] != room_type:
+                raise InputError(f"{path} generates {data['room_type']}s, not {room_type}s")
+            net = self.build(data)
+            net.load_state_dict(data["state_dict"])
+            self._networks[room_type] = net.eval()
+        return self._networks[room_type]
+
+    def build(self, data: dict) -> nn.Module:
+        """An untrained network of the checkpoint's configuration."""
+        raise NotImplementedError
+
+    def sample(self, net: nn.Module, room_type: str, floor: np.ndarray, rng: np.random.Generator):
+        """(category indices, (n, 6) normalised boxes) of one room on ``floor``."""
+        raise NotImplementedError
+
+    def scene(self, room_type: str, seed: int, index: int) -> Scene:
+        rng = scene_rng(self.name, room_type, seed, index)
+        floor = sample_floor(room_type, rng, DesignerConfig())
+        categories, boxes = self.sample(self.network(room_type), room_type, floor, rng)
+        objects = decode_boxes(room_type, floor, categories, boxes)
+        return furnish(f"{self.name}-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+
+
+def register_learned(cls: type[LearnedGenerator], description: str) -> type[LearnedGenerator]:
+    """``--gen NAME`` (the shipped checkpoints) and ``--gen NAME:CHECKPOINT``."""
+    GENERATORS.add(cls.name, lambda argument, library: cls(library, Path(argument) if argument else None),
+                   f"{description} ({cls.name}:CHECKPOINT for another)")
+    return cls
+
+
+# -- the training recipe ------------------------------------------------------------------
+STATS_ROOMS = 40  # generated rooms compared with as many held-out designer rooms
+
+
+class LearnedGeneratorTrainer(Trainer):
+    """Train a learned generator of one room type on designer rooms (the last twentieth
+    validate), save it, and measure what ships: rooms of the saved checkpoint against as
+    many held-out designer rooms (``gen-stats``' numbers)."""
+
+    generator: ClassVar[type[LearnedGenerator]]
+    train_config: ClassVar[type]
+    """The training config dataclass (with ``epochs`` and ``seed``)."""
+    train: ClassVar[Callable[..., FitResult]]
+    """``train(rooms, validation rooms, config, files=, progress=, log=)`` on the shared loop."""
+    save: ClassVar[Callable[[nn.Module, str, Path], None]]
+    """``save(network, room type, path)``: the checkpoint."""
+
+    def add_arguments(self, parser) -> None:
+        parser.description = f"Train {self.description} of one room type on designer rooms."
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        parser.add_argument("--scenes", type=int, default=4000, help="designer rooms to learn from (default: 4000)")
+        parser.add_argument("--epochs", type=int, default=self.train_config.epochs, help="(default: %(default)s)")
+
+    def run(self, args, ctx: TrainContext) -> Path:
+        kind = self.generator.name
+        if args.scenes < 20 or args.epochs < 1:
+            raise InputError(f"train {kind}: --scenes ≥ 20 and --epochs ≥ 1")
+        refuse_held_out(args.seed, f"train {kind}")
+        out = generator_checkpoint(kind, args.room, ctx.out)
+        scenes = ctx.scenes("designer", args.room, args.seed, list(range(args.scenes)), f"designer {args.room}s")
+        rooms = [encode_scene(s) for s in scenes]
+        n_val = max(2, args.scenes // 20)
+        cfg = self.train_config(epochs=args.epochs, seed=args.seed)
+        files = TrainFiles(out)
+        result = self.train(rooms[:-n_val], rooms[-n_val:], cfg, files=files, progress=ctx.progress, log=ctx.log)
+        self.save(result.model, args.room, out)
+
+        n = STATS_ROOMS
+        generated = ctx.scenes(f"{kind}:{out}", args.room, HELD_OUT_SEED, list(range(n)), f"{kind} rooms")
+        reference = ctx.scenes("designer", args.room, HELD_OUT_SEED, list(range(n)), "designer rooms")
+        stats = compare(generated, reference, ctx.library)
+        data = {"source": "designer", "seed": args.seed,
+                "rooms": f"indices 0..{args.scenes - 1} ({args.scenes} rooms; the last {n_val} validate)",
+                "measured_on": f"{n} rooms of seed {HELD_OUT_SEED} against designer rooms 0..{n - 1} of that seed"}
+        metrics = {"best_val_loss": result.best["val_loss"], "kl_category": stats["kl_category"],
+                   "generated": stats["generated"], "designer": stats["reference"]}
+        manifest = ctx.record(out, args.seed, data, asdict(cfg), result, metrics)
+        files.state.unlink(missing_ok=True)
+        g, r = stats["generated"], stats["reference"]
+        print(f"{kind} {args.room}s against designer rooms ({n} each): category KL {stats['kl_category']:.3f}; "
+              f"distinct {g['distinct_rooms']}/{n}; furnished {g['furnished_share']:.0%}; "
+              + (f"with a bed {g['bedrooms_with_bed']:.0%}; " if g["bedrooms_with_bed"] is not None else "")
+              + f"collision {g['collision']:.2f} (designer {r['collision']:.2f}); free space {g['free_space']:.2f} "
+              f"({r['free_space']:.2f}); manipulation {_fmt(g['movable_manipulation'])} "
+              f"({_fmt(r['movable_manipulation'])})")
+        print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
+              f"recorded in {manifest}")
+        return out
+
+
+def _fmt(value) -> str:
+    return "n/a" if value is None else f"{value:.2f}"
+
+
 def _wrap(angle: float) -> float:
     """An angle in (-π, π]."""
     wrapped = math.remainder(float(angle), 2 * math.pi)
     return math.pi if wrapped == -math.pi else wrapped
 
 
-__all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "MixtureOfLogistics",
-           "RoomArrays", "decode_boxes", "encode_scene", "floor_image", "furnish", "generator_checkpoint",
-           "load_generator", "save_generator", "transformed"]
+__all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "LearnedGenerator",
+           "LearnedGeneratorTrainer", "MixtureOfLogistics", "RoomArrays", "decode_boxes", "encode_scene", "floor_image",
+           "furnish", "generator_checkpoint", "load_generator", "register_learned", "save_generator", "transformed"]

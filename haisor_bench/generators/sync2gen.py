@@ -15,7 +15,6 @@ the Sync2Gen-Opt baseline optimises layouts under this prior.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -24,17 +23,12 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from haisor_bench.assets import AssetLibrary, Retriever
-from haisor_bench.errors import InputError
-from haisor_bench.generators.base import GENERATORS, scene_rng
-from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.learned import (
-    FloorEncoder, RoomArrays, decode_boxes, floor_image, furnish, generator_checkpoint, load_generator,
-    save_generator, transformed,
+    FloorEncoder, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, floor_image, register_learned, save_generator,
+    transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
-from haisor_bench.scene.model import Scene
-from haisor_bench.training import load_state, save_state, torch_threads
+from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
 
 SLOT_FEATURES = 8  # exists, x, z, w, h, d, cos yaw, sin yaw
 
@@ -125,37 +119,17 @@ class Sync2GenVAE(nn.Module):
         return {"existence": existence, "attributes": attributes, "kl": kl}
 
 
-class Sync2GenGenerator:
+class Sync2GenGenerator(LearnedGenerator):
     """``--gen sync2gen``: rooms decoded from the prior, on floors of the designer's
     distribution, furnished by retrieval."""
 
     name = "sync2gen"
 
-    def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10):
-        self.library = library or AssetLibrary()
-        self.retriever = Retriever(self.library, top_k=top_k)
-        self.checkpoints = checkpoints
-        self._networks: dict[str, Sync2GenVAE] = {}
+    def build(self, data: dict) -> Sync2GenVAE:
+        return Sync2GenVAE(SlotLayout(data["slot_counts"]), Sync2GenConfig(**data["config"]))
 
-    def network(self, room_type: str) -> Sync2GenVAE:
-        if room_type not in self._networks:
-            path = Path(self.checkpoints) if self.checkpoints and Path(self.checkpoints).suffix == ".pt" \
-                else generator_checkpoint("sync2gen", room_type, self.checkpoints)
-            data = load_generator(path, "sync2gen")
-            if data["room_type"] != room_type:
-                raise InputError(f"{path} generates {data['room_type']}s, not {room_type}s")
-            net = Sync2GenVAE(SlotLayout(data["slot_counts"]), Sync2GenConfig(**data["config"]))
-            net.load_state_dict(data["state_dict"])
-            self._networks[room_type] = net.eval()
-        return self._networks[room_type]
-
-    def scene(self, room_type: str, seed: int, index: int) -> Scene:
-        rng = scene_rng(self.name, room_type, seed, index)
-        floor = sample_floor(room_type, rng, DesignerConfig())
-        net = self.network(room_type)
-        categories, boxes = sample_layout(net, room_type, floor, rng)
-        objects = decode_boxes(room_type, floor, categories, boxes)
-        return furnish(f"sync2gen-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+    def sample(self, net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator):
+        return sample_layout(net, room_type, floor, rng)
 
 
 @torch.inference_mode()
@@ -167,10 +141,7 @@ def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.r
     return net.layout.devectorize(out)
 
 
-@GENERATORS.register("sync2gen", "Sync2Gen-style VAE over fixed object slots trained on designer rooms "
-                                 "(sync2gen:CHECKPOINT for another)")
-def _sync2gen(argument: str | None, library: AssetLibrary) -> Sync2GenGenerator:
-    return Sync2GenGenerator(library, Path(argument) if argument else None)
+register_learned(Sync2GenGenerator, "Sync2Gen-style VAE over fixed object slots trained on designer rooms")
 
 
 # -- training -------------------------------------------------------------------------
@@ -201,83 +172,76 @@ def _batch(layout: SlotLayout, rooms: list[RoomArrays], rng: np.random.Generator
     return torch.from_numpy(slots), torch.from_numpy(floors)
 
 
-def train_sync2gen(train: list[RoomArrays], val: list[RoomArrays], cfg: Sync2GenTrainConfig = Sync2GenTrainConfig(),
-                   net_cfg: Sync2GenConfig = Sync2GenConfig(), state_path: Path | None = None, progress=None,
-                   log=print) -> tuple[Sync2GenVAE, list[dict]]:
-    with torch_threads(cfg.threads):
-        return _train(train, val, cfg, net_cfg, state_path, progress, log)
+class Sync2GenLearner(Learner):
+    """The evidence bound with weighted terms, the KL weight warming up; after the warm-up
+    the lowest validation objective at full KL weight is kept."""
 
+    clip_grad_norm = 5.0
 
-def _train(train, val, cfg, net_cfg, state_path, progress, log):
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    noise = torch.Generator().manual_seed(cfg.seed)
+    def __init__(self, train: list[RoomArrays], val: list[RoomArrays], cfg: Sync2GenTrainConfig,
+                 net_cfg: Sync2GenConfig):
+        self.noise = torch.Generator().manual_seed(cfg.seed)
+        self.layout = SlotLayout.fit(train, net_cfg.max_slots)
+        self.model = Sync2GenVAE(self.layout, net_cfg)
+        self.train, self.cfg = train, cfg
+        self.epochs, self.val_every = cfg.epochs, cfg.val_every
+        self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
+        self.steps_per_epoch = max(1, len(train) // cfg.batch_size)
+        self.val_batch = _batch(self.layout, val, None)
+        self.title = "sync2gen: loss terms"
 
-    def objective(loss: dict[str, torch.Tensor], beta: float) -> torch.Tensor:
+    def objective(self, loss: dict[str, torch.Tensor], beta: float) -> torch.Tensor:
+        cfg = self.cfg
         return cfg.existence_weight * loss["existence"] + cfg.attribute_weight * loss["attributes"] + beta * loss["kl"]
 
-    layout = SlotLayout.fit(train, net_cfg.max_slots)
-    net = Sync2GenVAE(layout, net_cfg)
-    optimizer = torch.optim.AdamW(net.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
-    steps_per_epoch = max(1, len(train) // cfg.batch_size)
-    total = cfg.epochs * steps_per_epoch
-    scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, lambda s: 0.5 * (1 + math.cos(math.pi * min(1.0, s / total))))
-    val_batch = _batch(layout, val, None)
-    history, best, start, elapsed = [], {"loss": math.inf, "epoch": 0, "state": None}, 0, 0.0
-    settings = {"model": asdict(net_cfg), "training": asdict(cfg)}
-    saved = load_state(state_path, net, optimizer, scheduler, rng, settings)
-    if saved is not None:
-        history, best, start, elapsed = saved["history"], saved["best"], saved["epoch"], saved["seconds"]
-        noise.set_state(saved["noise"])
-        log(f"resuming after epoch {start} from {state_path}")
-    t0 = time.perf_counter() - elapsed
-    epochs = range(start, cfg.epochs)
-    if progress is not None:
-        epochs = progress(epochs, "sync2gen epochs")
-    sums = []
-    for epoch in epochs:
-        warm = min(1.0, (epoch + 1) / max(1.0, cfg.kl_warmup * cfg.epochs))
-        beta = cfg.kl_weight * warm
-        net.train()
-        order = rng.permutation(len(train))
-        for step in range(steps_per_epoch):
-            slots, floors = _batch(layout, [train[i] for i in order[step * cfg.batch_size:(step + 1) * cfg.batch_size]],
-                                   rng)
-            loss = net.loss(slots, floors, noise)
-            optimizer.zero_grad(set_to_none=True)
-            objective(loss, beta).backward()
-            nn.utils.clip_grad_norm_(net.parameters(), 5.0)
-            optimizer.step()
-            scheduler.step()
-            sums.append([loss[k].item() for k in ("existence", "attributes", "kl")])
-        if (epoch + 1) % cfg.val_every and epoch + 1 != cfg.epochs:
-            continue
-        net.eval()
-        with torch.inference_mode():
-            v = net.loss(*val_batch, torch.Generator().manual_seed(cfg.seed + 1))
-        train_mean = np.mean(sums, axis=0)
-        sums = []
-        row = {"epoch": epoch + 1, "beta": beta, "train_existence": float(train_mean[0]),
-               "train_attributes": float(train_mean[1]), "train_kl": float(train_mean[2]),
-               "val_existence": v["existence"].item(), "val_attributes": v["attributes"].item(),
-               "val_kl": v["kl"].item(), "seconds": round(time.perf_counter() - t0, 1)}
+    def warm(self, epoch: int) -> float:
+        return min(1.0, (epoch + 1) / max(1.0, self.cfg.kl_warmup * self.cfg.epochs))
+
+    def lr_factor(self, step: int) -> float:
+        return cosine_with_ramp(step, self.cfg.epochs * self.steps_per_epoch)
+
+    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
+        self.beta = self.cfg.kl_weight * self.warm(epoch)
+        self.order = rng.permutation(len(self.train))
+
+    def training_step(self, epoch: int, step: int, rng: np.random.Generator):
+        size = self.cfg.batch_size
+        slots, floors = _batch(self.layout, [self.train[i] for i in self.order[step * size:(step + 1) * size]], rng)
+        loss = self.model.loss(slots, floors, self.noise)
+        return self.objective(loss, self.beta), {k: loss[k].item() for k in ("existence", "attributes", "kl")}
+
+    def validate(self, epoch: int) -> dict[str, float]:
+        v = self.model.loss(*self.val_batch, torch.Generator().manual_seed(self.cfg.seed + 1))
         # The objective at full KL weight decides which weights are kept (after warm-up).
-        row["val_loss"] = objective(v, cfg.kl_weight).item()
-        history.append(row)
-        if best["state"] is None or (warm >= 1.0 and row["val_loss"] < best["loss"]):
-            best = {"loss": row["val_loss"] if warm >= 1.0 else math.inf, "epoch": epoch + 1,
-                    "state": {k: t.clone() for k, t in net.state_dict().items()}}
-        if state_path is not None:
-            save_state(state_path, net, optimizer, scheduler, rng, settings,
-                       {"history": history, "best": best, "epoch": epoch + 1, "seconds": time.perf_counter() - t0,
-                        "noise": noise.get_state()})
-        log(f"epoch {epoch + 1}: train existence {train_mean[0]:.2f} attributes {train_mean[1]:.3f} "
-            f"KL {train_mean[2]:.1f} (β {beta:.2f}); validation {row['val_existence']:.2f} / "
-            f"{row['val_attributes']:.3f} / {row['val_kl']:.1f}")
-    net.load_state_dict(best["state"])
-    return net.eval(), history
+        return {"beta": self.beta, "val_existence": v["existence"].item(), "val_attributes": v["attributes"].item(),
+                "val_kl": v["kl"].item(), "val_loss": self.objective(v, self.cfg.kl_weight).item()}
+
+    def selectable(self, epoch: int) -> bool:
+        return self.warm(epoch) >= 1.0
+
+    def extra_state(self) -> dict:
+        return {"noise": self.noise.get_state()}
+
+    def load_extra_state(self, state: dict) -> None:
+        self.noise.set_state(state["noise"])
+
+
+def train_sync2gen(train: list[RoomArrays], val: list[RoomArrays], cfg: Sync2GenTrainConfig = Sync2GenTrainConfig(),
+                   net_cfg: Sync2GenConfig = Sync2GenConfig(), files: TrainFiles | None = None,
+                   state_path: Path | None = None, progress: bool = False, log=print) -> FitResult:
+    """Train the VAE with the shared loop; resumes from its state file."""
+    return fit_configs(lambda: Sync2GenLearner(train, val, cfg, net_cfg), net_cfg, cfg, files=files,
+                       state_path=state_path, progress=progress, log=log)
 
 
 def save_sync2gen(net: Sync2GenVAE, room_type: str, path: Path) -> None:
     save_generator(path, "sync2gen", room_type, asdict(net.cfg), net, {"slot_counts": net.layout.counts})
 
+
+@register_trainer("sync2gen")
+class Sync2GenTrainer(LearnedGeneratorTrainer):
+    description = "the Sync2Gen-style slot VAE (--gen sync2gen)"
+    generator = Sync2GenGenerator
+    train_config = Sync2GenTrainConfig
+    train = staticmethod(train_sync2gen)
+    save = staticmethod(save_sync2gen)

@@ -242,7 +242,7 @@ def _rotation(q) -> np.ndarray:
 def _model_extents(path: Path) -> tuple[np.ndarray, np.ndarray] | None:
     if not path.is_file():
         return None
-    v = read_obj(path, faces=False).vertices
+    v = read_obj(path).vertices
     if not len(v):
         return None
     return v.min(axis=0), v.max(axis=0)

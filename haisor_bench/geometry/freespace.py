@@ -10,13 +10,17 @@ valid cells is ``A_free``; ``free_space = A_free / (A_floor − Σ_i A_i)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 from numba import njit
 from scipy import ndimage
 
+from haisor_bench.errors import InputError
 from haisor_bench.geometry.kernels import ellipse_hits_convex, ellipse_inside_polygon
 
+FreeSpaceSampling = Literal["random", "center"]
+FREE_SPACE_SAMPLING: tuple[str, ...] = get_args(FreeSpaceSampling)
 GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
 HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
 HUMAN_DEPTH = 0.55  # m
@@ -40,7 +44,7 @@ class Grid:
         return self.dx * self.dz
 
 
-def make_grid(floor: np.ndarray, sampling: str = "random", seed: int = 0,
+def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: int = 0,
               cells: int = GRID_CELLS) -> Grid:
     """Grid over the floor's bounding box. Random sampling draws one uniform point per cell
     from ``np.random.default_rng(seed).random((cells, cells, 2))``."""
@@ -51,7 +55,7 @@ def make_grid(floor: np.ndarray, sampling: str = "random", seed: int = 0,
     elif sampling == "random":
         offsets = np.random.default_rng(seed).random((cells, cells, 2))
     else:
-        raise ValueError(f"unknown free-space sampling {sampling!r} (random or center)")
+        raise InputError(f"unknown free-space sampling {sampling!r} (random or center)")
     i, j = np.meshgrid(np.arange(cells), np.arange(cells), indexing="ij")
     points = np.stack([lo[0] + (i + offsets[..., 0]) * dx, lo[1] + (j + offsets[..., 1]) * dz], axis=-1)
     stand = _stand_mask(np.ascontiguousarray(points), np.ascontiguousarray(floor, dtype=float),

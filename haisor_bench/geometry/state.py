@@ -9,7 +9,7 @@ import numpy as np
 
 from haisor_bench.geometry import collision as col
 from haisor_bench.geometry.freespace import (
-    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, Grid, free_space_ratio, largest_component, make_grid,
+    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, FreeSpaceSampling, Grid, free_space_ratio, largest_component, make_grid,
     stamp_blocked, valid_cells,
 )
 from haisor_bench.geometry.layout import Layout
@@ -17,6 +17,7 @@ from haisor_bench.geometry.walls import wall_distances
 
 # Move directions of the action space, indexed d = 0..3: +x, −x, +z, −z (paper Eq. 3).
 MOVE_DIRECTIONS = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+DIRECTION_NAMES = ("+x", "-x", "+z", "-z")
 
 
 class SceneGeometry:
@@ -41,7 +42,7 @@ class SceneGeometry:
         self._free_area: float | None = None  # cached until the next move
 
     @classmethod
-    def from_scene(cls, scene, parts_of, sampling: str = "random", seed: int = 0) -> SceneGeometry:
+    def from_scene(cls, scene, parts_of, sampling: FreeSpaceSampling = "random", seed: int = 0) -> SceneGeometry:
         layout = Layout(scene, parts_of)
         return cls(layout, make_grid(layout.floor, sampling, seed))
 

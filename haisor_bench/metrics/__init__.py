@@ -1,27 +1,58 @@
 """The benchmark's metrics of a scene (DESIGN.md): collisions, free space, movable
 manipulation and rationality accuracy. Pure functions of a scene; the environment, the
-search and the reports all call these."""
+search and the reports all call these. Each metric is an entry of ``METRICS``."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal, get_args
 
 import numpy as np
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.geometry import Layout, PartTrial, SceneGeometry, kinematic_trials, openable
+from haisor_bench.errors import InputError
+from haisor_bench.geometry import (
+    FREE_SPACE_SAMPLING, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, kinematic_trials, openable,
+)
 from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
+from haisor_bench.metrics.registry import METRICS, Metric, MetricInputs, register_metric, table_metrics
 from haisor_bench.scene.model import Scene
+from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
-__all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "Rationality", "RationalityRegressor", "compute_metrics",
-           "manipulation_trials", "native_bfloat16"]
+__all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "METRICS", "Fidelity", "FreeSpaceSampling", "Metric",
+           "MetricInputs", "Rationality", "RationalityRegressor", "compute_metrics", "manipulation_trials",
+           "native_bfloat16", "register_metric", "table_metrics"]
 
-MANIPULATION_LEVELS = ("physics", "kinematic", "none")
-FREE_SPACE_SAMPLING = ("random", "center")
+Fidelity = Literal["physics", "kinematic", "none"]
+"""How movable manipulation is measured: the SAPIEN humanoid (the reference), the fast
+swept-volume proxy, or not at all."""
+MANIPULATION_LEVELS: tuple[str, ...] = get_args(Fidelity)
 
 
-def manipulation_trials(layout: Layout, level: str, scene: Scene | None = None,
-                        library: AssetLibrary | None = None) -> list[PartTrial]:
+def _manipulation(x: MetricInputs) -> float | None:
+    return float(np.mean([t.p for t in x.trials])) if x.trials else None
+
+
+def _accuracy(x: MetricInputs) -> float | None:
+    if x.rationality is None:
+        return None
+    return 100.0 * x.rationality(x.geometry.layout, x.scene.room_type)
+
+
+# The paper's Table 1 columns (§7.3), in its order, and the counts that explain them.
+register_metric(Metric("accuracy", "Accuracy", _accuracy, "higher", digits=1, unit="%", column=True))
+register_metric(Metric("collision", "Collision", lambda x: x.geometry.collision, "lower", column=True))
+register_metric(Metric("n_wall", "Wall collisions", lambda x: x.geometry.n_wall, digits=0))
+register_metric(Metric("n_obj", "Object collisions", lambda x: x.geometry.n_obj, digits=0))
+register_metric(Metric("free_space", "Free Space", lambda x: x.geometry.free_space, "higher", column=True))
+register_metric(Metric("free_area", "Free area", lambda x: x.geometry.free_area, unit="m²"))
+register_metric(Metric("movable_manipulation", "Movable Manipulation", _manipulation, "higher", column=True))
+register_metric(Metric("n_movable", "Movable parts",
+                       lambda x: sum(openable(p) for p in x.geometry.layout.parts), digits=0))
+
+
+def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = None,
+                        library: AssetLibrary | None = None, physics: PhysicsConfig = PhysicsConfig(),
+                        trial: TrialConfig = TrialConfig()) -> list[PartTrial]:
     """One trial per openable part at the given fidelity: "physics" (a SAPIEN world of
     ``scene``, whose objects must stand where ``layout`` has them), "kinematic" or "none"."""
     if level == "none":
@@ -31,51 +62,43 @@ def manipulation_trials(layout: Layout, level: str, scene: Scene | None = None,
     if level == "physics":
         from haisor_bench.sim import physics_trials  # SAPIEN loads only when asked for
 
-        return physics_trials(scene, library or AssetLibrary())
-    raise ValueError(f"unknown manipulation level {level!r} (one of {MANIPULATION_LEVELS})")
+        return physics_trials(scene, library or AssetLibrary.bundled(), physics, trial)
+    raise InputError(f"unknown manipulation level {level!r} (one of {', '.join(MANIPULATION_LEVELS)})")
 
 
-def compute_metrics(scene: Scene, manip: str = "kinematic", free_space_sampling: str = "random",
+def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_sampling: FreeSpaceSampling = "random",
                     seed: int = 0, library: AssetLibrary | None = None, accuracy: bool = True,
-                    rationality: Rationality | None = None) -> dict[str, Any]:
-    """All metrics of one scene.
+                    rationality: Rationality | None = None, physics: PhysicsConfig = PhysicsConfig(),
+                    trial: TrialConfig = TrialConfig()) -> dict[str, Any]:
+    """Every registered metric of one scene.
 
     Args:
-        manip: fidelity of movable manipulation: "physics" (SAPIEN), "kinematic" (the
-            swept-volume proxy) or "none" (not measured: null).
+        manip: fidelity of movable manipulation: "kinematic" (the swept-volume proxy, the
+            default of this function, which search calls thousands of times), "physics"
+            (SAPIEN, the reference the commands default to) or "none" (null).
         free_space_sampling: one random point per grid cell ("random", from ``seed``) or
             the cell centres ("center").
         seed: seed of the free-space sampling.
         library: the asset library the scene's assets come from (default: bundled).
         accuracy: score rationality (False: null).
-        rationality: the regressors B that give the accuracy (default: the shipped ones;
-            pass one instance to score many scenes without reloading).
+        rationality: the regressors B that give the accuracy (default: the shipped ones,
+            loaded once per process).
+        physics, trial: the physical trial's settings (``manip="physics"``).
     Returns:
-        ``n_wall``, ``n_obj``, ``collision`` (3·n_wall + n_obj), ``free_space``,
-        ``free_area`` (m²), ``movable_manipulation`` (mean p over openable parts; null
-        when there are none or manip is "none"), ``n_movable``, ``parts`` (one entry per
-        openable part) and ``accuracy`` (100 × regressor B's score).
+        One value per metric of ``METRICS`` (``n_wall``, ``n_obj``, ``collision`` =
+        3·n_wall + n_obj, ``free_space``, ``free_area`` in m², ``movable_manipulation``,
+        the mean p over openable parts or null, ``n_movable``, ``accuracy`` = 100 × regressor
+        B's score), and ``parts``: one entry per openable part.
     """
     if manip not in MANIPULATION_LEVELS:
-        raise ValueError(f"unknown manipulation level {manip!r} (one of {MANIPULATION_LEVELS})")
-    library = library or AssetLibrary()
+        raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
+    library = library or AssetLibrary.bundled()
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
     layout = geo.layout
-    parts: list[dict[str, Any]] = []
-    for trial in manipulation_trials(layout, manip, scene, library):
-        part = layout.parts[trial.part_index]
-        parts.append({"object": layout.object_ids[trial.object_index], "part": part.link,
-                      "joint": part.joint.type, "p": trial.p, "stand_ok": trial.stand_ok,
-                      "reason": trial.reason})
-    n_movable = sum(openable(p) for p in layout.parts)
-    return {
-        "n_wall": geo.n_wall,
-        "n_obj": geo.n_obj,
-        "collision": geo.collision,
-        "free_space": geo.free_space,
-        "free_area": geo.free_area,
-        "movable_manipulation": float(np.mean([p["p"] for p in parts])) if parts else None,
-        "n_movable": n_movable,
-        "parts": parts,
-        "accuracy": 100.0 * (rationality or Rationality("B"))(layout, scene.room_type) if accuracy else None,
-    }
+    trials = manipulation_trials(layout, manip, scene, library, physics, trial)
+    inputs = MetricInputs(scene, geo, trials, (rationality or Rationality("B")) if accuracy else None)
+    out: dict[str, Any] = {m.name: m.compute(inputs) for m in METRICS.entries()}
+    out["parts"] = [{"object": layout.object_ids[t.object_index], "part": layout.parts[t.part_index].link,
+                     "joint": layout.parts[t.part_index].joint.type, "p": t.p, "stand_ok": t.stand_ok,
+                     "reason": t.reason} for t in trials]
+    return out

@@ -9,22 +9,24 @@ is never scored by the model it optimised against. Checkpoints live in
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 from pathlib import Path
+from typing import Literal, get_args
 
 import numpy as np
 import torch
 
 from haisor_bench.errors import InputError
 from haisor_bench.geometry.layout import Layout
-from haisor_bench.metrics.resnet import ResNet18, fold_batchnorm
 from haisor_bench.manifest import checkpoints_dir
+from haisor_bench.metrics.resnet import ResNet18, fold_batchnorm
 from haisor_bench.raster.channels import N_CHANNELS, rasterize_layout
 from haisor_bench.scene.categories import ROOM_TYPES
 
 CHECKPOINT_FORMAT = "haisor-rationality/1"
-HALVES = ("A", "B")
+Half = Literal["A", "B"]
+HALVES: tuple[str, ...] = get_args(Half)
 BATCH = 128  # rasters per forward pass
 
 
@@ -48,10 +50,6 @@ def checkpoint_path(room_type: str, half: str, folder: Path | None = None) -> Pa
 
 def train_command(room_type: str, half: str) -> str:
     return f"python -m haisor_bench train rationality --room {room_type} --half {half}"
-
-
-def file_sha256(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 class RationalityRegressor:
@@ -108,7 +106,7 @@ class RationalityRegressor:
 
     def __call__(self, layout: Layout, room_type: str) -> float:
         if room_type != self.room_type:
-            raise ValueError(f"a {self.room_type} regressor cannot score a {room_type}")
+            raise InputError(f"a {self.room_type} regressor cannot score a {room_type}")
         return float(self.score_layouts([layout])[0])
 
 
@@ -116,9 +114,9 @@ class Rationality:
     """The regressors of one half for every room type, loaded when first needed: the
     environment's ``(layout, room_type) → p_real`` (half A) or the Accuracy (half B)."""
 
-    def __init__(self, half: str, folder: Path | None = None, bfloat16: bool = False):
+    def __init__(self, half: Half, folder: Path | None = None, bfloat16: bool = False):
         if half not in HALVES:
-            raise ValueError(f"half must be A or B, not {half!r}")
+            raise InputError(f"half must be A or B, not {half!r}")
         self.half = half
         self.folder = folder
         self.bfloat16 = bfloat16
@@ -126,10 +124,10 @@ class Rationality:
 
     def regressor(self, room_type: str) -> RationalityRegressor:
         if room_type not in ROOM_TYPES:
-            raise ValueError(f"unknown room type {room_type!r}")
+            raise InputError(f"unknown room type {room_type!r} (one of {', '.join(ROOM_TYPES)})")
         if room_type not in self._regressors:
-            self._regressors[room_type] = RationalityRegressor.load(
-                checkpoint_path(room_type, self.half, self.folder), self.bfloat16)
+            self._regressors[room_type] = load_regressor(checkpoint_path(room_type, self.half, self.folder),
+                                                         self.bfloat16)
         return self._regressors[room_type]
 
     def paths(self, room_types=ROOM_TYPES) -> dict[str, Path]:
@@ -137,6 +135,21 @@ class Rationality:
 
     def __call__(self, layout: Layout, room_type: str) -> float:
         return self.regressor(room_type)(layout, room_type)
+
+
+def load_regressor(path: Path, bfloat16: bool = False) -> RationalityRegressor:
+    """``RationalityRegressor.load``, once per process for a file as it is on disk: a loop
+    over scenes that builds a new ``Rationality`` each time does not reload the weights."""
+    path = Path(path).resolve()
+    if not path.is_file():
+        return RationalityRegressor.load(path, bfloat16)  # raises the error that names the remedy
+    stat = path.stat()
+    return _load_once(str(path), stat.st_mtime_ns, stat.st_size, bfloat16)
+
+
+@lru_cache(maxsize=16)
+def _load_once(path: str, mtime_ns: int, size: int, bfloat16: bool) -> RationalityRegressor:
+    return RationalityRegressor.load(Path(path), bfloat16)
 
 
 def save_checkpoint(model: ResNet18, config: RegressorConfig, room_type: str, half: str, path: Path) -> None:

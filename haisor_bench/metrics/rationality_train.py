@@ -11,8 +11,6 @@ epochs. A state file saved after every epoch lets an interrupted run resume wher
 
 from __future__ import annotations
 
-import math
-import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -21,12 +19,19 @@ import torch
 from scipy.stats import spearmanr
 from torch.nn import functional as F
 
+from haisor_bench.errors import InputError
 from haisor_bench.geometry.layout import Layout
-from haisor_bench.metrics.rationality import RegressorConfig
+from haisor_bench.metrics.rationality import (
+    HALVES, RationalityRegressor, RegressorConfig, checkpoint_path, save_checkpoint,
+)
 from haisor_bench.metrics.resnet import ResNet18
 from haisor_bench.raster.channels import N_CHANNELS, rasterize_polygons
+from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.perturb import perturbation_shifts
-from haisor_bench.training import load_state, save_state, torch_threads
+from haisor_bench.training import (
+    HELD_OUT_SEED, FitResult, Learner, TrainContext, Trainer, TrainFiles, fit_configs, refuse_held_out,
+    register_trainer, warmup_then_cosine,
+)
 
 
 @dataclass(frozen=True)
@@ -62,7 +67,7 @@ class PerturbedRooms:
 
     def __init__(self, layouts: list[Layout], room_type: str, resolution: int):
         if not layouts:
-            raise ValueError("no rooms to perturb")
+            raise InputError("no rooms to perturb")
         self.layouts = layouts
         self.room_type = room_type
         self.resolution = resolution
@@ -111,136 +116,64 @@ def evaluate(scores: np.ndarray, sample: Sample) -> dict[str, float]:
             "n": int(len(scores))}
 
 
-@dataclass
-class TrainResult:
-    model: ResNet18
-    history: list[dict]
-    best_epoch: int
-    seconds: float
+class RegressorLearner(Learner):
+    """Binary cross-entropy of the regressor's score against 1 − d_rand; the epoch of the
+    lowest validation MAE is kept."""
+
+    monitor = "val_mae"
+
+    def __init__(self, train: PerturbedRooms, val: PerturbedRooms, config: RegressorConfig, cfg: TrainConfig):
+        self.model = ResNet18(N_CHANNELS, config.width).to(memory_format=torch.channels_last)
+        self.train, self.cfg = train, cfg
+        self.epochs, self.patience = cfg.epochs, cfg.patience
+        self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
+        self.steps_per_epoch = max(1, len(train.layouts) * cfg.copies // cfg.batch_size)
+        self.val_set = val.fixed(cfg.val_copies, cfg.seed + 1)
+        self.title = f"rationality regressor, {train.room_type}s"
+
+    def lr_factor(self, step: int) -> float:
+        spe = self.steps_per_epoch
+        return warmup_then_cosine(step, self.cfg.warmup_epochs * spe, self.cfg.epochs * spe)
+
+    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
+        self.order = rng.permutation(np.repeat(np.arange(len(self.train.layouts)), self.cfg.copies))
+
+    def training_step(self, epoch: int, step: int, rng: np.random.Generator):
+        cfg = self.cfg
+        batch = self.train.sample(self.order[step * cfg.batch_size:(step + 1) * cfg.batch_size], rng,
+                                  cfg.original_fraction, augment=True)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
+            logits = self.model(_tensor(batch.rasters))
+        loss = F.binary_cross_entropy_with_logits(logits.float(), torch.from_numpy(batch.targets))
+        return loss, {"loss": loss.item()}
+
+    def validate(self, epoch: int) -> dict[str, float]:
+        scores = _scores(self.model, self.val_set.rasters, self.cfg.bf16)
+        loss = F.binary_cross_entropy(torch.from_numpy(scores).clamp(1e-6, 1 - 1e-6),
+                                      torch.from_numpy(self.val_set.targets))
+        return {"val_loss": float(loss), **{f"val_{k}": v for k, v in evaluate(scores, self.val_set).items()
+                                            if k != "n"}}
 
 
 def train_regressor(train: PerturbedRooms, val: PerturbedRooms, config: RegressorConfig,
-                    cfg: TrainConfig = TrainConfig(), state_path: Path | None = None,
-                    progress=None, log=print) -> TrainResult:
-    """Train one regressor; resumes from ``state_path`` when it exists and saves it after
-    every epoch. ``progress(iterable, desc)`` wraps each epoch's batches (a progress bar)."""
-    with torch_threads(cfg.threads):
-        return _train(train, val, config, cfg, state_path, progress, log)
-
-
-def _train(train, val, config, cfg, state_path, progress, log) -> TrainResult:
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
-    model = ResNet18(N_CHANNELS, config.width).to(memory_format=torch.channels_last)
-    optimizer = torch.optim.AdamW(model.parameters(), lr=cfg.learning_rate, weight_decay=cfg.weight_decay)
-    steps_per_epoch = max(1, len(train.layouts) * cfg.copies // cfg.batch_size)
-    schedule = _warmup_cosine(cfg.warmup_epochs * steps_per_epoch, cfg.epochs * steps_per_epoch)
-    scheduler = torch.optim.lr_scheduler.LambdaLR(optimizer, schedule)
-    val_set = val.fixed(cfg.val_copies, cfg.seed + 1)
-    settings = {"model": asdict(config), "training": asdict(cfg)}
-    saved = load_state(state_path, model, optimizer, scheduler, rng, settings)
-    history: list[dict] = []
-    best = {"mae": math.inf, "epoch": -1, "state": None}
-    start_epoch, elapsed = 0, 0.0
-    if saved is not None:
-        history, best, start_epoch, elapsed = saved["history"], saved["best"], saved["epoch"], saved["seconds"]
-        log(f"resuming after epoch {start_epoch} from {state_path}")
-    t0 = time.perf_counter() - elapsed
-    for epoch in range(start_epoch, cfg.epochs):
-        if epoch - best["epoch"] > cfg.patience and best["epoch"] >= 0:
-            break
-        model.train()
-        order = rng.permutation(np.repeat(np.arange(len(train.layouts)), cfg.copies))
-        batches = range(steps_per_epoch)
-        if progress is not None:
-            batches = progress(batches, f"epoch {epoch + 1}/{cfg.epochs}")
-        losses = []
-        for step in batches:
-            batch = train.sample(order[step * cfg.batch_size:(step + 1) * cfg.batch_size], rng,
-                                 cfg.original_fraction, augment=True)
-            x = _tensor(batch.rasters)
-            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=cfg.bf16):
-                logits = model(x)
-            loss = F.binary_cross_entropy_with_logits(logits.float(), torch.from_numpy(batch.targets))
-            optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            optimizer.step()
-            scheduler.step()
-            losses.append(loss.item())
-        scores = _scores(model, val_set.rasters, cfg.bf16)
-        row = {"epoch": epoch + 1, "train_loss": float(np.mean(losses)),
-               "val_loss": float(F.binary_cross_entropy(torch.from_numpy(scores).clamp(1e-6, 1 - 1e-6),
-                                                        torch.from_numpy(val_set.targets))),
-               **{f"val_{k}": v for k, v in evaluate(scores, val_set).items() if k != "n"},
-               "seconds": round(time.perf_counter() - t0, 1)}
-        history.append(row)
-        if row["val_mae"] < best["mae"]:
-            best = {"mae": row["val_mae"], "epoch": epoch + 1,
-                    "state": {k: v.clone() for k, v in model.state_dict().items()}}
-        if state_path is not None:
-            save_state(state_path, model, optimizer, scheduler, rng, settings,
-                       {"history": history, "best": best, "epoch": epoch + 1, "seconds": time.perf_counter() - t0})
-        log(f"epoch {row['epoch']}: train loss {row['train_loss']:.4f}, val loss {row['val_loss']:.4f}, "
-            f"val MAE {row['val_mae']:.3f}, val Spearman {row['val_spearman']:.3f}, "
-            f"unperturbed {row['val_unperturbed_mean']:.2f}")
-    model.load_state_dict(best["state"])
-    model.eval()
-    return TrainResult(model, history, best["epoch"], time.perf_counter() - t0)
-
-
-def plot_history(history: list[dict], best_epoch: int, title: str, out: Path) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    epochs = [row["epoch"] for row in history]
-    fig, (loss_ax, err_ax) = plt.subplots(1, 2, figsize=(9, 3.4))
-    loss_ax.plot(epochs, [row["train_loss"] for row in history], label="train")
-    loss_ax.plot(epochs, [row["val_loss"] for row in history], label="validation")
-    loss_ax.set_xlabel("epoch")
-    loss_ax.set_ylabel("binary cross-entropy")
-    loss_ax.legend(frameon=False)
-    err_ax.plot(epochs, [row["val_mae"] for row in history], color="#d62728", label="validation MAE")
-    err_ax.set_xlabel("epoch")
-    err_ax.set_ylabel("MAE")
-    twin = err_ax.twinx()
-    twin.plot(epochs, [row["val_spearman"] for row in history], color="#2e9d4a", label="validation Spearman")
-    twin.set_ylabel("Spearman")
-    for ax in (loss_ax, err_ax):
-        ax.axvline(best_epoch, color="#7f7f7f", ls=":", lw=1)
-    fig.legend(*[sum(x, []) for x in zip(err_ax.get_legend_handles_labels(), twin.get_legend_handles_labels())],
-               loc="upper right", frameon=False, fontsize=8)
-    fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+                    cfg: TrainConfig = TrainConfig(), files: TrainFiles | None = None,
+                    state_path: Path | None = None, progress: bool = False, log=print) -> FitResult:
+    """Train one regressor with the shared loop; resumes from its state file."""
+    return fit_configs(lambda: RegressorLearner(train, val, config, cfg), config, cfg, files=files,
+                       state_path=state_path, progress=progress, log=log)
 
 
 def _tensor(rasters: np.ndarray) -> torch.Tensor:
     return torch.from_numpy(rasters).float().div_(255.0).contiguous(memory_format=torch.channels_last)
 
 
-@torch.inference_mode()
 def _scores(model: ResNet18, rasters: np.ndarray, bf16: bool) -> np.ndarray:
-    model.eval()
     out = []
     for start in range(0, len(rasters), 256):
         with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
             logits = model(_tensor(rasters[start:start + 256]))
         out.append(torch.sigmoid(logits.float()).numpy())
-    model.train()
     return np.concatenate(out)
-
-
-def _warmup_cosine(warmup: int, total: int):
-    def factor(step: int) -> float:
-        if step < warmup:
-            return (step + 1) / warmup
-        return 0.5 * (1 + math.cos(math.pi * min(1.0, (step - warmup) / max(1, total - warmup))))
-    return factor
 
 
 def _dihedral(raster: np.ndarray, k: int) -> np.ndarray:
@@ -248,3 +181,84 @@ def _dihedral(raster: np.ndarray, k: int) -> np.ndarray:
     out = np.rot90(raster, k % 4, axes=(1, 2))
     return out[:, :, ::-1] if k >= 4 else out
 
+
+@register_trainer("rationality")
+class RationalityTrainer(Trainer):
+    """A rationality regressor (ResNet-18 on the top-down raster): A gives the reward, B the
+    Accuracy metric."""
+
+    description = "a rationality regressor (ResNet-18 on the top-down raster)"
+
+    def add_arguments(self, parser) -> None:
+        parser.description = ("Train rationality regressor A (the reward) or B (the Accuracy metric) of one room "
+                              "type on its half of the designer rooms.")
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        parser.add_argument("--half", required=True, choices=HALVES,
+                            help="A: even-numbered source rooms (the reward); B: odd-numbered (the metric)")
+        parser.add_argument("--scenes", type=int, default=1000, help="source rooms of the half (default: 1000)")
+        parser.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="at most (default: %(default)s)")
+        parser.add_argument("--res", type=int, default=RegressorConfig.resolution,
+                            help="raster side (default: %(default)s)")
+        parser.add_argument("--width", type=int, default=RegressorConfig.width,
+                            help="channels of the first stage (default: %(default)s)")
+        parser.add_argument("--copies", type=int, default=TrainConfig.copies,
+                            help="perturbed samples per room per epoch (default: %(default)s)")
+        parser.add_argument("--held-out", type=int, default=200, metavar="N",
+                            help=f"held-out rooms (designer seed {HELD_OUT_SEED}) the result is measured on "
+                                 "(default: 200)")
+
+    def run(self, args, ctx: TrainContext) -> Path:
+        if args.scenes < 10 or args.epochs < 1 or args.res < 16 or args.width < 4 or args.copies < 1 \
+                or args.held_out < 1:
+            raise InputError("train rationality: --scenes ≥ 10, --epochs ≥ 1, --res ≥ 16, --width ≥ 4, "
+                             "--copies ≥ 1 and --held-out ≥ 1")
+        refuse_held_out(args.seed, "train rationality")
+        out = checkpoint_path(args.room, args.half, ctx.out)
+        config = RegressorConfig(resolution=args.res, width=args.width)
+        cfg = TrainConfig(epochs=args.epochs, copies=args.copies, seed=args.seed)
+
+        # Half A takes the even-numbered designer rooms of the seed, half B the odd ones;
+        # the last tenth of the half validates (early stopping), the held-out seed measures.
+        offset = HALVES.index(args.half)
+        indices = [2 * k + offset for k in range(args.scenes)]
+        n_val = max(2, args.scenes // 10)
+
+        def layouts(seed: int, rooms: list[int], desc: str) -> list[Layout]:
+            return [Layout(scene, ctx.library.parts) for scene in ctx.scenes("designer", args.room, seed, rooms, desc)]
+
+        rooms = layouts(args.seed, indices, f"designer {args.room}s, half {args.half}")
+        held_out = layouts(HELD_OUT_SEED, list(range(args.held_out)), "held-out rooms")
+        train = PerturbedRooms(rooms[:-n_val], args.room, args.res)
+        val = PerturbedRooms(rooms[-n_val:], args.room, args.res)
+        files = TrainFiles(out)
+        result = train_regressor(train, val, config, cfg, files=files, progress=ctx.progress, log=ctx.log)
+        save_checkpoint(result.model, config, args.room, args.half, out)
+
+        # Measure what ships: the saved checkpoint, on rooms and perturbations never seen.
+        regressor = RationalityRegressor.load(out)
+        test = PerturbedRooms(held_out, args.room, args.res).fixed(copies=4, seed=HELD_OUT_SEED)
+        scores = regressor.score_rasters(test.rasters)
+        metrics = {f"held_out_{k}": v for k, v in evaluate(scores, test).items()}
+        metrics.update({k: result.best[k] for k in ("val_mae", "val_spearman", "val_unperturbed_mean")})
+        other = checkpoint_path(args.room, HALVES[1 - offset], ctx.out)
+        if other.is_file():
+            other_scores = RationalityRegressor.load(other).score_rasters(test.rasters)
+            metrics["agreement_with_other_half"] = {
+                "spearman": float(spearmanr(scores, other_scores).statistic),
+                "mean_abs_difference": float(np.mean(np.abs(scores - other_scores)))}
+        data = {"source": "designer", "seed": args.seed,
+                "rooms": f"{'even' if offset == 0 else 'odd'} indices {indices[0]}..{indices[-1]} "
+                         f"({args.scenes} rooms; the last {n_val} validate)",
+                "held_out": f"designer seed {HELD_OUT_SEED}, rooms 0..{args.held_out - 1}, 4 perturbations each "
+                            "and the room itself"}
+        manifest = ctx.record(out, args.seed, data, {**asdict(config), **asdict(cfg)}, result, metrics)
+        files.state.unlink(missing_ok=True)
+        print(f"held-out {args.room}s: Spearman {metrics['held_out_spearman']:.3f}, "
+              f"MAE {metrics['held_out_mae']:.3f}, unperturbed rooms {metrics['held_out_unperturbed_mean']:.3f}")
+        if "agreement_with_other_half" in metrics:
+            agreement = metrics["agreement_with_other_half"]
+            print(f"agreement with half {HALVES[1 - offset]}: Spearman {agreement['spearman']:.3f}, "
+                  f"mean |difference| {agreement['mean_abs_difference']:.3f}")
+        print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
+              f"recorded in {manifest}")
+        return out

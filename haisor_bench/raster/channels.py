@@ -13,6 +13,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from haisor_bench.assets import AssetLibrary
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.scene.categories import CATEGORIES
 from haisor_bench.scene.model import Scene
@@ -29,9 +30,10 @@ def pixel_transform(floor: np.ndarray, room_type: str, resolution: int) -> tuple
     return (lo + hi) / 2, resolution / (2 * WINDOW_HALF_EXTENT[room_type])
 
 
-def rasterize(scene: Scene, parts_of, resolution: int = 64) -> np.ndarray:
-    """(2 + C, R, R) uint8 raster of a scene."""
-    return rasterize_layout(Layout(scene, parts_of), scene.room_type, resolution)
+def rasterize(scene: Scene, resolution: int = 64, parts_of=None) -> np.ndarray:
+    """(2 + C, R, R) uint8 raster of a scene; ``parts_of`` gives an object's parts
+    (default: the bundled library's, ``AssetLibrary.parts``)."""
+    return rasterize_layout(Layout(scene, parts_of or AssetLibrary.bundled().parts), scene.room_type, resolution)
 
 
 def rasterize_layout(layout: Layout, room_type: str, resolution: int = 64) -> np.ndarray:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal, get_args
+
 CATEGORIES: tuple[str, ...] = (
     "double_bed", "single_bed", "nightstand", "wardrobe", "dresser", "desk",
     "dressing_table", "chair", "armchair", "stool", "sofa", "coffee_table", "side_table",
@@ -9,7 +11,8 @@ CATEGORIES: tuple[str, ...] = (
 )
 CATEGORY_INDEX: dict[str, int] = {name: i for i, name in enumerate(CATEGORIES)}
 
-ROOM_TYPES: tuple[str, ...] = ("bedroom", "livingroom")
+RoomType = Literal["bedroom", "livingroom"]
+ROOM_TYPES: tuple[str, ...] = get_args(RoomType)
 
 # ATISS's 3D-FRONT class names (bedroom and living-room vocabularies). None marks classes
 # that do not stand on the floor and are dropped on import. "table" is ATISS's catch-all

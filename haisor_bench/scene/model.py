@@ -7,12 +7,15 @@ the centre of its bottom face; at yaw 0 its front (where drawers and doors open)
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
+from haisor_bench.scene.categories import RoomType
 from haisor_bench.spatial import axis_angle_matrix, matrix_to_quat, yaw_matrix
 
 Vec3 = tuple[float, float, float]
+JointType = Literal["hinge", "slider"]
 
 
 @dataclass(frozen=True)
@@ -74,7 +77,7 @@ class Joint:
     from ``closed`` to ``opened``.
     """
 
-    type: str  # "hinge" or "slider"
+    type: JointType
     origin: Vec3
     direction: Vec3
     limit: tuple[float, float]
@@ -144,7 +147,7 @@ class Part:
 @dataclass(frozen=True)
 class Scene:
     id: str
-    room_type: str
+    room_type: RoomType
     room: Room
     objects: tuple[Object, ...] = field(default_factory=tuple)
 

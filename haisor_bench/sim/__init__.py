@@ -1,14 +1,21 @@
-"""Physics: scenes as SAPIEN worlds, the humanoid, and manipulation trials."""
+"""Physics: scenes as SAPIEN worlds, the humanoid, and manipulation trials.
+
+SAPIEN loads when a trial first runs, not with this package: the configs are read by
+every task file and command.
+"""
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.errors import InputError
 from haisor_bench.geometry import Layout, PartTrial, openable
 from haisor_bench.scene.model import Scene
-from haisor_bench.sim.humanoid import Humanoid, HumanoidConfig
-from haisor_bench.sim.trial import TrialConfig, TrialResult, run_trial
-from haisor_bench.sim.world import PhysicsConfig, SimWorld, build_world
+from haisor_bench.sim.config import PhysicsConfig, TrialConfig
+
+if TYPE_CHECKING:
+    from haisor_bench.sim.trial import TrialResult
 
 
 def physics_trials(scene: Scene, library: AssetLibrary, physics: PhysicsConfig = PhysicsConfig(),
@@ -18,11 +25,10 @@ def physics_trials(scene: Scene, library: AssetLibrary, physics: PhysicsConfig =
     parts = [k for k, part in enumerate(layout.parts) if openable(part)]
     if not parts:
         return []
-    world = build_world(scene, library, physics)
-    humanoid = Humanoid(world.scene)
+    run = _trial_runner(scene, library, layout, physics, trial)
     out = []
     for k in parts:
-        result = run_trial(world, humanoid, layout, k, trial)
+        result = run(k)
         out.append(PartTrial(int(layout.part_owner[k]), k, result.stand_ok, result.p, result.reason))
     return out
 
@@ -40,9 +46,20 @@ def trial_of(scene: Scene, library: AssetLibrary, object_id: str, link: str,
     if k is None:
         known = ", ".join(parts) or "none"
         raise InputError(f"{scene.id}: no movable part {object_id}/{link} (movable parts: {known})")
+    return _trial_runner(scene, library, layout, physics, trial)(k), k
+
+
+def _trial_runner(scene: Scene, library: AssetLibrary, layout: Layout, physics: PhysicsConfig,
+                  trial: TrialConfig):
+    """``run(k)``: the trial of part row ``k``, in one SAPIEN world of the scene with the
+    humanoid in it (SAPIEN loads here)."""
+    from haisor_bench.sim.humanoid import Humanoid
+    from haisor_bench.sim.trial import run_trial
+    from haisor_bench.sim.world import build_world
+
     world = build_world(scene, library, physics)
-    return run_trial(world, Humanoid(world.scene), layout, k, trial), k
+    humanoid = Humanoid(world.scene)
+    return lambda k: run_trial(world, humanoid, layout, k, trial)
 
 
-__all__ = ["Humanoid", "HumanoidConfig", "PhysicsConfig", "SimWorld", "TrialConfig", "TrialResult",
-           "build_world", "physics_trials", "run_trial", "trial_of"]
+__all__ = ["PhysicsConfig", "TrialConfig", "physics_trials", "trial_of"]

@@ -32,13 +32,15 @@ from mani_skill.utils.registration import register_env  # noqa: E402
 from mani_skill.utils.structs.types import SimConfig  # noqa: E402
 
 from haisor_bench.assets import AssetLibrary  # noqa: E402
+from haisor_bench.errors import InputError  # noqa: E402
 from haisor_bench.geometry import Layout, standing_pose  # noqa: E402
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame  # noqa: E402
 from haisor_bench.scene.model import Scene  # noqa: E402
+from haisor_bench.sim.config import PhysicsConfig  # noqa: E402
 from haisor_bench.sim.frames import points_to_sapien  # noqa: E402
 from haisor_bench.sim.humanoid import BASE_JOINTS, Humanoid, HumanoidConfig, write_humanoid_urdf  # noqa: E402
 from haisor_bench.sim.trial import GRASP_STANDOFF, PullController, attach, plan_grasp  # noqa: E402
-from haisor_bench.sim.world import PhysicsConfig, populate  # noqa: E402
+from haisor_bench.sim.world import populate  # noqa: E402
 
 _URDF_FOLDER = tempfile.TemporaryDirectory(prefix="haisor_bench-humanoid-")  # lives with the process
 ATTACH_DISTANCE = 0.03  # m: in "attach" mode the hand takes the handle when this close
@@ -92,15 +94,15 @@ class HaisorOpenPartEnv(BaseEnv):
     def __init__(self, *args, scene: Scene, object_id: str, link: str, library: AssetLibrary | None = None,
                  grasp: str = "attach", robot_uids: str = "haisor_g1", **kwargs):
         if grasp not in ("attach", "physical"):
-            raise ValueError(f"grasp must be attach or physical, not {grasp!r}")
+            raise InputError(f"grasp must be attach or physical, not {grasp!r}")
         self.room = scene
-        self.library = library or AssetLibrary()
+        self.library = library or AssetLibrary.bundled()
         self.layout = Layout(scene, self.library.parts)
         ids = self.layout.object_ids
         matches = [k for k, part in enumerate(self.layout.parts)
                    if part.link == link and ids[int(self.layout.part_owner[k])] == object_id]
         if not matches or self.layout.parts[matches[0]].joint is None:
-            raise ValueError(f"{scene.id}: no movable part {link!r} of object {object_id!r}")
+            raise InputError(f"{scene.id}: no movable part {link!r} of object {object_id!r}")
         self.part_index = matches[0]
         self.grasp_mode = grasp
         self.attachment = None

@@ -31,6 +31,7 @@ import sapien
 
 from haisor_bench.geometry import Layout, body_plan, footprint_clear, grasp_stances, standing_pose
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame, stand_facing
+from haisor_bench.sim.config import TrialConfig
 from haisor_bench.sim.frames import Y_UP_TO_Z_UP, points_from_sapien, points_to_sapien
 from haisor_bench.sim.humanoid import Humanoid
 from haisor_bench.sim.world import MovablePart, SimWorld
@@ -48,23 +49,6 @@ CROUCH_BELOW = (0.9, 0.2)  # m: handles lower than the first are taken crouching
 GRASP_STANDOFF = 0.03  # m: the hand closes around the handle's bar, in front of the face
 PRE_GRASP = 0.12  # m further out: the hand comes there first, then straight in
 IGNORE_GRASPED = 2  # PhysX ignore-group bit shared by the hand and the part it holds
-
-
-@dataclass(frozen=True)
-class TrialConfig:
-    lead_slider: float = 0.03
-    """m the command may run ahead of the drawer's measured position."""
-    lead_hinge: float = 0.08
-    """rad the command may run ahead of the door's measured angle."""
-    max_time: float = 6.0
-    """s of simulated pulling at most."""
-    stall_time: float = 0.4
-    """s without progress that end a pull."""
-    stall_progress: float = 0.002
-    """fraction of the travel that counts as progress."""
-    penetration: float = 0.004
-    """m of contact depth that counts as a collision."""
-    ik_iterations: int = 60
 
 
 @dataclass

@@ -19,6 +19,7 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.assets.partnet import link_visual_meshes, mesh_frames
 from haisor_bench.assets.urdf import parse_urdf
 from haisor_bench.scene.model import Scene
+from haisor_bench.sim.config import PhysicsConfig
 from haisor_bench.sim.frames import points_to_sapien, to_sapien
 from haisor_bench.spatial import matrix_to_quat, yaw_matrix
 
@@ -29,23 +30,6 @@ WALL_THICKNESS = 0.2  # m, outside the floor polygon
 # floor stops furniture only: a crouching humanoid's hanging hands pass through it.
 FURNITURE, WALL, HUMANOID, HAND, FLOOR = 1, 2, 4, 8, 16
 EVERYTHING = FURNITURE | WALL | HUMANOID | HAND | FLOOR
-
-
-@dataclass(frozen=True)
-class PhysicsConfig:
-    """Physical parameters of the furniture, calibrated so that a drawer or door glides
-    freely when pulled and stops at what it meets."""
-
-    timestep: float = 1 / 100
-    """s; 100 Hz gives the same outcomes as 500 Hz (benchmarks/bench_manipulation.py)."""
-    density: float = 600.0
-    """kg/m³ of furniture panels (wood)."""
-    joint_friction: float = 0.05
-    """Dimensionless PhysX joint friction: 0.05–0.1 is a realistic drawer or door."""
-    joint_damping: float = 2.0
-    """N·s/m or N·m·s/rad: passive damping of drawers and doors."""
-    static_friction: float = 0.6
-    dynamic_friction: float = 0.5
 
 
 @dataclass
@@ -110,7 +94,7 @@ def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticul
     urdf_path = model.path / "mobility.urdf"
     urdf = parse_urdf(urdf_path)
     frames = mesh_frames(urdf)
-    meshes = link_visual_meshes(urdf, urdf_path, faces=False)
+    meshes = link_visual_meshes(urdf, urdf_path)
     front = model.mesh_to_canonical.rotation
     scale_c = np.asarray(obj.size) / np.asarray(model.size)
     scale_m = np.abs(front.T) @ scale_c  # the stretch along the mesh frame's axes

@@ -1,20 +1,13 @@
 from baselines.heuristic import HeuristicAgent
 from baselines.random_agent import RandomAgent
-from haisor_bench.env import EnvConfig, SceneOptEnv
+from haisor_bench.agents import run_episode
+from haisor_bench.env import SceneOptEnv
 from tests.conftest import RECT, make_scene
 
 
 def episode(agent, scene, seed=0, steps=80):
-    env = SceneOptEnv(scene=scene, config=EnvConfig(max_steps=steps))
-    env.reset(seed=seed)
-    agent.reset(env, seed)
-    actions = []
-    while True:
-        a = agent.act(env)
-        actions.append(a)
-        *_, terminated, truncated, _ = env.step(a)
-        if terminated or truncated:
-            return env, actions
+    env = SceneOptEnv(scene=scene, steps=steps, manip="kinematic")
+    return env, run_episode(env, agent, seed).actions
 
 
 def test_heuristic_separates_collisions_and_leaves_walls():
@@ -44,7 +37,7 @@ def test_heuristic_stops_at_once_on_a_clean_room():
 def test_random_agent_picks_legal_actions_and_repeats_with_its_seed():
     scene = make_scene(RECT, [("cabinet", None, (0.55, 0.55), 0.0, (1.0, 1.0, 1.0)),
                               ("cabinet", None, (2.5, 1.5), 0.0, (1.0, 1.0, 1.0))])
-    env = SceneOptEnv(scene=scene)
+    env = SceneOptEnv(scene=scene, manip="kinematic")
     env.reset(seed=0)
     agent = RandomAgent()
     agent.reset(env, 3)

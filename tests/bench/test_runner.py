@@ -2,11 +2,14 @@ import json
 
 import pytest
 
-from haisor_bench.bench import RunSpec, Task, available_tasks, load_task, run_benchmark, table1, task_from_dict
+from haisor_bench.bench import (
+    RunSpec, Task, available_tasks, load_task, make_executor, run_benchmark, table1, task_from_dict,
+)
+from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
 from tests.conftest import run_cli
 
-TASK = Task(name="t", generator="perturbed:designer", scenes=2, steps=20)
+TASK = Task(name="t", generator="perturbed:designer", scenes=2, env=EnvConfig(steps=20, manip="kinematic"))
 
 
 def rows_of(out):
@@ -40,7 +43,7 @@ def test_run_directory(tmp_path):
 
 def test_workers_give_the_same_results(tmp_path):
     one = run_benchmark(RunSpec(TASK, "random", tmp_path / "one", images=False), show_progress=False)
-    two = run_benchmark(RunSpec(TASK, "random", tmp_path / "two", images=False), workers=2,
+    two = run_benchmark(RunSpec(TASK, "random", tmp_path / "two", images=False), make_executor("local", 2),
                         show_progress=False)
     assert rows_of(one) == rows_of(two)
 
@@ -64,10 +67,21 @@ def test_task_files(tmp_path):
     path.write_text('generator = "designer"\nrooms = "livingroom"\nscenes = 3\n[reward]\nfree_space = false\n')
     task = load_task(path)
     assert task.rooms == ("livingroom",) and task.reward.free_space is False and task.name == "ablation"
+    path.write_text('generator = "designer"\n[env]\nsteps = 7\nmanip = "kinematic"\n[physics]\ntimestep = 0.005\n'
+                    '[trial]\nmax_time = 3\n[agent]\ncheckpoint = "x.pt"\n')
+    task = load_task(path)
+    assert (task.env.steps, task.env.manip, task.physics.timestep, task.trial.max_time) == (7, "kinematic", 0.005, 3.0)
+    assert task.agent == {"checkpoint": "x.pt"} and task.env.step_size == EnvConfig().step_size
     with pytest.raises(InputError, match="unknown task key 'scene'"):
         task_from_dict({"scene": 3})
-    with pytest.raises(InputError, match="unknown \\[reward\\] key"):
+    with pytest.raises(InputError, match="\\[reward\\]: unknown key 'colision'"):
         task_from_dict({"reward": {"colision": False}})
+    with pytest.raises(InputError, match="\\[env\\].manip: 'physic' is not one of physics, kinematic, none"):
+        task_from_dict({"env": {"manip": "physic"}})
+    with pytest.raises(InputError, match="\\[env\\].steps: expected an integer"):
+        task_from_dict({"env": {"steps": "80"}})
+    with pytest.raises(InputError, match="unknown task key 'steps'.*tables: \\[env\\]"):
+        task_from_dict({"steps": 80})
     result = run_cli("run", "--agent", "random", "--task", "no-such-task")
     assert result.returncode == 2 and "unknown task" in result.stderr
 
@@ -106,8 +120,14 @@ def test_optimize_command(tmp_path):
                                  ("cabinet", None, (1.8, 1.5), 0.0, (1, 1, 1))]), path)
     result = run_cli("optimize", path, "--agent", "heuristic", "--out", tmp_path / "out.json")
     assert result.returncode == 0, result.stderr
+    assert "collision 1 → 0" in result.stdout  # the input's collision, then the result's
     log = json.loads((tmp_path / "out.actions.json").read_text())
-    assert log[-1]["object"] == "stop" and log[-1]["collision"] == 0
+    assert log[-1]["object"] == "stop" and log[-1]["direction"] is None and log[-1]["collision"] == 0
+    assert log[0]["object"] in ("cabinet_0", "cabinet_1") and log[0]["direction"] in ("+x", "-x", "+z", "-z")
+    # The same log format as a run's actions/ files.
+    run = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "run", images=False), show_progress=False)
+    logged = json.loads(next((run / "actions").iterdir()).read_text())
+    assert set(logged[0]) == set(log[0])
     assert load_scene(tmp_path / "out.json").objects[0].position != (1.5, 0.0, 1.5) or \
         load_scene(tmp_path / "out.json").objects[1].position != (1.8, 0.0, 1.5)
 
@@ -129,3 +149,15 @@ def test_default_run_directories_are_plain_names():
 
     assert _slug("heuristic-perturbed:designer-all-seed0") == "heuristic-perturbed.designer-all-seed0"
     assert "/" not in _slug("pkg.mod:Agent-3dfront:/data/rooms-all-seed1")
+
+
+def test_a_scene_too_large_for_the_action_space_is_bad_input(tmp_path):
+    from haisor_bench.scene import save_scene
+    from tests.conftest import make_scene
+
+    crowd = make_scene([(0, 0), (10, 0), (10, 10), (0, 10)],
+                       [("stool", None, (0.5 + k % 5 * 2, 0.5 + k // 5 * 2), 0.0, (0.4, 0.4, 0.4)) for k in range(25)])
+    save_scene(crowd, tmp_path / "crowd.json")
+    result = run_cli("optimize", tmp_path / "crowd.json", "--agent", "random", "--out", tmp_path / "out.json")
+    assert result.returncode == 2 and result.stderr.count("\n") == 1
+    assert "25 objects, the action space has room for 24" in result.stderr

@@ -6,6 +6,7 @@ from gymnasium.utils.env_checker import check_env
 import haisor_bench  # noqa: F401 - registers the environment
 from benchmarks import shapely_reference as ref
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
+from haisor_bench.errors import InputError
 from tests.conftest import RECT, make_scene
 
 TWO_BOXES = make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)),
@@ -14,7 +15,8 @@ TWO_BOXES = make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)
 
 def env_of(scene, **config):
     reward = config.pop("reward", RewardConfig(gamma=1.0))
-    env = SceneOptEnv(scene=scene, config=EnvConfig(free_space_sampling="center", **config), reward=reward)
+    env = SceneOptEnv(scene=scene, config=EnvConfig(free_space_sampling="center", manip="kinematic", **config),
+                      reward=reward)
     env.reset(seed=0)
     return env
 
@@ -72,12 +74,12 @@ def test_reward_terms_by_hand():
 def test_manipulation_and_rationality_final_terms():
     # A dresser facing a wall 0.25 m away: nobody stands at its 4 drawers (−5 each).
     scene = make_scene(RECT, [("dresser", "dresser-01", (2.0, 3 - 0.25 - 0.253), 0.0, (0.8, 0.85, 0.506))])
-    env = SceneOptEnv(scene=scene, rationality=lambda layout, room: 0.25)
+    env = SceneOptEnv(scene=scene, manip="kinematic", rationality=lambda layout, room: 0.25)
     env.reset(seed=0)
     _, _, _, _, info = env.step(env.stop_actions[0])
     assert info["reward_terms"]["manipulation"] == pytest.approx(-20.0)
     assert info["reward_terms"]["rationality"] == pytest.approx(25.0)
-    off = SceneOptEnv(scene=scene, reward=RewardConfig(manipulation=False, rationality=False),
+    off = SceneOptEnv(scene=scene, manip="kinematic", reward=RewardConfig(manipulation=False, rationality=False),
                       rationality=lambda layout, room: 0.25)
     off.reset(seed=0)
     _, _, _, _, info = off.step(off.stop_actions[0])
@@ -85,7 +87,7 @@ def test_manipulation_and_rationality_final_terms():
 
 
 def test_truncation_illegal_actions_and_switches():
-    env = env_of(TWO_BOXES, max_steps=3)
+    env = env_of(TWO_BOXES, steps=3)
     _, reward, terminated, truncated, info = env.step(99)  # beyond the objects: a no-op
     assert info["illegal"] and not (terminated or truncated)
     assert info["reward_terms"]["collision"] == pytest.approx(0.0)
@@ -109,7 +111,8 @@ def test_clone_is_independent_and_equal():
 def test_same_seed_same_episode():
     runs = []
     for _ in range(2):
-        env = gym.make("haisor_bench/SceneOpt-v0", room="livingroom", gen="perturbed:designer").unwrapped
+        env = gym.make("haisor_bench/SceneOpt-v0", room="livingroom", gen="perturbed:designer",
+                       manip="kinematic").unwrapped
         env.reset(seed=5)
         rng = np.random.default_rng(0)
         rewards = []
@@ -117,3 +120,36 @@ def test_same_seed_same_episode():
             rewards.append(env.step(int(rng.choice(np.flatnonzero(env.action_mask()))))[1])
         runs.append(rewards)
     assert runs[0] == runs[1]
+
+
+def test_the_constructor_takes_the_command_line_words():
+    env = SceneOptEnv(gen="perturbed:designer", room="livingroom", seed=3, steps=5, manip="kinematic",
+                      free_space_sampling="center")
+    assert (env.config.steps, env.config.manip, env.config.free_space_sampling) == (5, "kinematic", "center")
+    _, info = env.reset(seed=1)
+    assert info["scene_id"].startswith("designer-livingroom-3-") and env.room == "livingroom"
+    assert SceneOptEnv().source.name == "atiss"  # the one default generator
+    made = gym.make("haisor_bench/SceneOpt-v0", gen="designer", steps=7).unwrapped
+    assert isinstance(made, SceneOptEnv) and made.config.steps == 7 and made.config.manip == EnvConfig().manip
+
+
+def test_observation_and_action_descriptions():
+    env = env_of(TWO_BOXES)
+    first, _ = env.reset(seed=0)
+    again = env.observation()
+    assert np.array_equal(first["objects"].nodes, again["objects"].nodes)
+    assert np.array_equal(first["parts"].edge_links, again["parts"].edge_links)
+    obs, *_ = env.step(env.encode(1, 2))
+    assert np.array_equal(obs["objects"].nodes, env.observation()["objects"].nodes)
+    assert env.describe_action(env.encode(1, 3)) == ("cabinet_1", "-z")
+    assert env.describe_action(env.stop_actions[1]) == ("stop", None)
+    assert env.describe_action(env.stop_actions[-1] + 1) == (None, None)
+    _, _, terminated, _, info = env.step(10_000)  # beyond the action space: an illegal no-op
+    assert info["illegal"] and not terminated
+
+
+def test_too_many_objects_is_bad_input():
+    crowd = make_scene([(0, 0), (10, 0), (10, 10), (0, 10)],
+                       [("stool", None, (0.5 + k % 5 * 2, 0.5 + k // 5 * 2), 0.0, (0.4, 0.4, 0.4)) for k in range(25)])
+    with pytest.raises(InputError, match="25 objects, the action space has room for 24"):
+        SceneOptEnv(scene=crowd).reset(seed=0)

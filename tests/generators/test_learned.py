@@ -7,9 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from haisor_bench.generators.learned import (
-    MixtureOfLogistics, decode_boxes, encode_scene, floor_image, transformed,
-)
+from haisor_bench.generators.learned import MixtureOfLogistics, decode_boxes, encode_scene, floor_image, transformed
 from tests.conftest import make_scene, run_cli
 
 
@@ -73,6 +71,8 @@ def test_train_tiny_and_generate(kind, tmp_path):
     assert f"{kind} bedrooms against designer rooms" in done.stdout
     path = out / f"{kind}-bedroom.pt"
     assert path.is_file() and (out / f"{kind}-bedroom.png").is_file()
+    history = (out / f"{kind}-bedroom.csv").read_text().splitlines()
+    assert history[0].startswith("epoch,train_") and len(history) == 2  # one validation, at the last epoch
     scenes = tmp_path / "scenes"
     done = run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "-n", "3", "--out", scenes)
     assert done.returncode == 0, done.stderr
@@ -92,16 +92,19 @@ def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
 @pytest.mark.parametrize("kind", ["atiss", "sync2gen"])
 def test_an_interrupted_generator_training_resumes_to_the_same_weights(kind, tmp_path, designer_rooms):
     if kind == "atiss":
-        from haisor_bench.generators.atiss import AtissConfig as Net, AtissTrainConfig as Cfg, train_atiss as train
+        from haisor_bench.generators.atiss import AtissConfig as Net
+        from haisor_bench.generators.atiss import AtissTrainConfig as Cfg
+        from haisor_bench.generators.atiss import train_atiss as train
         net_cfg = Net(d_model=32, layers=1, heads=2, feedforward=32)
     else:
-        from haisor_bench.generators.sync2gen import Sync2GenConfig as Net, Sync2GenTrainConfig as Cfg
+        from haisor_bench.generators.sync2gen import Sync2GenConfig as Net
+        from haisor_bench.generators.sync2gen import Sync2GenTrainConfig as Cfg
         from haisor_bench.generators.sync2gen import train_sync2gen as train
         net_cfg = Net(latent=8, hidden=64)
     rooms = [encode_scene(s) for s in designer_rooms]
     cfg = Cfg(epochs=3, batch_size=8, val_every=1)
-    whole, history = train(rooms[:20], rooms[20:], cfg, net_cfg, log=lambda line: None)
-    assert [row["epoch"] for row in history] == [1, 2, 3]
+    whole = train(rooms[:20], rooms[20:], cfg, net_cfg, log=lambda line: None)
+    assert [row["epoch"] for row in whole.history] == [1, 2, 3]
     state = tmp_path / "state"
 
     def stop_after_first(line):
@@ -111,7 +114,7 @@ def test_an_interrupted_generator_training_resumes_to_the_same_weights(kind, tmp
     with pytest.raises(KeyboardInterrupt):
         train(rooms[:20], rooms[20:], cfg, net_cfg, state_path=state, log=stop_after_first)
     lines = []
-    resumed, _ = train(rooms[:20], rooms[20:], cfg, net_cfg, state_path=state, log=lines.append)
+    resumed = train(rooms[:20], rooms[20:], cfg, net_cfg, state_path=state, log=lines.append)
     assert lines[0].startswith("resuming after epoch 1")
-    for key, value in whole.state_dict().items():
-        assert torch.equal(value, resumed.state_dict()[key]), key
+    for key, value in whole.model.state_dict().items():
+        assert torch.equal(value, resumed.model.state_dict()[key]), key

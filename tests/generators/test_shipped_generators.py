@@ -6,13 +6,13 @@ import pytest
 from haisor_bench.generators import make_source
 from haisor_bench.generators.learned import generator_checkpoint
 from haisor_bench.generators.stats import compare
-from haisor_bench.manifest import read_manifest
-from haisor_bench.metrics.rationality import file_sha256
+from haisor_bench.manifest import file_sha256, read_manifest
 from haisor_bench.scene import ROOM_TYPES
+from haisor_bench.training.heldout import GENERATOR_CHECK_SEED
 
 KINDS = ("atiss", "sync2gen")
 N = 40
-SEED = 2024  # neither the training seed nor the manifest's measuring seed
+SEED = GENERATOR_CHECK_SEED  # neither the training seed nor the manifest's measuring seed
 
 
 @pytest.fixture(scope="module")

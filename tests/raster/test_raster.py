@@ -15,7 +15,7 @@ def test_channels_of_a_known_scene(library):
     # 3.1 m room covers the middle 32 × 32 pixels.
     scene = make_scene(SQUARE, [("wardrobe", None, (1.55 - 0.775, 1.55 - 0.775), 0.0, (1.55, 2.0, 1.55)),
                                 ("chair", None, (1.55 + 0.775, 1.55 + 0.775), 0.0, (1.55, 0.9, 1.55))])
-    r = rasterize(scene, library.parts, 64)
+    r = rasterize(scene, 64, library.parts)
     assert r.shape == (N_CHANNELS, 64, 64) and r.dtype == np.uint8
     assert set(np.unique(r)) <= {0, 255}
     # OpenCV fills the pixels an edge passes through too: at most one more row and column.
@@ -35,7 +35,7 @@ def test_overlapping_parts_do_not_cancel(library):
     scene = make_scene(SQUARE, [
         ("cabinet", None, (1.5, 1.5), 0.0, (1.0, 1.0, 1.0)),
         ("cabinet", None, (1.5, 1.5), 0.0, (0.5, 1.0, 0.5))])
-    r = rasterize(scene, library.parts, 64)
+    r = rasterize(scene, 64, library.parts)
     assert (r[2 + CATEGORY_INDEX["cabinet"]] > 0).sum() == pytest.approx((1.0 / 6.2 * 64) ** 2, rel=0.15)
     assert r[2 + CATEGORY_INDEX["cabinet"], 32, 32] == 255
 
@@ -43,7 +43,7 @@ def test_overlapping_parts_do_not_cancel(library):
 def test_parts_not_boxes(library):
     """A dining table is its top and its legs: a rotated table's pixels follow its parts."""
     scene = make_scene(SQUARE, [("dining_table", "dining_table-01", (1.55, 1.55), math.pi / 6, (1.4, 0.75, 0.8))])
-    r = rasterize(scene, library.parts, 128)
+    r = rasterize(scene, 128, library.parts)
     table = r[2 + CATEGORY_INDEX["dining_table"]] > 0
     assert table.sum() == pytest.approx(1.4 * 0.8 * (128 / 6.2) ** 2, rel=0.1)
 
@@ -51,6 +51,7 @@ def test_parts_not_boxes(library):
 def test_fixed_window_per_room_type(library):
     bedroom = make_scene(SQUARE, [("cabinet", None, (1.55, 1.55), 0.0, (1.0, 1.0, 1.0))])
     living = make_scene(SQUARE, [("cabinet", None, (1.55, 1.55), 0.0, (1.0, 1.0, 1.0))], room_type="livingroom")
-    a = (rasterize(bedroom, library.parts)[LAYOUT] > 0).sum()
-    b = (rasterize(living, library.parts)[LAYOUT] > 0).sum()
+    a = (rasterize(bedroom)[LAYOUT] > 0).sum()  # the bundled library by default
+    b = (rasterize(living)[LAYOUT] > 0).sum()
     assert a == pytest.approx(4 * b, rel=0.2)  # the living-room window is twice as wide
+    assert np.array_equal(rasterize(bedroom), rasterize(bedroom, 64, library.parts))

@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from haisor_bench.geometry import Layout
-from haisor_bench.manifest import checkpoints_dir, read_manifest
+from haisor_bench.manifest import checkpoints_dir, file_sha256, read_manifest
 from haisor_bench.metrics import Rationality, compute_metrics
-from haisor_bench.metrics.rationality import HALVES, RationalityRegressor, checkpoint_path, file_sha256
+from haisor_bench.metrics.rationality import HALVES, RationalityRegressor, checkpoint_path
 from haisor_bench.metrics.rationality_train import PerturbedRooms, evaluate
 from haisor_bench.scene import ROOM_TYPES
+from haisor_bench.training.heldout import RATIONALITY_CHECK_SEED as SEED
 from tests.conftest import run_cli
 
 CHECKPOINTS = [(room, half) for room in ROOM_TYPES for half in HALVES]
@@ -32,12 +33,12 @@ def test_every_checkpoint_is_shipped_small_and_recorded(room, half):
 
 @pytest.mark.parametrize("room", ROOM_TYPES)
 def test_regressor_b_ranks_rooms_it_never_saw(room, library):
-    # Designer seed 4242 is neither the training seed (0) nor the manifest's held-out seed.
+    # Neither the training seed nor the manifest's held-out seed.
     from haisor_bench.generators import DesignerGenerator
 
     designer = DesignerGenerator(library)
-    layouts = [Layout(designer.scene(room, 4242, i), library.parts) for i in range(24)]
-    test = PerturbedRooms(layouts, room, 64).fixed(copies=3, seed=4242)
+    layouts = [Layout(designer.scene(room, SEED, i), library.parts) for i in range(24)]
+    test = PerturbedRooms(layouts, room, 64).fixed(copies=3, seed=SEED)
     result = evaluate(Rationality("B").regressor(room).score_rasters(test.rasters), test)
     assert result["spearman"] >= 0.75, result
     assert result["unperturbed_mean"] >= 0.75, result
@@ -47,7 +48,7 @@ def test_metrics_give_accuracy_and_the_reward_uses_regressor_a(library):
     from haisor_bench.env import RewardConfig, SceneOptEnv
     from haisor_bench.generators import DesignerGenerator
 
-    scene = DesignerGenerator(library).scene("bedroom", 4242, 0)
+    scene = DesignerGenerator(library).scene("bedroom", SEED, 0)
     metrics = compute_metrics(scene, manip="none", library=library)
     layout = Layout(scene, library.parts)
     assert metrics["accuracy"] == pytest.approx(100 * Rationality("B")(layout, "bedroom"))
@@ -96,7 +97,7 @@ def test_bfloat16_search_scores_stay_close_to_the_float32_metric(library):
     from haisor_bench.generators import DesignerGenerator
 
     designer = DesignerGenerator(library)
-    layouts = [Layout(designer.scene("livingroom", 4242, i), library.parts) for i in range(8)]
+    layouts = [Layout(designer.scene("livingroom", SEED, i), library.parts) for i in range(8)]
     exact = Rationality("A").regressor("livingroom").score_layouts(layouts)
     fast = Rationality("A", bfloat16=True).regressor("livingroom").score_layouts(layouts)
     assert np.abs(exact - fast).max() < 0.01

@@ -28,9 +28,9 @@ def test_perturbed_rasters_are_the_rasters_of_perturbed_rooms(library):
     rooms = PerturbedRooms([Layout(scene, library.parts)], "livingroom", 64)
     raster, d_rand = rooms.raster(0, np.random.default_rng(5), None)
     moved, same_d = perturb(scene, np.random.default_rng(5))
-    assert d_rand == same_d and np.array_equal(raster, rasterize(moved, library.parts))
+    assert d_rand == same_d and np.array_equal(raster, rasterize(moved, parts_of=library.parts))
     original, zero = rooms.raster(0, np.random.default_rng(5), 0.0)
-    assert zero == 0.0 and np.array_equal(original, rasterize(scene, library.parts))
+    assert zero == 0.0 and np.array_equal(original, rasterize(scene, parts_of=library.parts))
 
 
 def test_every_object_moves_by_the_same_distance(library):
@@ -65,7 +65,7 @@ def test_augmentation_turns_the_room_about_its_centre(library):
     floor = [(0, 0), (4, 0), (4, 4), (0, 4)]
     scene = make_scene(floor, [("cabinet", None, (1.0, 0.8), 0.0, (0.8, 1.0, 0.4))])
     turned = make_scene(floor, [("cabinet", None, (0.8, 3.0), np.pi / 2, (0.8, 1.0, 0.4))])
-    a, b = rasterize(scene, library.parts), rasterize(turned, library.parts)
+    a, b = rasterize(scene, parts_of=library.parts), rasterize(turned, parts_of=library.parts)
     assert any(np.array_equal(_dihedral(a, k), b) for k in range(4))
 
 

@@ -8,6 +8,7 @@ import sys
 import numpy as np
 import pytest
 
+from haisor_bench.errors import InputError
 from tests.conftest import make_scene, run_cli
 
 BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]
@@ -103,9 +104,9 @@ def test_physical_grasp_mode_never_locks_the_hand(make_env):
 
 
 def test_bad_parts_are_refused(make_env):
-    with pytest.raises(ValueError, match="no movable part"):
+    with pytest.raises(InputError, match="no movable part"):
         make_env(make_scene(BIG, [DRESSER]), "dresser_0", "link_99")
-    with pytest.raises(ValueError, match="grasp must be"):
+    with pytest.raises(InputError, match="grasp must be"):
         make_env(make_scene(BIG, [DRESSER]), "dresser_0", "link_0", grasp="magnetic")
 
 

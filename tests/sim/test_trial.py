@@ -5,8 +5,10 @@ import math
 import numpy as np
 
 from haisor_bench.geometry import Layout, kinematic_trials
-from haisor_bench.sim import build_world, physics_trials, run_trial
+from haisor_bench.sim import physics_trials
 from haisor_bench.sim.humanoid import Humanoid
+from haisor_bench.sim.trial import run_trial
+from haisor_bench.sim.world import build_world
 from tests.conftest import make_scene
 
 BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]

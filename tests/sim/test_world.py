@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 import sapien
 
-from haisor_bench.sim import build_world
 from haisor_bench.sim.frames import points_from_sapien, points_to_sapien, to_sapien
 from haisor_bench.sim.humanoid import Humanoid
+from haisor_bench.sim.world import build_world
 from haisor_bench.spatial import yaw_matrix
 from tests.conftest import L_SHAPE, make_scene
 

@@ -1,0 +1,66 @@
+"""The metric registry: each metric's name, how it is computed, which way is better, how
+it is printed and titled. ``compute_metrics``, the runner's result rows and the report's
+columns all read it, so a metric is added in one place."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal
+
+from haisor_bench.registry import Registry
+
+if TYPE_CHECKING:
+    from haisor_bench.geometry import PartTrial, SceneGeometry
+    from haisor_bench.metrics.rationality import Rationality
+    from haisor_bench.scene.model import Scene
+
+
+@dataclass(frozen=True)
+class MetricInputs:
+    """What the metrics of one scene are computed from."""
+
+    scene: Scene
+    geometry: SceneGeometry
+    trials: list[PartTrial]
+    """One manipulation trial per openable part (empty when manipulation is not measured)."""
+    rationality: Rationality | None
+    """Regressor B, or None when the accuracy is not asked for."""
+
+
+@dataclass(frozen=True)
+class Metric:
+    name: str
+    title: str
+    compute: Callable[[MetricInputs], Any]
+    better: Literal["higher", "lower"] | None = None
+    """Which way is better; None for counts that only explain another metric."""
+    digits: int = 2
+    """Decimals in tables."""
+    unit: str = ""
+    """Printed before the arrow in a column title, e.g. "%"."""
+    column: bool = False
+    """One of the report's columns (the paper's Table 1 metrics)."""
+
+    @property
+    def arrow(self) -> str:
+        return {"higher": "↑", "lower": "↓", None: ""}[self.better]
+
+    @property
+    def heading(self) -> str:
+        """The column title: "Accuracy (%, ↑)"."""
+        inside = ", ".join(x for x in (self.unit, self.arrow) if x)
+        return f"{self.title} ({inside})" if inside else self.title
+
+
+METRICS: Registry[Metric] = Registry("metric")
+
+
+def register_metric(metric: Metric) -> Metric:
+    METRICS.add(metric.name, metric, metric.title)
+    return metric
+
+
+def table_metrics() -> list[Metric]:
+    """The report's columns, in order."""
+    return [m for m in METRICS.entries() if m.column]

@@ -1,0 +1,42 @@
+"""The settings of physical trials: the furniture's physics and the humanoid's pull. A
+task file's ``[physics]`` and ``[trial]`` tables set their fields; they import no SAPIEN."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Physical parameters of the furniture, calibrated so that a drawer or door glides
+    freely when pulled and stops at what it meets."""
+
+    timestep: float = 1 / 100
+    """s; 100 Hz gives the same outcomes as 500 Hz (benchmarks/bench_manipulation.py)."""
+    density: float = 600.0
+    """kg/m³ of furniture panels (wood)."""
+    joint_friction: float = 0.05
+    """Dimensionless PhysX joint friction: 0.05–0.1 is a realistic drawer or door."""
+    joint_damping: float = 2.0
+    """N·s/m or N·m·s/rad: passive damping of drawers and doors."""
+    static_friction: float = 0.6
+    dynamic_friction: float = 0.5
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """How the humanoid pulls a handle (paper §5.1, step 3) and when a pull ends."""
+
+    lead_slider: float = 0.03
+    """m the command may run ahead of the drawer's measured position."""
+    lead_hinge: float = 0.08
+    """rad the command may run ahead of the door's measured angle."""
+    max_time: float = 6.0
+    """s of simulated pulling at most."""
+    stall_time: float = 0.4
+    """s without progress that end a pull."""
+    stall_progress: float = 0.002
+    """fraction of the travel that counts as progress."""
+    penetration: float = 0.004
+    """m of contact depth that counts as a collision."""
+    ik_iterations: int = 60

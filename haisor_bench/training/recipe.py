@@ -1,0 +1,97 @@
+"""Training recipes: what ``python -m haisor_bench train MODEL`` runs.
+
+A recipe is a ``Trainer`` registered under the model's name, beside the model it trains:
+its data split, its training (a ``Learner`` for ``fit``), the held-out measurement of what
+it ships and the checkpoint's manifest entry. The command line gives it a ``TrainContext``:
+where to write, the asset library, and ``scenes`` to make scene-source rooms, in parallel
+on the command's executor.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar
+
+from haisor_bench import __version__
+from haisor_bench.manifest import file_sha256, record
+from haisor_bench.registry import Registry
+from haisor_bench.training.loop import FitResult
+
+if TYPE_CHECKING:
+    from haisor_bench.assets import AssetLibrary
+    from haisor_bench.scene.model import Scene
+
+
+def _log(line: str) -> None:
+    print(line, file=sys.stderr)
+
+
+@dataclass
+class TrainContext:
+    """What the command line gives a recipe."""
+
+    out: Path
+    """The checkpoint folder (its manifest.json records every checkpoint written there)."""
+    library: AssetLibrary
+    scenes: Callable[[str, str, int, Sequence[int], str], list[Scene]]
+    """``scenes(source, room, seed, indices, description)``: rooms of a scene source."""
+    command: str
+    """The command line, as the manifest records it."""
+    executor: Any = None
+    """The command's executor (``haisor_bench.bench.executors``), for recipes that collect
+    data in parallel."""
+    progress: bool = True
+    log: Callable[[str], None] = field(default=_log)
+
+    def record(self, checkpoint: Path, seed: int, data: dict, config: dict, result: FitResult,
+               metrics: dict) -> Path:
+        """The checkpoint's manifest entry: command, seed, data, config, training length,
+        held-out metrics and hash."""
+        entry = {
+            "command": self.command, "seed": seed, "data": data, "config": config,
+            "best_epoch": result.best_epoch, "epochs_run": result.history[-1]["epoch"],
+            "train_seconds": round(result.seconds, 1), "metrics": _rounded(metrics),
+            "sha256": file_sha256(checkpoint), "bytes": checkpoint.stat().st_size, "haisor_bench": __version__,
+        }
+        return record(checkpoint.name, entry, self.out)
+
+
+class Trainer:
+    """One model's recipe. ``add_arguments`` declares its options (the command line adds
+    ``--seed``, ``--out``, ``--workers``, ``--backend`` and ``--assets``); ``run`` trains,
+    measures, saves and records, and returns the checkpoint's path."""
+
+    description: ClassVar[str] = ""
+
+    def add_arguments(self, parser) -> None:
+        pass
+
+    def run(self, args, ctx: TrainContext) -> Path:
+        raise NotImplementedError
+
+
+def _check_trainer(cls) -> None:
+    if not (isinstance(cls, type) and issubclass(cls, Trainer)):
+        raise TypeError(f"{cls!r} is not a Trainer subclass")
+
+
+TRAINERS: Registry[type[Trainer]] = Registry("model to train", check=_check_trainer)
+
+
+def register_trainer(name: str):
+    """Class decorator: ``@register_trainer("atiss")`` makes ``train atiss``."""
+    def decorate(cls):
+        TRAINERS.add(name, cls, cls.description)
+        return cls
+    return decorate
+
+
+def _rounded(value):
+    if isinstance(value, float):
+        return round(value, 4)
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    return value
