@@ -128,7 +128,10 @@ def _parameters(cls: type) -> list[tuple[str, Any, Any]]:
     init = cls.__init__
     if init is object.__init__:
         return []
-    hints = typing.get_type_hints(init)
+    try:
+        hints = typing.get_type_hints(init)
+    except (NameError, TypeError):  # annotations that do not resolve: values pass untyped
+        hints = {}
     out = []
     for name, param in inspect.signature(init).parameters.items():
         if name == "self" or param.kind in (param.VAR_POSITIONAL, param.VAR_KEYWORD):

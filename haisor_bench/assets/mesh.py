@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import trimesh
+from trimesh.exchange.obj import load_obj
 
 from haisor_bench.errors import AssetError
 
@@ -27,20 +27,28 @@ class Mesh:
 
 
 def read_obj(path: Path) -> Mesh:
-    """Vertices and triangles of a Wavefront OBJ file, read with trimesh in the file's own
-    vertex order (polygons are triangulated; texture and normal indices are ignored). A
-    file trimesh cannot read is an ``AssetError`` naming it."""
+    """Vertices and triangles of a Wavefront OBJ file, read with trimesh's OBJ parser in
+    the file's own vertex order (polygons are triangulated; materials, texture and normal
+    indices are ignored; the groups of a file are concatenated). A file it cannot read is
+    an ``AssetError`` naming it."""
     try:
-        mesh = trimesh.load(path, file_type="obj", process=False, force="mesh", maintain_order=True)
-        vertices = np.asarray(mesh.vertices, dtype=float)
-        faces = np.asarray(mesh.faces, dtype=np.int64).reshape(-1, 3)
-        if len(vertices) and (vertices.ndim != 2 or vertices.shape[1] != 3):
+        with open(path, "rb") as fh:
+            groups = list(load_obj(fh, maintain_order=True, skip_materials=True)["geometry"].values())
+        vertices = [np.asarray(g["vertices"], dtype=float) for g in groups]
+        if any(v.ndim != 2 or v.shape[1] != 3 for v in vertices if len(v)):
             raise ValueError("vertices need three coordinates")
+        offsets = np.cumsum([0] + [len(v) for v in vertices[:-1]])
+        faces = [np.asarray(g.get("faces", np.zeros((0, 3))), dtype=np.int64).reshape(-1, 3) + o
+                 for g, o in zip(groups, offsets)]
+        vertices = np.concatenate(vertices).reshape(-1, 3) if vertices else np.zeros((0, 3))
+        faces = np.concatenate(faces) if faces else np.zeros((0, 3), dtype=np.int64)
         if not np.isfinite(vertices).all():
             raise ValueError("a vertex coordinate is not finite")
-    except Exception as exc:  # noqa: BLE001 - a malformed mesh is bad input, whatever trimesh raises
+        if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
+            raise ValueError("a face names a vertex the file does not have")
+    except Exception as exc:  # noqa: BLE001 - a malformed mesh is bad input, whatever the parser raises
         raise AssetError(f"{path}: not a readable OBJ mesh ({type(exc).__name__}: {exc})") from None
-    return Mesh(vertices.reshape(-1, 3), faces)
+    return Mesh(vertices, faces)
 
 
 def write_obj(path: Path, mesh: Mesh, comment: str) -> None:

@@ -241,7 +241,6 @@ class LearnedGenerator:
     """
 
     name: ClassVar[str]
-    network_class: ClassVar[type[nn.Module]]
 
     def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10):
         self.library = library or AssetLibrary.bundled()
@@ -252,9 +251,9 @@ class LearnedGenerator:
     def network(self, room_type: str) -> nn.Module:
         """The room type's network, loaded once."""
         if room_type not in self._networks:
-            folder = self.checkpoints
-            path = folder if folder is not None and folder.suffix == ".pt" \
-                else generator_checkpoint(self.name, room_type, folder)
+            given = self.checkpoints
+            path = given if given is not None and given.suffix == ".pt" \
+                else generator_checkpoint(self.name, room_type, given)
             data = load_generator(path, self.name)
             if data["room_type"] != room_type:
                 raise InputError(f"{path} generates {data['room_type']}s, not {room_type}s")
