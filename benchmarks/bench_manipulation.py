@@ -1,10 +1,13 @@
-"""Calibration of the kinematic manipulation proxy against the SAPIEN trial.
+"""Calibration of the kinematic manipulation proxy against the SAPIEN trial, and its speed.
 
 Runs both on the same movable parts of designer rooms and of generated (perturbed
 designer) rooms, and prints their agreement (|p_phys − p_kin| ≤ 0.2; target ≥ 90%), a
-table of outcomes, and each one's time per part. ``--rates`` also reruns physics at
-other simulation rates on the first parts, to show that 100 Hz gives the outcomes of
-500 Hz.
+table of outcomes, and each one's time per part. The proxy is timed on rooms it has not
+seen (every opening path computed afresh) and again on the same rooms (paths cached, as in
+an episode, where objects only translate), against the proxy as first written, sample by
+sample in Python (``kinematic_reference.py``, same outcomes), measured in the same run.
+``--rates`` also reruns physics at other simulation rates on the first parts, to show that
+100 Hz gives the outcomes of 500 Hz.
 
     python -m benchmarks.bench_manipulation [--parts 200] [--rates 500]
 """
@@ -18,6 +21,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from benchmarks.kinematic_reference import reference_trials
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators import make_source
 from haisor_bench.geometry import Layout, kinematic_trials
@@ -44,6 +48,13 @@ def parts_of_rooms(library, n_parts: int, seed: int = 11):
     return out[:n_parts]
 
 
+def timed_trials(trials, layouts: list[Layout]) -> tuple[float, list]:
+    """Seconds per part of ``trials`` over the layouts, and their results."""
+    t0 = time.perf_counter()
+    out = [trials(layout) for layout in layouts]
+    return (time.perf_counter() - t0) / max(1, sum(map(len, out))), out
+
+
 def physics(cases, library, config: PhysicsConfig):
     results, elapsed, worlds = [], 0.0, {}
     for scene, layout, k in cases:
@@ -68,14 +79,17 @@ def main() -> None:
     cases = parts_of_rooms(library, args.parts)
     Humanoid(build_world(cases[0][0], library).scene)  # load the robot's meshes once
 
+    scenes = list({id(scene): scene for scene, _, _ in cases}.values())
     kinematic_trials(cases[0][1])  # compile
-    t0 = time.perf_counter()
-    by_layout = {}
-    for _, layout, _ in cases:
-        if id(layout) not in by_layout:
-            by_layout[id(layout)] = {t.part_index: t for t in kinematic_trials(layout)}
-    kinematic = [by_layout[id(layout)][k] for _, layout, k in cases]
-    t_kin = (time.perf_counter() - t0) / len(cases)
+    reference_trials(cases[0][1])
+    t_ref, reference = timed_trials(reference_trials, [Layout(scene, library.parts) for scene in scenes])
+    fresh = [Layout(scene, library.parts) for scene in scenes]
+    t_kin, by_scene = timed_trials(kinematic_trials, fresh)
+    t_warm, again = timed_trials(kinematic_trials, fresh)
+    same = all([(t.p, t.reason) for t in by_scene[i]] == [(t.p, t.reason) for t in reference[i]]
+               and by_scene[i] == again[i] for i in range(len(scenes)))
+    trials = {(id(scene), t.part_index): t for scene, ts in zip(scenes, by_scene) for t in ts}
+    kinematic = [trials[id(scene), k] for scene, _, k in cases]
     base = PhysicsConfig()
     phys, t_phys = physics(cases, library, base)
 
@@ -88,6 +102,10 @@ def main() -> None:
           f"mean |difference| {np.abs(p_kin - p_phys).mean():.3f}")
     print(f"time per part: kinematic {t_kin * 1e3:.2f} ms, physics {t_phys * 1e3:.1f} ms "
           f"at {round(1 / base.timestep)} Hz (ratio {t_phys / t_kin:.0f}x)")
+    print(f"kinematic proxy per part: {t_kin * 1e3:.2f} ms on new rooms, {t_warm * 1e3:.2f} ms with the paths "
+          f"cached; the sample-by-sample reference {t_ref * 1e3:.2f} ms: {t_ref / t_kin:.1f}x and "
+          f"{t_ref / t_warm:.1f}x faster (target >= 10x); outcomes {'the same' if same else 'DIFFERENT'} "
+          f"on all {sum(map(len, by_scene))} parts of the {len(scenes)} rooms")
     outcomes = collections.Counter((r.reason, "agree" if a else "differ") for r, a in zip(phys, agree))
     print("physics outcomes:")
     for (reason, verdict), n in sorted(outcomes.items()):

@@ -52,6 +52,9 @@ class Layout:
         self.part_poly = np.zeros((n, 4, 2))
         self.part_y = np.zeros((n, 2))
         self._refresh(slice(0, n), self.part_owner)
+        self.path_cache: dict = {}
+        """Opening paths of movable parts by (part, yaw): shared with copies, as moves
+        only translate (``geometry.manipulation``)."""
 
     @property
     def n_objects(self) -> int:

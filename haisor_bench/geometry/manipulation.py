@@ -42,7 +42,7 @@ from haisor_bench.geometry.kernels import (
 )
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.scene.model import Part
-from haisor_bench.spatial import quat_to_matrix, yaw_matrix
+from haisor_bench.spatial import yaw_matrix
 
 STAND_DISTANCE = 0.5  # m from the handle to the person's root (§5.1)
 HANDLE_INSET = 0.05  # m a door's handle sits in from its free edge (at most a quarter of the door)
@@ -216,36 +216,83 @@ def part_world_frame(layout: Layout, k: int) -> tuple[np.ndarray, np.ndarray, np
     return rot, pos, rot @ handle_point(part) + pos, rot @ opening_normal(part)
 
 
+@dataclass(frozen=True)
+class _PartPath:
+    """A part's sampled opening path turned with its object but not yet moved to it: what
+    every trial of the part shares while its object only translates (objects never turn
+    in an episode), so a layout computes it once per part and yaw."""
+
+    corners: np.ndarray  # (S + 1, 8, 3) the box's corners per sample, before the object's translation
+    handles: np.ndarray  # (S + 1, 3) the handle per sample, likewise
+    rotations: np.ndarray  # (S + 1, 3, 3) the part's motion, in the world's axes
+    shifts: np.ndarray  # (S + 1, 3) its translation, likewise
+    turns: np.ndarray  # (S + 1,) how far the motion turns a person who holds on
+    carries: bool  # the person goes with the part (not under a lid, whose axis is horizontal)
+    handle: np.ndarray  # (3,) the closed handle, likewise
+    normal: np.ndarray  # (3,) the pulled face's outward normal in the world
+
+
+def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
+    i = int(layout.part_owner[k])
+    yaw = float(layout.obj_yaw[i])
+    key = (k, yaw, samples)
+    if key in layout.path_cache:
+        return layout.path_cache[key]
+    j = part.joint
+    obj_rot = yaw_matrix(yaw)
+    delta = (j.opened - j.closed) * np.arange(samples + 1) / samples
+    d = np.asarray(j.direction, float)
+    if j.type == "slider":
+        rot = np.broadcast_to(np.eye(3), (samples + 1, 3, 3))
+        t = delta[:, None] * d
+    else:  # Rodrigues' rotation about the hinge's axis through its origin
+        cross = np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
+        c, sn = np.cos(delta)[:, None, None], np.sin(delta)[:, None, None]
+        rot = c * np.eye(3) + sn * cross + (1 - c) * np.outer(d, d)
+        o = np.asarray(j.origin, float)
+        t = o - rot @ o
+    half = np.asarray(part.extent) / 2
+    unit = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    box = obj_rot @ rot @ yaw_matrix(part.yaw)  # (S + 1, 3, 3) each sample's box axes in the world
+    centers = (rot @ np.asarray(part.center, float) + t) @ obj_rot.T
+    corners = unit @ box.transpose(0, 2, 1) + centers[:, None, :]
+    handle0 = handle_point(part)
+    handles = (rot @ handle0 + t) @ obj_rot.T
+    rotations = obj_rot @ rot @ obj_rot.T
+    shifts = t @ obj_rot.T
+    # A turn θ about +y turns directions in the (x, z) plane by −θ (x → −z).
+    turns = -np.arctan2(rotations[:, 0, 2], rotations[:, 0, 0])
+    carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
+    path = _PartPath(corners, handles, rotations, shifts, turns, carries, obj_rot @ handle0,
+                     obj_rot @ opening_normal(part))
+    layout.path_cache[key] = path
+    return path
+
+
 def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
     i = int(layout.part_owner[k])
-    j = part.joint
-    obj_rot, obj_pos, handle_w, normal_w = part_world_frame(layout, k)
-    root, facing = standing_pose(handle_w, normal_w)
+    pos = layout.obj_pos[i]
+    path = _part_path(layout, k, part, samples)
+    handle_w = path.handle + pos
+    root, facing = standing_pose(handle_w, path.normal)
     if stand_facing(layout, root, facing, k) is None:
         return PartTrial(i, k, False, 0.0, "cannot stand in front of the part")
-    stance = next(((r, a) for r, a in grasp_stances(handle_w, normal_w) if footprint_clear(layout, r, a, k)), None)
+    stance = next(((r, a) for r, a in grasp_stances(handle_w, path.normal) if footprint_clear(layout, r, a, k)),
+                  None)
     if stance is None:
         return PartTrial(i, k, True, 0.0, "no room to take the handle")
-    qs = j.closed + (j.opened - j.closed) * np.arange(samples + 1) / samples
-    polys = np.zeros((samples + 1, 8, 2))
-    n_vertices = np.zeros(samples + 1, dtype=np.int64)
-    heights = np.zeros((samples + 1, 2))
-    human = np.zeros((samples + 1, 3))
-    handles = np.zeros((samples + 1, 2))
-    handle0 = handle_point(part)
-    half = np.asarray(part.extent) / 2
-    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
-    for s, q in enumerate(qs):
-        rot, t = j.motion(q)
-        center, _, quat = part.box_at(q)
-        world = (corners @ (obj_rot @ quat_to_matrix(quat)).T) + obj_rot @ center + obj_pos
-        hull = _convex_hull(world[:, [0, 2]])
-        polys[s, : len(hull)] = hull
-        n_vertices[s] = len(hull)
-        heights[s] = world[:, 1].min(), world[:, 1].max()
-        root, facing = body_plan(part, obj_rot, obj_pos, *stance, q)
-        human[s] = root[0], root[1], facing + math.pi / 2  # the long axis runs across the facing
-        handles[s] = (obj_rot @ (rot @ handle0 + t) + obj_pos)[[0, 2]]
+    world = path.corners + pos
+    polys, n_vertices = _hulls(np.ascontiguousarray(world[:, :, [0, 2]]))
+    heights = np.column_stack([world[:, :, 1].min(axis=1), world[:, :, 1].max(axis=1)])
+    (rx, rz), facing = stance
+    human = np.empty((samples + 1, 3))
+    if path.carries:  # holding on, the person is carried by the part's motion (``body_plan``)
+        moved = np.einsum("sij,j->si", path.rotations, np.array([rx, 0.0, rz]) - pos) + pos + path.shifts
+        human[:, 0], human[:, 1] = moved[:, 0], moved[:, 2]
+        human[:, 2] = facing + path.turns + math.pi / 2  # the long axis runs across the facing
+    else:
+        human[:] = rx, rz, facing + math.pi / 2
+    handles = np.ascontiguousarray((path.handles + pos)[:, [0, 2]])
     blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH,
                              HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
@@ -255,25 +302,58 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")
 
 
-def _convex_hull(points: np.ndarray) -> np.ndarray:
-    """Counter-clockwise convex hull (monotone chain) of a few points."""
-    pts = np.unique(np.round(points, 12), axis=0)
-    if len(pts) <= 2:
-        return pts
+@njit(cache=True)
+def _hulls(points):
+    """Counter-clockwise convex hulls (monotone chain) of every row of ``points`` (S, n, 2),
+    the points rounded to 1e-12 and duplicates dropped first: (S, n, 2) vertices, (S,) counts."""
+    n_rows, n = points.shape[0], points.shape[1]
+    out = np.zeros((n_rows, n, 2))
+    counts = np.zeros(n_rows, dtype=np.int64)
+    rounded = np.empty((n, 2))
+    pts = np.empty((n, 2))
+    chain = np.empty((2 * n, 2))
+    for s in range(n_rows):
+        np.round(points[s], 12, rounded)
+        m = 0
+        for idx in _lexsorted(rounded):
+            if m == 0 or pts[m - 1, 0] != rounded[idx, 0] or pts[m - 1, 1] != rounded[idx, 1]:
+                pts[m] = rounded[idx]
+                m += 1
+        if m <= 2:
+            out[s, :m] = pts[:m]
+            counts[s] = m
+            continue
+        c = 0
+        for backward in (False, True):  # the lower chain, then the upper
+            start = c
+            for t in range(m):
+                p = pts[m - 1 - t] if backward else pts[t]
+                while c - start >= 2:
+                    ax, az = chain[c - 1, 0] - chain[c - 2, 0], chain[c - 1, 1] - chain[c - 2, 1]
+                    bx, bz = p[0] - chain[c - 2, 0], p[1] - chain[c - 2, 1]
+                    if ax * bz - az * bx > 0:
+                        break
+                    c -= 1
+                chain[c] = p
+                c += 1
+            c -= 1  # a chain's last point is the other chain's first
+        out[s, :c] = chain[:c]
+        counts[s] = c
+    return out, counts
 
-    def half(seq):
-        out = []
-        for p in seq:
-            while len(out) >= 2:
-                (ax, az), (bx, bz) = out[-1] - out[-2], p - out[-2]
-                if ax * bz - az * bx > 0:
-                    break
-                out.pop()
-            out.append(p)
-        return out
 
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
+@njit(cache=True)
+def _lexsorted(points):
+    """Row indices of ``points`` (n, 2) in lexicographic order (x, then z): an insertion
+    sort, for a handful of points."""
+    idx = np.arange(points.shape[0])
+    for a in range(1, len(idx)):
+        b = a
+        while b > 0 and (points[idx[b - 1], 0] > points[idx[b], 0]
+                         or (points[idx[b - 1], 0] == points[idx[b], 0] and points[idx[b - 1], 1] > points[idx[b], 1])):
+            idx[b - 1], idx[b] = idx[b], idx[b - 1]
+            b -= 1
+    return idx
 
 
 @njit(cache=True)
@@ -300,6 +380,12 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, a, b, part_
     part, or further out of the floor, than it was closed."""
     nf = floor.shape[0]
     n_parts = part_poly.shape[0]
+    lo = np.empty((n_parts, 2))  # the other parts' bounding boxes: disjoint ones cannot overlap
+    hi = np.empty((n_parts, 2))
+    for p in range(n_parts):
+        for axis in range(2):
+            lo[p, axis] = part_poly[p, :, axis].min()
+            hi[p, axis] = part_poly[p, :, axis].max()
     closed = np.zeros(n_parts)
     nv = n_vertices[0]
     closed_out = abs(polygon_area(polys[0, :nv], nv)) - clip_area(floor, nf, polys[0, :nv], nv)
@@ -326,8 +412,10 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, a, b, part_
         outside = abs(polygon_area(poly, nv)) - clip_area(floor, nf, poly, nv)
         if outside - closed_out > wall_tol:
             return s
+        x0, x1 = poly[:, 0].min(), poly[:, 0].max()
+        z0, z1 = poly[:, 1].min(), poly[:, 1].max()
         for p in range(n_parts):
-            if owner[p] == moving_owner:
+            if owner[p] == moving_owner or x1 < lo[p, 0] or hi[p, 0] < x0 or z1 < lo[p, 1] or hi[p, 1] < z0:
                 continue
             v = box_overlap_volume(poly, nv, heights[s, 0], heights[s, 1],
                                    part_poly[p], 4, part_y[p, 0], part_y[p, 1])

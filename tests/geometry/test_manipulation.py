@@ -103,3 +103,26 @@ def test_turning_the_scene_keeps_the_outcome(library):
         assert ps == pytest.approx(sorted(t.p for t in trials(make_scene(BIG, [
             ("dresser", "dresser-01", (3.0, 3.0), 0.0, (0.8, 0.85, 0.506)),
             ("cabinet", None, (3.0, 3.55), 0.0, (0.8, 1.0, 0.2))]), library).values()), abs=0.03)
+
+
+def test_the_vectorised_proxy_gives_the_outcomes_of_the_sample_by_sample_reference(library):
+    from benchmarks.kinematic_reference import reference_trials
+    from haisor_bench.generators import make_source
+
+    checked = 0
+    for source in ("designer", "perturbed:designer", "atiss"):
+        generator = make_source(source, library)
+        for room in ("bedroom", "livingroom"):
+            for index in range(3):
+                layout = Layout(generator.scene(room, 31, index), library.parts)
+                fast = kinematic_trials(layout)
+                assert [(t.part_index, t.stand_ok, t.p, t.reason) for t in fast] == \
+                    [(t.part_index, t.stand_ok, t.p, t.reason) for t in reference_trials(layout)]
+                # A copy moved and moved back shares the cached paths and gives the same.
+                twin = layout.copy()
+                twin.translate(0, 0.1, 0.0)
+                twin.translate(0, -0.1, 0.0)
+                assert twin.path_cache is layout.path_cache
+                assert [t.p for t in kinematic_trials(twin)] == pytest.approx([t.p for t in fast], abs=1e-12)
+                checked += len(fast)
+    assert checked > 50

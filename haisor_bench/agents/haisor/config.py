@@ -1,0 +1,40 @@
+"""Every constant of the HAISOR agent (paper §5.2, §6), with the equation it belongs to.
+Ablations and tuning switch fields; they do not fork code. The reward's constants are
+``haisor_bench.env.RewardConfig``'s."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class QNetConfig:
+    """The Q-network of §6.1 (Fig. 6)."""
+
+    hidden: int = 256
+    """Width of the object graph's layers and of the heads."""
+    part_hidden: int = 64
+    """Width of the part graph's layers: it has about five times the object graph's nodes and
+    ten times its edges, and per-edge work is what a forward pass spends its time on."""
+    part_rounds: int = 2
+    """Message-passing rounds on the part graph (Eq. 6)."""
+    object_rounds: int = 2
+    """Message-passing rounds on the object graph after the part features are pooled in (Eq. 7)."""
+    gcn: bool = True
+    """False: the ablation of §7.4, a plain MLP over the padded, concatenated object features."""
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    """Monte Carlo Tree Search over the learned Q-values (§6.3)."""
+
+    iterations: int = 20
+    """Selection–expansion–simulation–back-propagation rounds per action."""
+    rollout: int = 20
+    """S: steps each simulation runs from the expanded node."""
+    exploration: float = 1.4
+    """C of the UCT rule R + C·sqrt(ln N / n) (Eq. 13), on rewards normalised per search."""
+    use_q: bool = True
+    """False: pure MCTS (the Table 3 ablation), uniform expansion and random rollouts."""
+    search: bool = True
+    """False: act greedily on the Q-values (no MCTS; the Table 3 ablation)."""

@@ -1,0 +1,186 @@
+"""The HAISOR Q-network (paper §6.1, Fig. 6): a dueling Q-network on the two-layer scene
+graph, batched over scenes of different sizes with PyG.
+
+Parts pass messages on the part graph (Eq. 6), are averaged into their objects (Eq. 7),
+joined with the objects' own features and wall distances, and objects pass messages on
+the object graph. Two heads follow the dueling architecture: a state value from the mean
+over the objects (Eq. 8) and four move advantages per object (Eq. 9), combined by Eq. 10;
+a third head gives the value of stopping, the virtual stop object's four actions (§5.2).
+Illegal actions are −∞.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+from torch_geometric.data import Batch, Data
+from torch_geometric.nn import MessagePassing
+from torch_geometric.utils import add_self_loops, scatter
+
+from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
+
+N_MOVES = 4
+WALL_FEATURES = 4
+EDGE_FEATURES = 3
+
+
+class SceneGraphData(Data):
+    """One state: ``x_obj`` (N, 11 + C) with ``wall`` (N, 4), the object graph
+    (``edge_index_obj``, ``edge_attr_obj``), ``x_part`` (M, 11), the part graph and
+    ``part_owner`` (M,), and ``mask`` (1, 4·(V + 1)) of legal actions. Batching offsets the
+    part graph by parts and the owners by objects."""
+
+    def __inc__(self, key, value, *args, **kwargs):
+        if key == "edge_index_part":
+            return self.x_part.size(0)
+        if key in ("edge_index_obj", "part_owner"):
+            return self.x_obj.size(0)
+        return super().__inc__(key, value, *args, **kwargs)
+
+    def __cat_dim__(self, key, value, *args, **kwargs):
+        if key in ("edge_index_obj", "edge_index_part"):
+            return 1
+        return super().__cat_dim__(key, value, *args, **kwargs)
+
+
+def observation_data(obs: dict, mask: np.ndarray) -> SceneGraphData:
+    """An environment observation (``SceneOptEnv.observation()``) and its action mask as
+    the network's input."""
+    objects, parts = obs["objects"], obs["parts"]
+    return SceneGraphData(
+        x_obj=torch.from_numpy(objects.nodes), wall=torch.from_numpy(obs["wall"]),
+        edge_index_obj=torch.from_numpy(objects.edge_links.T.astype(np.int64)),
+        edge_attr_obj=torch.from_numpy(objects.edges),
+        x_part=torch.from_numpy(parts.nodes),
+        edge_index_part=torch.from_numpy(parts.edge_links.T.astype(np.int64)),
+        edge_attr_part=torch.from_numpy(parts.edges),
+        part_owner=torch.from_numpy(obs["part_owner"].astype(np.int64)),
+        mask=torch.from_numpy(np.ascontiguousarray(mask))[None], num_nodes=objects.nodes.shape[0])
+
+
+def collate(states: list[SceneGraphData]) -> Batch:
+    return Batch.from_data_list(states, follow_batch=["x_obj", "x_part"])
+
+
+def _mlp(n_in: int, hidden: int, n_out: int) -> nn.Sequential:
+    return nn.Sequential(nn.Linear(n_in, hidden), nn.ReLU(inplace=True), nn.Linear(hidden, n_out))
+
+
+class EdgeMeanConv(MessagePassing):
+    r"""One message-passing round of Eq. 6:
+
+    .. math::
+        V_i^{(k+1)} = \frac{1}{N_i} \sum_{(i, j) \in E} f^{(k)}([V_i^{(k)}; V_j^{(k)}; E_{ij}])
+
+    with :math:`f^{(k)}(z) = W_2\,\mathrm{ReLU}(W_1 z + b_1) + b_2` and :math:`E_{ij} = p_i - p_j`.
+    Every node also receives its own message (a self-loop with :math:`E_{ii} = 0`), so a node
+    without neighbours keeps its features. As :math:`W_2` commutes with the mean, the layer
+    applies it after the aggregation, and :math:`W_1` splits into its node and edge blocks,
+    so only additions and the ReLU happen per edge (the same function, far fewer products).
+
+    Args:
+        in_channels: node feature width.
+        out_channels: output width.
+        hidden: the MLP's hidden width.
+
+    Shapes:
+        - x: (N, in_channels); edge_index: (2, E); edge_attr: (E, 3)
+        - output: (N, out_channels)
+    """
+
+    def __init__(self, in_channels: int, out_channels: int, hidden: int):
+        super().__init__(aggr="mean")
+        self.in_channels, self.out_channels = in_channels, out_channels
+        self.target = nn.Linear(in_channels, hidden)  # W_1's block of V_i, with b_1
+        self.source = nn.Linear(in_channels, hidden, bias=False)  # of V_j
+        self.edge = nn.Linear(EDGE_FEATURES, hidden, bias=False)  # of E_ij
+        self.out = nn.Linear(hidden, out_channels)  # W_2, b_2
+        self.reset_parameters()
+
+    def reset_parameters(self) -> None:
+        for layer in (self.target, self.source, self.edge, self.out):
+            layer.reset_parameters()
+
+    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
+        edge_index, edge_attr = add_self_loops(edge_index, edge_attr, fill_value=0.0, num_nodes=x.size(0))
+        return self.propagate(edge_index, a=self.target(x), b=self.source(x), edge_attr=edge_attr)
+
+    def message(self, a_i: torch.Tensor, b_j: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
+        return torch.relu(a_i + b_j + self.edge(edge_attr))
+
+    def update(self, aggregated: torch.Tensor) -> torch.Tensor:
+        return self.out(aggregated)
+
+
+class HaisorQNet(nn.Module):
+    """Q-values of every action of a batch of states (Fig. 6).
+
+    Args:
+        config: widths and rounds (``QNetConfig``).
+        max_objects: V, the objects the action space has room for (``EnvConfig.max_objects``).
+
+    Shapes:
+        - input: a ``collate``d batch of B states
+        - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
+    """
+
+    def __init__(self, config: QNetConfig = QNetConfig(), max_objects: int = 24):
+        super().__init__()
+        self.config, self.max_objects = config, max_objects
+        h, hp = config.hidden, config.part_hidden
+        self.part_convs = nn.ModuleList(
+            EdgeMeanConv(PART_FEATURES if k == 0 else hp, hp, hp) for k in range(config.part_rounds))
+        joined = hp + OBJECT_FEATURES + WALL_FEATURES
+        self.object_convs = nn.ModuleList(
+            EdgeMeanConv(joined if k == 0 else h, h, h) for k in range(config.object_rounds))
+        self.f_state = _mlp(h, h, 1)  # Eq. 8
+        self.f_action = _mlp(h, h, N_MOVES)  # Eq. 9
+        self.f_stop = _mlp(h, h, 1)  # §5.2: the virtual stop object's value
+
+    def object_features(self, batch: Batch) -> torch.Tensor:
+        """(N, hidden): every object's features after both graphs' message passing."""
+        x = batch.x_part
+        for conv in self.part_convs:
+            x = torch.relu(conv(x, batch.edge_index_part, batch.edge_attr_part))
+        pooled = scatter(x, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")  # Eq. 7
+        x = torch.cat([pooled, batch.x_obj, batch.wall], dim=-1)
+        for conv in self.object_convs:
+            x = torch.relu(conv(x, batch.edge_index_obj, batch.edge_attr_obj))
+        return x
+
+    def forward(self, batch: Batch) -> torch.Tensor:
+        x = self.object_features(batch)
+        graph = batch.x_obj_batch
+        n_graphs = int(batch.num_graphs)
+        mean = scatter(x, graph, dim=0, dim_size=n_graphs, reduce="mean")
+        advantages = self.f_action(x)  # (N, 4)
+        return dueling_q_values(self.f_state(mean)[:, 0], advantages, self.f_stop(mean)[:, 0], graph, batch.mask,
+                                self.max_objects)
+
+
+def dueling_q_values(state: torch.Tensor, advantages: torch.Tensor, stop: torch.Tensor, graph: torch.Tensor,
+                     mask: torch.Tensor, max_objects: int) -> torch.Tensor:
+    r"""Eq. 10 for every object of every state, padded to the action space:
+
+    .. math::
+        \hat Q(s, a) = Q_s + \Big(Q'_{i(a)}[d(a)] - \frac{1}{4|V|} \sum_j \sum_{k=0}^{3} Q'_j[k]\Big)
+
+    the four stop actions after each state's objects valued ``stop``, −∞ where ``mask``
+    is false.
+
+    Shapes:
+        - state, stop: (B,); advantages: (N, 4) over the batch's objects; graph: (N,) the
+          state of each object; mask: (B, 4·(V + 1))
+        - output: (B, 4·(V + 1))
+    """
+    n_graphs = state.size(0)
+    mean_advantage = scatter(advantages.mean(dim=1), graph, dim=0, dim_size=n_graphs, reduce="mean")
+    moves = state[graph, None] + advantages - mean_advantage[graph, None]
+    counts = torch.bincount(graph, minlength=n_graphs)
+    slot = torch.arange(graph.size(0)) - torch.repeat_interleave(torch.cumsum(counts, 0) - counts, counts)
+    q = torch.full((n_graphs, max_objects + 1, N_MOVES), -torch.inf, dtype=moves.dtype)
+    q[graph, slot] = moves
+    q[torch.arange(n_graphs), counts] = stop[:, None].expand(-1, N_MOVES)
+    return q.reshape(n_graphs, -1).masked_fill(~mask, -torch.inf)
