@@ -71,6 +71,9 @@ class RunContext:
         self.agent_cls = load_agent(spec.agent)
         self.agent_name = agent_name(self.agent_cls, spec.agent)
         self.settings = resolve_settings(self.agent_cls, spec.task.agent, self.agent_name)  # bad ones fail here
+        self.agent = make_agent(self.agent_cls, self.settings, self.agent_name)
+        if callable(getattr(self.agent, "setup", None)):
+            self.agent.setup(spec.task.rooms)
         folder = Path(spec.checkpoints) if spec.checkpoints else None
         self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
         self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
@@ -113,7 +116,7 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
     try:
         env = SceneOptEnv(scene=scene, library=ctx.library, config=task.env, reward=task.reward,
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
-        episode = run_episode(env, make_agent(ctx.agent_cls, ctx.settings, ctx.agent_name), seed)
+        episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "episode", exc, out)]

@@ -34,6 +34,8 @@ def run(args) -> int:
     cls = load_agent(args.agent)
     name = agent_name(cls, args.agent)
     agent = make_agent(cls, parse_agent_args(args.agent_arg), name)
+    if callable(getattr(agent, "setup", None)):
+        agent.setup((scene.room_type,))
     env = SceneOptEnv(scene=scene, library=library, steps=args.steps, manip=args.manip,
                       free_space_sampling=args.free_space_sampling,
                       rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))

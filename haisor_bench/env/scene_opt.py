@@ -147,11 +147,7 @@ class SceneOptEnv(gym.Env):
         terminated = action in self.stop_actions
         legal = True
         if not terminated:
-            legal = 0 <= action < self.action_space.n and bool(self.action_mask()[action])
-            if legal:
-                i, d = divmod(action, N_DIRECTIONS)
-                dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
-                self.geometry.move(i, float(dx), float(dz))
+            legal = self.move(action)
             phi_c, phi_f = self._collision_potential(), self._free_potential()
             terms["collision"] = rc.gamma * phi_c - self._phi_collision
             terms["free_space"] = rc.gamma * phi_f - self._phi_free
@@ -169,8 +165,21 @@ class SceneOptEnv(gym.Env):
         info["illegal"] = not legal
         return self.observation(), float(sum(terms.values())), terminated, truncated, info
 
-    def final_reward_terms(self) -> dict[str, float]:
-        """The end-of-episode rewards of the current state (§5.2)."""
+    def move(self, action: int) -> bool:
+        """Apply a move action if it is legal, with no reward, step count or observation:
+        what ``step`` does to the scene, for searches that only need the state. Returns
+        whether it was legal (an illegal or stop action changes nothing)."""
+        action = int(action)
+        if not (0 <= action < N_DIRECTIONS * self.n_objects) or not self.action_mask()[action]:
+            return False
+        i, d = divmod(action, N_DIRECTIONS)
+        dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
+        self.geometry.move(i, float(dx), float(dz))
+        return True
+
+    def final_reward_terms(self, rationality: bool = True) -> dict[str, float]:
+        """The end-of-episode rewards of the current state (§5.2); ``rationality=False``
+        leaves regressor A's term at 0, for callers that score many states in one batch."""
         rc = self.reward_config
         terms = {"final_collision": self._collision_potential(), "final_free_space": self._free_potential(),
                  "manipulation": 0.0, "rationality": 0.0}
@@ -180,7 +189,7 @@ class SceneOptEnv(gym.Env):
                                              self.physics, self.trial):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
-        if rc.rationality:
+        if rc.rationality and rationality:
             terms["rationality"] = rc.rationality_weight * float(self.rationality(self.geometry.layout, self.room))
         return terms
 

@@ -15,6 +15,9 @@ RATIONALITY_CHECK_SEED = 4242
 GENERATOR_CHECK_SEED = 2024
 """The tests' second look at the shipped generators."""
 HELD_OUT_SEEDS = (HELD_OUT_SEED, RATIONALITY_CHECK_SEED, GENERATOR_CHECK_SEED)
+AGENT_ROOMS_SEED = 31337
+"""The seed of the rooms learned agents train on (every source's): not the benchmark's
+default seed 0, whose rooms `run` evaluates, nor a held-out seed."""
 
 
 def refuse_held_out(seed: int, what: str = "training") -> None:

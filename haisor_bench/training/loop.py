@@ -53,7 +53,9 @@ class Learner:
     """Epochs without a better validation before stopping; None trains every epoch."""
     clip_grad_norm: float | None = None
     monitor: str = "val_loss"
-    """The history column whose lowest value picks the weights that are kept."""
+    """The history column that picks the weights that are kept: its lowest value, or its
+    highest with ``maximize``."""
+    maximize: bool = False
     title: str = ""
     """The loss-curve plot's title."""
 
@@ -189,8 +191,9 @@ def fit(make_learner: Callable[[], Learner], *, seed: int, settings: dict, threa
                    **validation, "seconds": round(time.perf_counter() - t0, 1)}
             logs = []
             history.append(row)
-            if best.state is None or (learner.selectable(epoch) and row[learner.monitor] < best.value):
-                best = _Best(row[learner.monitor] if learner.selectable(epoch) else math.inf, epoch + 1,
+            score = -row[learner.monitor] if learner.maximize else row[learner.monitor]
+            if best.state is None or (learner.selectable(epoch) and score < best.value):
+                best = _Best(score if learner.selectable(epoch) else math.inf, epoch + 1,
                              {k: v.clone() for k, v in model.state_dict().items()})
             if state_path is not None:
                 save_state(state_path, model, optimizer, scheduler, rng, settings,

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Sequence
+from importlib.metadata import entry_points
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from haisor_bench import __version__
+from haisor_bench.errors import InputError
 from haisor_bench.manifest import file_sha256, record
 from haisor_bench.registry import Registry
 from haisor_bench.training.loop import FitResult
@@ -79,6 +81,9 @@ def _check_trainer(cls) -> None:
 
 
 TRAINERS: Registry[type[Trainer]] = Registry("model to train", check=_check_trainer)
+ENTRY_POINT_GROUP = "haisor_bench.trainers"
+"""Packages declare trainers here, as agents in ``haisor_bench.agents``; the built-in ones
+are this distribution's, so that a command imports only the recipe it runs."""
 
 
 def register_trainer(name: str):
@@ -95,3 +100,37 @@ def _rounded(value):
     if isinstance(value, dict):
         return {k: _rounded(v) for k, v in value.items()}
     return value
+
+
+def available_trainers() -> dict[str, str]:
+    """Every trainer that can be named, with its description (registered or declared)."""
+    out = {name: TRAINERS.description(name) for name in TRAINERS}
+    for name, ep in _entry_points().items():
+        out.setdefault(name, getattr(_load(name, ep), "description", ""))
+    return dict(sorted(out.items()))
+
+
+def load_trainer(name: str) -> type[Trainer]:
+    """The trainer named ``name``: registered in this process, or declared by a package."""
+    if name in TRAINERS:
+        return TRAINERS.get(name)
+    eps = _entry_points()
+    if name not in eps:
+        known = Registry("model to train")
+        for other in set(TRAINERS) | set(eps):
+            known.add(other, object)
+        known.get(name)  # raises the "did you mean" error
+    return _load(name, eps[name])
+
+
+def _entry_points() -> dict:
+    return {ep.name: ep for ep in entry_points(group=ENTRY_POINT_GROUP)}
+
+
+def _load(name: str, ep) -> type[Trainer]:
+    cls = ep.load()
+    try:
+        _check_trainer(cls)
+    except TypeError as exc:
+        raise InputError(f"trainer {name!r} ({ep.value}): {exc}") from None
+    return cls

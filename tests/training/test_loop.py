@@ -114,8 +114,12 @@ def test_a_state_file_of_other_settings_is_refused(tmp_path):
             log=lambda line: None)
 
 
-def test_checkpoints_go_to_a_working_folder_by_default():
-    from haisor_bench.cli import build_parser
+def test_checkpoints_go_to_a_working_folder_by_default_and_every_model_is_listed(capsys):
+    from haisor_bench.cli.train_cmd import model_parser
+    from haisor_bench.training import available_trainers, load_trainer
 
-    args = build_parser().parse_args(["train", "atiss", "--room", "bedroom"])
+    assert {"rationality", "atiss", "sync2gen", "haisor"} <= set(available_trainers())
+    args = model_parser("atiss", load_trainer("atiss")()).parse_args(["--room", "bedroom"])
     assert str(args.out) == "runs/checkpoints" and "assets" not in str(args.out)
+    assert main(["train"]) == 0 and "haisor" in capsys.readouterr().out
+    assert main(["train", "atis"]) == 2  # did you mean 'atiss'?

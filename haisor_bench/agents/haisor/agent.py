@@ -1,0 +1,156 @@
+"""The HAISOR agent and its Table 3 ablations.
+
+``haisor`` acts by MCTS over the Q-values of the network trained for the room type
+(``assets/checkpoints/haisor-ROOM.pt``) and stops when the stop action wins or the step
+budget ends. The variants are thin subclasses that change class attributes only: which
+checkpoint they load, how they search, which reward terms their search (and training)
+uses. They are found through the ``haisor_bench.agents`` entry points of this
+distribution, so that naming another agent does not import the network's libraries.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+
+from haisor_bench.agents.haisor.config import SearchConfig
+from haisor_bench.agents.haisor.mcts import MCTS
+from haisor_bench.agents.haisor.qnet import QEvaluator, load_qnet
+from haisor_bench.env import RewardConfig
+from haisor_bench.errors import InputError
+from haisor_bench.manifest import checkpoints_dir
+
+
+def qnet_checkpoint(variant: str, room_type: str, folder: Path | None = None) -> Path:
+    return (folder or checkpoints_dir()) / f"{variant}-{room_type}.pt"
+
+
+def train_command(variant: str, room_type: str) -> str:
+    flag = "" if variant == "haisor" else f" --variant {variant.removeprefix('haisor-')}"
+    return f"python -m haisor_bench train haisor --room {room_type}{flag} --out assets/checkpoints"
+
+
+class HaisorAgent:
+    """HAISOR (paper §6): MCTS over the Q-values of a GCN dueling double DQN.
+
+    The Q-network reads the two-layer scene graph; the search values states by the real
+    final reward (kinematic manipulation, regressor A).
+
+    Args:
+        checkpoint: a Q-network checkpoint, or a folder of ``VARIANT-ROOM.pt`` files
+            (default: the shipped ones).
+        iterations, rollout, exploration: the search's budget, S and C (Eq. 13); by
+            default the variant's (``SearchConfig``: 20, 20, 1.4).
+    """
+
+    name = "haisor"
+    variant: ClassVar[str] = "haisor"
+    """The checkpoint's name, and the ``train haisor --variant`` that makes it."""
+    search_config: ClassVar[SearchConfig] = SearchConfig()
+    reward: ClassVar[RewardConfig] = RewardConfig()
+    """The reward terms the variant was trained on and searches with."""
+
+    def __init__(self, checkpoint: Path | None = None, iterations: int | None = None, rollout: int | None = None,
+                 exploration: float | None = None):
+        self.checkpoint = checkpoint
+        given = {"iterations": iterations, "rollout": rollout, "exploration": exploration}
+        self.search = replace(self.search_config, **{k: v for k, v in given.items() if v is not None})
+        if self.search.iterations < 1 or self.search.rollout < 0:
+            raise InputError(f"agent {self.name!r}: iterations must be at least 1 and rollout at least 0")
+        self._networks: dict[str, QEvaluator] = {}
+
+    @property
+    def needs_network(self) -> bool:
+        return self.search.use_q or not self.search.search
+
+    def setup(self, rooms: tuple[str, ...]) -> None:
+        """Load the networks of the run's room types: a missing checkpoint stops the run
+        before its first scene, naming the command that trains it."""
+        for room in rooms:
+            self._network(room)
+
+    def _network(self, room: str) -> QEvaluator | None:
+        if not self.needs_network:
+            return None
+        if room not in self._networks:
+            given = Path(self.checkpoint) if self.checkpoint else None
+            path = given if given is not None and given.suffix == ".pt" else qnet_checkpoint(self.variant, room, given)
+            net, data = load_qnet(path, f" (train it with: {train_command(self.variant, room)})")
+            if data["room_type"] != room:
+                raise InputError(f"{path} was trained on {data['room_type']}s, not {room}s")
+            self._networks[room] = QEvaluator(net)
+        return self._networks[room]
+
+    def reset(self, env, seed: int) -> None:
+        self.rng = np.random.default_rng(seed)
+        self.q = self._network(env.room)
+
+    def act(self, env) -> int:
+        if not self.search.search:
+            return int(np.argmax(self.q([env])[0]))
+        searching = env.clone()
+        searching.reward_config = self.reward
+        action, _ = MCTS(self.search, self.q, self.rng).search(searching)
+        return action
+
+
+class HaisorNoIL(HaisorAgent):
+    """HAISOR trained without imitation of the heuristic (Table 3)."""
+
+    name = variant = "haisor-no-il"
+
+
+class HaisorNoMCTS(HaisorAgent):
+    """HAISOR acting greedily on its Q-values, without the search (Table 3)."""
+
+    name = "haisor-no-mcts"
+    search_config = SearchConfig(search=False)
+
+
+class HaisorPureMCTS(HaisorAgent):
+    """MCTS without the Q-network: uniform expansion and random rollouts (Table 3)."""
+
+    name = "haisor-pure-mcts"
+    search_config = SearchConfig(use_q=False)
+
+
+class HaisorNoGCN(HaisorAgent):
+    """HAISOR on a plain MLP over the padded, concatenated object features (§7.4)."""
+
+    name = variant = "haisor-no-gcn"
+
+
+class HaisorNoFreeSpace(HaisorAgent):
+    """HAISOR trained and searching without the free-space reward (Table 3)."""
+
+    name = variant = "haisor-no-free-space"
+    reward = RewardConfig(free_space=False)
+
+
+class HaisorNoManipulation(HaisorAgent):
+    """HAISOR trained and searching without the manipulation reward (Table 3)."""
+
+    name = variant = "haisor-no-manipulation"
+    reward = RewardConfig(manipulation=False)
+
+
+class HaisorNoCollision(HaisorAgent):
+    """HAISOR trained and searching without the collision reward (Table 3)."""
+
+    name = variant = "haisor-no-collision"
+    reward = RewardConfig(collision=False)
+
+
+class HaisorNoRationality(HaisorAgent):
+    """HAISOR trained and searching without the rationality reward (Table 3)."""
+
+    name = variant = "haisor-no-rationality"
+    reward = RewardConfig(rationality=False)
+
+
+VARIANTS = (HaisorAgent, HaisorNoIL, HaisorNoMCTS, HaisorPureMCTS, HaisorNoGCN, HaisorNoFreeSpace,
+            HaisorNoManipulation, HaisorNoCollision, HaisorNoRationality)
+"""Every registered HAISOR agent (``pyproject.toml``'s entry points name them)."""

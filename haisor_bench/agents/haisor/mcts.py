@@ -1,0 +1,188 @@
+"""Monte Carlo Tree Search over learned Q-values (paper §6.3).
+
+Every iteration has the paper's four steps:
+
+1. **Selection** from the root by UCT, :math:`\\bar R + C\\sqrt{\\ln N / n}` (Eq. 13), with
+   :math:`\\bar R` the child's mean value normalised to [0, 1] over the values this search
+   has seen, until a node that may still grow;
+2. **Expansion** by the best action the Q-network values that the node has not tried (or a
+   random one without a network);
+3. **Simulation** of S steps from the new node, each the Q-network's best action (random
+   moves without a network), ending early when it stops;
+4. **Back-propagation** of the real final reward of the state reached (collision, free
+   space, kinematic manipulation and regressor A: ``SceneOptEnv.final_reward_terms``) to
+   the new node and its ancestors.
+
+A node with n visits may have ``1 + ⌊√n⌋`` children (progressive widening): with a few
+dozen iterations over some 50–100 actions this is what lets the search look more than one
+move ahead. Stopping is one of the actions: its child is the node's own state, valued
+without a simulation. Iterations run in waves whose simulations step together, so the
+network evaluates a whole wave's states in one batch.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from haisor_bench.agents.haisor.config import SearchConfig
+
+QFunction = Callable[[list], np.ndarray]
+"""``q(envs) -> (B, A)`` Q-values of environment states, −∞ for illegal actions."""
+
+
+@dataclass(eq=False)
+class Node:
+    env: object  # a SceneOptEnv clone in this node's state
+    parent: Node | None = None
+    action: int | None = None  # the action from the parent
+    stopped: bool = False  # the stop action's child: the parent's state, final
+    children: dict[int, Node] = field(default_factory=dict)
+    untried: list[int] = field(default_factory=list)  # best first
+    visits: int = 0
+    value_sum: float = 0.0
+    pending: int = 0  # selections of the current wave not yet valued
+
+    @property
+    def mean(self) -> float:
+        return self.value_sum / self.visits if self.visits else 0.0
+
+    def can_grow(self) -> bool:
+        return not self.stopped and bool(self.untried) and \
+            len(self.children) < 1 + math.isqrt(self.visits + self.pending)
+
+
+class MCTS:
+    """The search of one agent step. ``q`` is None for pure MCTS (uniform expansion,
+    random rollouts).
+
+    Args:
+        config: iterations, rollout length S, exploration constant C.
+        q: the Q-function, or None.
+        rng: the episode's random stream (ties, pure MCTS).
+        wave: simulations stepped together in one batch.
+    """
+
+    def __init__(self, config: SearchConfig, q: QFunction | None, rng: np.random.Generator, wave: int = 10):
+        self.config, self.q, self.rng, self.wave = config, q, rng, wave
+
+    def search(self, env) -> tuple[int, Node]:
+        """The action to take from ``env``'s state, and the search tree."""
+        root = Node(_searching_copy(env))
+        root.untried = self._ranked([root.env])[0]
+        self._lo, self._hi = math.inf, -math.inf
+        done = 0
+        while done < self.config.iterations:
+            leaves = [self._select_and_expand(root) for _ in range(min(self.wave, self.config.iterations - done))]
+            for leaf, value in zip(leaves, self._values(leaves)):
+                self._lo, self._hi = min(self._lo, value), max(self._hi, value)
+                node = leaf
+                while node is not None:
+                    node.visits += 1
+                    node.pending -= 1
+                    node.value_sum += value
+                    node = node.parent
+            done += len(leaves)
+        best = max(root.children.values(), key=lambda c: (c.visits, c.mean))
+        return best.action, root
+
+    # -- the four steps -----------------------------------------------------------------
+    def _select_and_expand(self, root: Node) -> Node:
+        node = root
+        node.pending += 1
+        while not node.can_grow() and node.children:
+            node = max(node.children.values(), key=lambda c: self._uct(c, node.visits + node.pending))
+            node.pending += 1
+        if not node.can_grow():
+            return node  # a stop child (or a node with nothing to try): revalued as it is
+        action = node.untried.pop(0)
+        stop = action in node.env.stop_actions
+        child_env = node.env if stop else node.env.clone()
+        if not stop:
+            child_env.move(action)
+            child_env.steps += 1
+        child = Node(child_env, node, action, stopped=stop or child_env.steps >= child_env.config.steps, pending=1)
+        if not child.stopped:
+            child.untried = self._ranked([child_env])[0]
+        node.children[action] = child
+        return child
+
+    def _uct(self, child: Node, parent_visits: int) -> float:
+        """Eq. 13 on normalised values; a child not yet valued comes first, unless this
+        wave already goes through it."""
+        if child.visits == 0:
+            return -math.inf if child.pending else math.inf
+        span = self._hi - self._lo
+        mean = (child.mean - self._lo) / span if span > 0 else 0.5
+        visits = child.visits + child.pending
+        return mean + self.config.exploration * math.sqrt(math.log(max(parent_visits, 1)) / visits)
+
+    def _values(self, leaves: list[Node]) -> list[float]:
+        """Each leaf's simulated final reward: S steps of the rollout policy from it (none
+        from a stopped leaf), all leaves stepping together."""
+        envs = [leaf.env if leaf.stopped else leaf.env.clone() for leaf in leaves]
+        active = [k for k, leaf in enumerate(leaves) if not leaf.stopped]
+        for _ in range(self.config.rollout):
+            active = [k for k in active if envs[k].steps < envs[k].config.steps]
+            if not active:
+                break
+            actions = self._rollout_actions([envs[k] for k in active])
+            still = []
+            for k, action in zip(active, actions):
+                if action in envs[k].stop_actions:
+                    continue
+                envs[k].move(action)
+                envs[k].steps += 1
+                still.append(k)
+            active = still
+        return final_values(envs)
+
+    # -- policies -------------------------------------------------------------------------
+    def _ranked(self, envs: list) -> list[list[int]]:
+        """Every legal action of each state, best first: by Q, or shuffled without a network."""
+        if self.q is None:
+            return [[int(a) for a in self.rng.permutation(np.flatnonzero(env.action_mask()))] for env in envs]
+        out = []
+        for values in self.q(envs):
+            legal = np.flatnonzero(np.isfinite(values))
+            out.append([int(a) for a in legal[np.argsort(-values[legal], kind="stable")]])
+        return out
+
+    def _rollout_actions(self, envs: list) -> list[int]:
+        if self.q is None:  # random legal moves (a random rollout does not choose to stop)
+            out = []
+            for env in envs:
+                moves = np.flatnonzero(env.action_mask()[: 4 * env.n_objects])
+                out.append(int(self.rng.choice(moves)) if len(moves) else env.stop_actions[0])
+            return out
+        return [int(np.argmax(values)) for values in self.q(envs)]
+
+
+def _searching_copy(env):
+    """A copy of ``env`` whose final reward uses the kinematic proxy: a search evaluates
+    thousands of states."""
+    twin = env.clone()
+    twin.config = replace(twin.config, manip="kinematic" if twin.config.manip != "none" else "none")
+    return twin
+
+
+def final_values(envs: list) -> list[float]:
+    """The summed final reward of every state, regressor A scoring all of them in one batch."""
+    values = [sum(env.final_reward_terms(rationality=False).values()) for env in envs]
+    scored = [k for k, env in enumerate(envs) if env.reward_config.rationality]
+    if scored:
+        by_room: dict[str, list[int]] = {}
+        for k in scored:
+            by_room.setdefault(envs[k].room, []).append(k)
+        for room, ks in by_room.items():
+            rationality = envs[ks[0]].rationality
+            if hasattr(rationality, "regressor"):
+                scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
+            else:
+                scores = [rationality(envs[k].geometry.layout, room) for k in ks]
+            for k, p in zip(ks, scores):
+                values[k] += envs[k].reward_config.rationality_weight * float(p)
+    return values

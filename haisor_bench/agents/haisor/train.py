@@ -1,0 +1,325 @@
+"""Training the HAISOR Q-network (paper §6.2) on the shared training loop.
+
+Each round of the loop (an "epoch") first collects experience, then makes gradient updates:
+
+- **Collection.** Several environments step together on rooms of the training pool (ATISS,
+  Sync2Gen and perturbed designer rooms of the agents' room seed, never a held-out seed),
+  with the kinematic proxy in the final reward. For the first ``imitation_steps`` steps
+  the demonstrator (the heuristic, found like any agent) acts, and its transitions are
+  marked as demonstrations; afterwards the network acts ε-greedily, ε falling linearly.
+  Every episode a round starts is finished in that round, so a round's end is a clean
+  state to save and resume from.
+- **Updates.** Batches from the prioritized replay (α, β annealed) are fitted to the
+  double-DQN target (Eq. 11) with a Huber loss weighted by the importance weights; on
+  demonstrations the large-margin loss (Eq. 12) is added. The target network is a hard
+  copy every ``target_update`` updates; the priorities become |y − Q|.
+- **Validation** every few rounds: the network acts greedily (no search) on a fixed set of
+  rooms, and the return and the four metrics (collision, free space, kinematic
+  manipulation, accuracy) go into the history; the weights of the best mean return are kept.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from haisor_bench.agents.episode import run_episode
+from haisor_bench.agents.haisor.agent import VARIANTS, qnet_checkpoint
+from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.agents.haisor.losses import double_dqn_target, large_margin_loss, td_loss
+from haisor_bench.agents.haisor.qnet import HaisorQNet, QEvaluator, collate, observation_data, save_qnet
+from haisor_bench.agents.haisor.replay import PrioritizedReplay
+from haisor_bench.agents.registry import load_agent
+from haisor_bench.agents.settings import make_agent, parse_agent_args
+from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
+from haisor_bench.errors import InputError
+from haisor_bench.metrics import Rationality, compute_metrics, native_bfloat16
+from haisor_bench.scene import ROOM_TYPES
+from haisor_bench.training import Learner, TrainContext, Trainer, TrainFiles, fit_configs, register_trainer
+from haisor_bench.training.heldout import AGENT_ROOMS_SEED, refuse_held_out
+from haisor_bench.typed import dataclass_from_mapping
+
+SOURCES = ("atiss", "sync2gen", "perturbed:designer")
+
+
+@dataclass(frozen=True)
+class HaisorTrainConfig:
+    """The DQN's training (§6.2); the starting values of the paper's era of research code,
+    tuned where recorded."""
+
+    env_steps: int = 100_000
+    """Environment steps of the whole training (rounds × steps_per_round, roughly)."""
+    steps_per_round: int = 1000
+    """Environment steps collected before each round's updates."""
+    updates_per_round: int = 400
+    batch_size: int = 32
+    learning_rate: float = 1e-4
+    weight_decay: float = 1e-5
+    gamma: float = 0.95
+    """The Q-learning discount of Eq. 11's bootstrap."""
+    target_update: int = 100
+    """Updates between hard copies of the online network into the target network."""
+    replay_capacity: int = 20_000
+    per_alpha: float = 0.4
+    """α of prioritized replay."""
+    per_beta_start: float = 0.2
+    per_beta_end: float = 0.8
+    """β of the importance weights, annealed linearly over the training."""
+    epsilon_start: float = 0.7
+    epsilon_end: float = 0.05
+    epsilon_steps: int = 60_000
+    """Environment steps over which ε falls from its start to its end."""
+    imitation_steps: int = 10_000
+    """The first environment steps, taken by the demonstrator (0: no imitation)."""
+    margin: float = 5.0
+    """c of the large-margin loss (Eq. 12)."""
+    margin_weight: float = 1.0
+    """Weight of the large-margin loss beside the TD loss."""
+    clip_grad_norm: float = 10.0
+    parallel_envs: int = 8
+    """Environments stepping together, so the network acts on a batch."""
+    pool_rooms: int = 150
+    """Training rooms per source (ATISS, Sync2Gen, perturbed designer)."""
+    val_rooms: int = 4
+    """Validation rooms per source."""
+    val_every: int = 5
+    """Rounds between validations."""
+    seed: int = 0
+    threads: int = 2
+
+
+@dataclass
+class Transition:
+    state: object  # SceneGraphData
+    action: int
+    reward: float
+    next_state: object  # SceneGraphData (the state itself when done)
+    done: bool
+    demo: bool
+
+
+class DQNLearner(Learner):
+    """A dueling double DQN with prioritized replay and imitation, as a ``Learner``."""
+
+    monitor = "val_return"
+    maximize = True
+
+    def __init__(self, pool: list, val: list, cfg: HaisorTrainConfig, net_cfg: QNetConfig, env_config: EnvConfig,
+                 reward: RewardConfig, demonstrator, library, rationality):
+        self.model = HaisorQNet(net_cfg, env_config.max_objects)
+        self.target = copy.deepcopy(self.model)
+        self.cfg, self.pool, self.val = cfg, pool, val
+        self.epochs = max(1, cfg.env_steps // cfg.steps_per_round)
+        self.steps_per_epoch, self.val_every = cfg.updates_per_round, cfg.val_every
+        self.learning_rate, self.weight_decay, self.clip_grad_norm = cfg.learning_rate, cfg.weight_decay, \
+            cfg.clip_grad_norm
+        self.title = "haisor: DQN"
+        self.replay = PrioritizedReplay(cfg.replay_capacity, cfg.per_alpha)
+        self.envs = [SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
+                                 rationality=rationality) for _ in range(cfg.parallel_envs)]
+        self.demonstrator = demonstrator
+        self.library, self.rationality = library, rationality
+        self.env_steps = self.updates = 0
+        self.returns: list[float] = []
+        self.td: list[float] = []
+
+    # -- collection ---------------------------------------------------------------------
+    def epsilon(self) -> float:
+        cfg = self.cfg
+        progress = min(1.0, max(0, self.env_steps - cfg.imitation_steps) / max(1, cfg.epsilon_steps))
+        return cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * progress
+
+    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
+        """Collect a round of experience: episodes on random pool rooms, to their end."""
+        target = self.env_steps + self.cfg.steps_per_round
+        live = []
+        for env in self.envs:
+            self._begin(env, rng)
+            live.append(env)
+        while live:
+            demo = self.env_steps < self.cfg.imitation_steps
+            actions = self._actions(live, rng, demo)
+            still = []
+            for env, action in zip(live, actions):
+                state = env.last_data
+                _, reward, terminated, truncated, _ = env.step(action)
+                done = terminated or truncated
+                env.episode_return += reward
+                nxt = state if done else observation_data(env.observation(), env.action_mask())
+                self.replay.add(Transition(state, int(action), float(reward), nxt, done, demo))
+                self.env_steps += 1
+                env.last_data = nxt
+                if not done:
+                    still.append(env)
+                else:
+                    self.returns.append(env.episode_return)
+                    if self.env_steps < target:
+                        self._begin(env, rng)
+                        still.append(env)
+            live = still
+        self.model.train()
+
+    def _begin(self, env, rng: np.random.Generator) -> None:
+        scene = self.pool[int(rng.integers(len(self.pool)))]
+        obs, _ = env.reset(seed=int(rng.integers(2**31)), options={"scene": scene})
+        env.last_data = observation_data(obs, env.action_mask())
+        env.episode_return = 0.0
+        if self.env_steps < self.cfg.imitation_steps:
+            env.demonstrator = copy.copy(self.demonstrator)
+            env.demonstrator.reset(env, int(rng.integers(2**31)))
+
+    def _actions(self, envs: list, rng: np.random.Generator, demo: bool) -> list[int]:
+        if demo:
+            return [int(env.demonstrator.act(env)) for env in envs]
+        self.model.eval()
+        with torch.inference_mode():
+            q = self.model(collate([env.last_data for env in envs])).numpy()
+        out = []
+        for env, values in zip(envs, q):
+            if rng.random() < self.epsilon():
+                out.append(int(rng.choice(np.flatnonzero(env.action_mask()))))
+            else:
+                out.append(int(np.argmax(values)))
+        return out
+
+    # -- updates --------------------------------------------------------------------------
+    def training_step(self, epoch: int, step: int, rng: np.random.Generator):
+        cfg = self.cfg
+        progress = min(1.0, self.env_steps / max(1, cfg.env_steps))
+        beta = cfg.per_beta_start + (cfg.per_beta_end - cfg.per_beta_start) * progress
+        sample = self.replay.sample(cfg.batch_size, beta, rng)
+        items = sample.items
+        reward = torch.tensor([t.reward for t in items], dtype=torch.float32)
+        done = torch.tensor([t.done for t in items])
+        action = torch.tensor([t.action for t in items])
+        demo = torch.tensor([t.demo for t in items], dtype=torch.float32)
+        q = self.model(collate([t.state for t in items]))
+        q_taken = q.gather(1, action[:, None]).squeeze(1)
+        with torch.no_grad():
+            nxt = collate([t.next_state for t in items])
+            target = double_dqn_target(reward, done, self.model(nxt), self.target(nxt), cfg.gamma)
+        loss_td = td_loss(q_taken, target, torch.from_numpy(sample.weights).float())
+        loss_margin = (demo * large_margin_loss(q, action, cfg.margin)).sum() / demo.sum().clamp(min=1.0)
+        self.replay.update_priorities(sample.indices, (target - q_taken).detach().numpy())
+        self.updates += 1
+        if self.updates % cfg.target_update == 0:
+            self.target.load_state_dict(self.model.state_dict())
+        loss = loss_td + cfg.margin_weight * loss_margin
+        return loss, {"td_loss": loss_td.item(), "margin_loss": loss_margin.item()}
+
+    # -- validation -----------------------------------------------------------------------
+    def validate(self, epoch: int) -> dict[str, float]:
+        greedy = _Greedy(QEvaluator(self.model))
+        rows = []
+        for k, scene in enumerate(self.val):
+            env = replace_env(self.envs[0], scene)
+            episode = run_episode(env, greedy, seed=k)
+            metrics = compute_metrics(env.scene, manip="kinematic", library=self.library, seed=k)
+            rows.append((episode.total_return, metrics["collision"], metrics["free_space"],
+                         metrics["movable_manipulation"], metrics["accuracy"], episode.moves))
+        self.model.train()
+        ret, col, fs, manip, acc, moves = zip(*rows)
+        recent = self.returns[-100:]
+        return {"train_return": float(np.mean(recent)) if recent else float("nan"),
+                "val_return": float(np.mean(ret)), "val_collision": float(np.mean(col)),
+                "val_free_space": float(np.mean(fs)),
+                "val_manipulation": float(np.mean([m for m in manip if m is not None] or [np.nan])),
+                "val_accuracy": float(np.mean(acc)), "val_moves": float(np.mean(moves)),
+                "epsilon": self.epsilon(), "env_steps": float(self.env_steps)}
+
+    def extra_state(self) -> dict:
+        return {"target": self.target.state_dict(), "replay": self.replay, "env_steps": self.env_steps,
+                "updates": self.updates, "returns": self.returns}
+
+    def load_extra_state(self, state: dict) -> None:
+        self.target.load_state_dict(state["target"])
+        self.replay, self.env_steps, self.updates = state["replay"], state["env_steps"], state["updates"]
+        self.returns = state["returns"]
+
+
+class _Greedy:
+    """Acts on the network's best Q-value (validation)."""
+
+    def __init__(self, q: QEvaluator):
+        self.q = q
+
+    def reset(self, env, seed: int) -> None:
+        pass
+
+    def act(self, env) -> int:
+        return int(np.argmax(self.q([env])[0]))
+
+
+def replace_env(template: SceneOptEnv, scene) -> SceneOptEnv:
+    """A fresh environment on ``scene`` with ``template``'s configuration."""
+    return SceneOptEnv(scene=scene, library=template.library, config=template.config, reward=template.reward_config,
+                       rationality=template.rationality)
+
+
+@register_trainer("haisor")
+class HaisorTrainer(Trainer):
+    """The HAISOR Q-network of one room type (or of an ablation's variant)."""
+
+    description = "the HAISOR Q-network (GCN dueling double DQN, --agent haisor)"
+
+    def add_arguments(self, parser) -> None:
+        parser.description = ("Train the HAISOR Q-network of one room type on ATISS, Sync2Gen and perturbed designer "
+                              "rooms, with prioritized replay and imitation of the heuristic.")
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        variants = sorted(v.variant.removeprefix("haisor-") for v in VARIANTS if v.variant != "haisor")
+        parser.add_argument("--variant", default=None, choices=variants,
+                            help="an ablation of Table 3 that trains differently (default: haisor itself)")
+        parser.add_argument("--env-steps", type=int, default=HaisorTrainConfig.env_steps,
+                            help="environment steps (default: %(default)s)")
+        parser.add_argument("--pool", type=int, default=HaisorTrainConfig.pool_rooms,
+                            help="training rooms per source (default: %(default)s)")
+        parser.add_argument("--demonstrator", default="heuristic", metavar="AGENT",
+                            help="the agent whose moves are imitated first (default: heuristic)")
+        parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                            help="any other field of the training config (HaisorTrainConfig), repeatable")
+
+    def run(self, args, ctx: TrainContext) -> Path:
+        refuse_held_out(args.seed, "train haisor")
+        name = "haisor" if args.variant is None else f"haisor-{args.variant}"
+        agent_cls = next(v for v in VARIANTS if v.variant == name and v.name == name)
+        fields = {"env_steps": args.env_steps, "pool_rooms": args.pool, "seed": args.seed,
+                  **({"imitation_steps": 0} if name == "haisor-no-il" else {}),
+                  **parse_agent_args(args.set)}
+        cfg = dataclass_from_mapping(HaisorTrainConfig, fields, "train haisor --set")
+        if cfg.env_steps < cfg.steps_per_round or cfg.pool_rooms < 1:
+            raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round} and --pool ≥ 1")
+        net_cfg = QNetConfig(hidden=128, part_hidden=32, gcn=name != "haisor-no-gcn")
+        out = qnet_checkpoint(name, args.room, ctx.out)
+        n = cfg.pool_rooms + cfg.val_rooms
+        rooms = {source: ctx.scenes(source, args.room, AGENT_ROOMS_SEED, list(range(n)), f"{source} {args.room}s")
+                 for source in SOURCES}
+        pool = [s for source in SOURCES for s in rooms[source][: cfg.pool_rooms]]
+        val = [s for source in SOURCES for s in rooms[source][cfg.pool_rooms:]]
+        demonstrator = make_agent(load_agent(args.demonstrator))
+        env_config = EnvConfig(manip="kinematic")
+        rationality = Rationality("A", bfloat16=native_bfloat16())
+        files = TrainFiles(out)
+        result = fit_configs(lambda: DQNLearner(pool, val, cfg, net_cfg, env_config, agent_cls.reward, demonstrator,
+                                                ctx.library, rationality),
+                             net_cfg, cfg, files=files, progress=ctx.progress, log=ctx.log)
+        save_qnet(out, result.model, args.room, name, {"train_config": asdict(cfg)})
+        best = result.best
+        data = {"sources": list(SOURCES), "seed": AGENT_ROOMS_SEED,
+                "rooms": f"indices 0..{cfg.pool_rooms - 1} of each source ({len(pool)} rooms)",
+                "validation": f"indices {cfg.pool_rooms}..{n - 1} of each source ({len(val)} rooms)"}
+        metrics = {k: best[k] for k in best if k.startswith("val_")}
+        manifest = ctx.record(out, args.seed, data, {"network": asdict(net_cfg), "training": asdict(cfg),
+                                                      "reward": asdict(agent_cls.reward), "variant": name},
+                              result, metrics)
+        files.state.unlink(missing_ok=True)
+        print(f"{name} {args.room}s, kept round {result.best_epoch}: validation return {best['val_return']:.1f}, "
+              f"collision {best['val_collision']:.2f}, free space {best['val_free_space']:.3f}, "
+              f"manipulation {best['val_manipulation']:.3f}, accuracy {best['val_accuracy']:.1f}")
+        print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
+              f"recorded in {manifest}")
+        return out
+

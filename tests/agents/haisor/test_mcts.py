@@ -1,0 +1,49 @@
+"""MCTS on a tiny scene whose best first move is known: two cabinets overlapping by 0.1 m
+along x; moving either apart clears the collision. A Q-function that prefers a useless
+move is overruled by the simulated final rewards."""
+
+import numpy as np
+
+from haisor_bench.agents.haisor.config import SearchConfig
+from haisor_bench.agents.haisor.mcts import MCTS
+from haisor_bench.env import SceneOptEnv
+from tests.conftest import RECT, make_scene
+
+SCENE = make_scene(RECT, [("cabinet", None, (1.5, 1.0), 0.0, (1.0, 1.0, 1.0)),
+                          ("cabinet", None, (2.4, 1.0), 0.0, (1.0, 1.0, 1.0))])
+SEPARATING = {0 * 4 + 1, 1 * 4 + 0}  # cabinet 0 along −x, cabinet 1 along +x
+
+
+def env():
+    e = SceneOptEnv(scene=SCENE, manip="kinematic", free_space_sampling="center", rationality=lambda layout, room: 0.5)
+    e.reset(seed=0)
+    return e
+
+
+def misleading_q(envs):
+    """Prefers moving cabinet 0 along +z (no use), then the separating moves, then the rest."""
+    out = []
+    for e in envs:
+        q = np.where(e.action_mask(), 0.0, -np.inf)
+        q[e.stop_actions] = np.where(np.isfinite(q[e.stop_actions]), 1.0, -np.inf)
+        if np.isfinite(q[2]):
+            q[2] = 10.0
+        for a in SEPARATING:
+            if np.isfinite(q[a]):
+                q[a] = 5.0
+        out.append(q)
+    return np.array(out)
+
+
+def test_the_search_finds_the_separating_move_the_q_function_ranks_second():
+    start = env()
+    assert start.geometry.collision == 1
+    action, root = MCTS(SearchConfig(iterations=30, rollout=2), misleading_q, np.random.default_rng(0)).search(start)
+    assert action in SEPARATING
+    assert root.visits == 30 and sum(c.visits for c in root.children.values()) == 30
+    assert start.geometry.collision == 1  # the search never touches the real environment
+
+
+def test_pure_mcts_without_a_network_finds_it_too():
+    action, _ = MCTS(SearchConfig(iterations=60, rollout=2, use_q=False), None, np.random.default_rng(3)).search(env())
+    assert action in SEPARATING
