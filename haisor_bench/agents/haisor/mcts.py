@@ -11,13 +11,15 @@ Every iteration has the paper's four steps:
    moves without a network), ending early when it stops;
 4. **Back-propagation** of the real final reward of the state reached (collision, free
    space, kinematic manipulation and regressor A: ``SceneOptEnv.final_reward_terms``) to
-   the new node and its ancestors.
+   the new node and its ancestors; as the agent may stop at any moment, a simulation is
+   worth at least the final reward of the state it starts from.
 
 A node with n visits may have ``1 + ⌊√n⌋`` children (progressive widening): with a few
 dozen iterations over some 50–100 actions this is what lets the search look more than one
 move ahead. Stopping is one of the actions: its child is the node's own state, valued
-without a simulation. Iterations run in waves whose simulations step together, so the
-network evaluates a whole wave's states in one batch.
+without a simulation. The agent takes the root's child of the highest mean value, so it
+stops when stopping is worth more than every move it tried. Iterations run in waves whose
+simulations step together, so the network evaluates a whole wave's states in one batch.
 """
 
 from __future__ import annotations
@@ -86,7 +88,7 @@ class MCTS:
                     node.value_sum += value
                     node = node.parent
             done += len(leaves)
-        best = max(root.children.values(), key=lambda c: (c.visits, c.mean))
+        best = max((c for c in root.children.values() if c.visits), key=lambda c: (c.mean, c.visits))
         return best.action, root
 
     # -- the four steps -----------------------------------------------------------------
@@ -111,19 +113,22 @@ class MCTS:
         return child
 
     def _uct(self, child: Node, parent_visits: int) -> float:
-        """Eq. 13 on normalised values; a child not yet valued comes first, unless this
-        wave already goes through it."""
-        if child.visits == 0:
-            return -math.inf if child.pending else math.inf
-        span = self._hi - self._lo
-        mean = (child.mean - self._lo) / span if span > 0 else 0.5
+        """Eq. 13 on values normalised over the search; a wave's pending selections count
+        as visits worth the lowest value (a virtual loss), so one wave spreads out."""
         visits = child.visits + child.pending
+        if visits == 0:
+            return math.inf
+        span = self._hi - self._lo
+        mean = ((child.mean - self._lo) / span if span > 0 else 0.5) if child.visits else 0.0
+        mean *= child.visits / visits
         return mean + self.config.exploration * math.sqrt(math.log(max(parent_visits, 1)) / visits)
 
     def _values(self, leaves: list[Node]) -> list[float]:
-        """Each leaf's simulated final reward: S steps of the rollout policy from it (none
-        from a stopped leaf), all leaves stepping together."""
+        """Each leaf's value: the final reward after S steps of the rollout policy from it,
+        all leaves stepping together, or the leaf's own final reward when that is higher
+        (the agent may stop at any moment, so going on is worth at least stopping here)."""
         envs = [leaf.env if leaf.stopped else leaf.env.clone() for leaf in leaves]
+        here = final_values([leaf.env for leaf in leaves])
         active = [k for k, leaf in enumerate(leaves) if not leaf.stopped]
         for _ in range(self.config.rollout):
             active = [k for k in active if envs[k].steps < envs[k].config.steps]
@@ -138,18 +143,20 @@ class MCTS:
                 envs[k].steps += 1
                 still.append(k)
             active = still
-        return final_values(envs)
+        return [max(a, b) for a, b in zip(here, final_values(envs))]
 
     # -- policies -------------------------------------------------------------------------
     def _ranked(self, envs: list) -> list[list[int]]:
-        """Every legal action of each state, best first: by Q, or shuffled without a network."""
+        """Every legal action of each state, best first: by Q, or shuffled without a
+        network; of the four equal stop actions only the first."""
         if self.q is None:
-            return [[int(a) for a in self.rng.permutation(np.flatnonzero(env.action_mask()))] for env in envs]
-        out = []
-        for values in self.q(envs):
-            legal = np.flatnonzero(np.isfinite(values))
-            out.append([int(a) for a in legal[np.argsort(-values[legal], kind="stable")]])
-        return out
+            ranked = [self.rng.permutation(np.flatnonzero(env.action_mask())) for env in envs]
+        else:
+            ranked = []
+            for values in self.q(envs):
+                legal = np.flatnonzero(np.isfinite(values))
+                ranked.append(legal[np.argsort(-values[legal], kind="stable")])
+        return [[int(a) for a in actions if a not in env.stop_actions[1:]] for env, actions in zip(envs, ranked)]
 
     def _rollout_actions(self, envs: list) -> list[int]:
         if self.q is None:  # random legal moves (a random rollout does not choose to stop)

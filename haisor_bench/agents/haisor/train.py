@@ -51,13 +51,16 @@ class HaisorTrainConfig:
     """The DQN's training (§6.2); the starting values of the paper's era of research code,
     tuned where recorded."""
 
-    env_steps: int = 100_000
-    """Environment steps of the whole training (rounds × steps_per_round, roughly)."""
+    env_steps: int = 60_000
+    """Environment steps of the whole training (rounds × steps_per_round, roughly); with the
+    updates below, about an hour on 2 cores."""
     steps_per_round: int = 1000
     """Environment steps collected before each round's updates."""
-    updates_per_round: int = 400
+    updates_per_round: int = 300
     batch_size: int = 32
-    learning_rate: float = 1e-4
+    learning_rate: float = 3e-4
+    """3 × the paper's era's 1e-4: at 1e-4 the large-margin loss had not moved after 1,600
+    updates (the Q-values' spread grows too slowly to open a margin of 5)."""
     weight_decay: float = 1e-5
     gamma: float = 0.95
     """The Q-learning discount of Eq. 11's bootstrap."""
@@ -71,7 +74,7 @@ class HaisorTrainConfig:
     """β of the importance weights, annealed linearly over the training."""
     epsilon_start: float = 0.7
     epsilon_end: float = 0.05
-    epsilon_steps: int = 60_000
+    epsilon_steps: int = 30_000
     """Environment steps over which ε falls from its start to its end."""
     imitation_steps: int = 10_000
     """The first environment steps, taken by the demonstrator (0: no imitation)."""

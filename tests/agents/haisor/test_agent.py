@@ -1,0 +1,58 @@
+"""The HAISOR agents: variants as class attributes, a missing checkpoint named with the
+command that trains it, and episodes of the search with and without a network."""
+
+import numpy as np
+import torch
+
+from haisor_bench.agents import load_agent, run_episode
+from haisor_bench.agents.haisor.agent import VARIANTS, HaisorAgent
+from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.agents.haisor.qnet import HaisorQNet, save_qnet
+from haisor_bench.env import SceneOptEnv
+from tests.conftest import RECT, make_scene, run_cli
+
+SCENE = make_scene(RECT, [("cabinet", None, (1.5, 1.0), 0.0, (1.0, 1.0, 1.0)),
+                          ("cabinet", None, (2.4, 1.0), 0.0, (1.0, 1.0, 1.0))])  # 0.1 m overlap
+
+
+def env():
+    return SceneOptEnv(scene=SCENE, manip="kinematic", steps=12, rationality=lambda layout, room: 0.5)
+
+
+def test_every_variant_is_named_and_differs_by_attributes_only():
+    names = {cls.name for cls in VARIANTS}
+    assert names == {"haisor", "haisor-no-il", "haisor-no-mcts", "haisor-pure-mcts", "haisor-no-gcn",
+                     "haisor-no-free-space", "haisor-no-manipulation", "haisor-no-collision", "haisor-no-rationality"}
+    for cls in VARIANTS:
+        assert load_agent(cls.name) is cls and cls.__init__ is HaisorAgent.__init__
+    assert load_agent("haisor-no-free-space").reward.free_space is False
+    assert load_agent("haisor-no-mcts").search_config.search is False
+    assert not load_agent("haisor-pure-mcts")().needs_network
+
+
+def test_pure_mcts_separates_the_cabinets():
+    e = env()
+    episode = run_episode(e, load_agent("haisor-pure-mcts")(iterations=20, rollout=3), seed=0)
+    assert episode.initial["collision"] == 1 and e.geometry.collision == 0
+
+
+def test_a_network_from_a_checkpoint_acts_greedily_and_searches(tmp_path):
+    torch.manual_seed(0)
+    path = tmp_path / "haisor-bedroom.pt"
+    save_qnet(path, HaisorQNet(QNetConfig(hidden=16, part_hidden=8)), "bedroom", "haisor")
+    greedy = load_agent("haisor-no-mcts")(checkpoint=path)
+    episode = run_episode(env(), greedy, seed=0)
+    assert 1 <= len(episode.steps) <= 12 and episode.illegal == 0
+    searching = load_agent("haisor")(checkpoint=tmp_path, iterations=6, rollout=2)
+    e = env()
+    episode = run_episode(e, searching, seed=1)
+    assert episode.illegal == 0 and e.geometry.collision == 0
+    assert np.isfinite(episode.total_return)
+
+
+def test_a_missing_checkpoint_names_the_command_that_trains_it(tmp_path):
+    done = run_cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--gen", "designer",
+                   "--room", "livingroom", "--scenes", "1", "--no-images", "--out", tmp_path / "run")
+    assert done.returncode == 2 and done.stderr.count("\n") == 1
+    assert "train it with: python -m haisor_bench train haisor --room livingroom" in done.stderr
+    assert not (tmp_path / "run" / "results.jsonl").exists()

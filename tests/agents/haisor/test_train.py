@@ -1,0 +1,80 @@
+"""The DQN training end to end on small rooms: it lowers its TD loss, repeats for a seed,
+and resumes to the weights of an uninterrupted run; the command trains and records."""
+
+import json
+
+import pytest
+import torch
+
+from baselines.heuristic import HeuristicAgent
+from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.agents.haisor.qnet import load_qnet
+from haisor_bench.agents.haisor.train import DQNLearner, HaisorTrainConfig
+from haisor_bench.env import EnvConfig, RewardConfig
+from haisor_bench.training import fit_configs
+from tests.conftest import RECT, make_scene, run_cli
+
+
+def rooms(n):
+    out = []
+    for k in range(n):
+        dx = 0.5 + 0.1 * k
+        out.append(make_scene(RECT, [("cabinet", None, (1.2, 1.0), 0.0, (1.0, 1.0, 1.0)),
+                                     ("cabinet", None, (1.2 + dx, 1.2), 0.0, (0.8, 1.0, 0.8)),
+                                     ("shelf", None, (3.5, 2.6), 0.0, (0.8, 1.0, 0.4))], scene_id=f"r{k}"))
+    return out
+
+
+CFG = HaisorTrainConfig(env_steps=300, steps_per_round=100, updates_per_round=30, batch_size=16, replay_capacity=1000,
+                        imitation_steps=100, epsilon_steps=200, parallel_envs=2, val_every=1, target_update=10,
+                        learning_rate=1e-3)
+NET = QNetConfig(hidden=32, part_hidden=16)
+
+
+def train(library, cfg=CFG, state_path=None, log=lambda line: None):
+    pool, val = rooms(4), rooms(1)
+    return fit_configs(lambda: DQNLearner(pool, val, cfg, NET, EnvConfig(manip="kinematic", steps=20),
+                                          RewardConfig(), HeuristicAgent(), library, lambda layout, room: 0.5),
+                       NET, cfg, state_path=state_path, progress=False, log=log)
+
+
+def test_training_lowers_the_td_loss_and_repeats_for_a_seed(library):
+    result = train(library)
+    history = result.history
+    assert [row["epoch"] for row in history] == [1, 2, 3]
+    assert history[-1]["train_td_loss"] < history[0]["train_td_loss"]
+    assert history[0]["train_margin_loss"] > 0 and history[1]["env_steps"] >= 200
+    again = train(library)
+    state = result.model.state_dict()
+    assert all(torch.equal(state[k], again.model.state_dict()[k]) for k in state)
+
+
+def test_an_interrupted_training_resumes_to_the_same_weights(library, tmp_path):
+    whole = train(library)
+    state = tmp_path / "state"
+
+    def stop(line):
+        if line.startswith("epoch 1:"):
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        train(library, state_path=state, log=stop)
+    lines = []
+    resumed = train(library, state_path=state, log=lines.append)
+    assert lines[0].startswith("resuming after epoch 1")
+    weights = whole.model.state_dict()
+    assert all(torch.equal(weights[k], resumed.model.state_dict()[k]) for k in weights)
+
+
+@pytest.mark.slow
+def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
+    out = tmp_path / "ckpt"
+    done = run_cli("train", "haisor", "--room", "bedroom", "--env-steps", "200", "--pool", "2", "--workers", "1",
+                   "--out", out, "--set", "steps_per_round=100", "--set", "updates_per_round=5",
+                   "--set", "val_rooms=1", "--set", "parallel_envs=2")
+    assert done.returncode == 0, done.stderr
+    net, data = load_qnet(out / "haisor-bedroom.pt")
+    assert data["room_type"] == "bedroom" and net.config.hidden == 128
+    entry = json.loads((out / "manifest.json").read_text())["haisor-bedroom.pt"]
+    assert entry["command"].startswith("python -m haisor_bench train haisor --room bedroom")
+    assert {"val_return", "val_collision", "val_free_space", "val_manipulation", "val_accuracy"} <= set(entry["metrics"])
