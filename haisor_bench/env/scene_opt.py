@@ -193,6 +193,16 @@ class SceneOptEnv(gym.Env):
             terms["rationality"] = rc.rationality_weight * float(self.rationality(self.geometry.layout, self.room))
         return terms
 
+    def potential(self) -> float:
+        """Φ(s), the collision score plus the free-space reward: the per-step rewards are
+        its discounted differences, so an episode's shaping sums to about Φ(end) − Φ(start)."""
+        return self._collision_potential() + self._free_potential()
+
+    @property
+    def cleared(self) -> bool:
+        """Whether this episode has earned its first-clear bonus (§5.2 (4))."""
+        return self._cleared
+
     # -- what agents read -------------------------------------------------------------
     def observation(self) -> dict[str, Any]:
         """What ``reset`` and ``step`` return: the two-layer scene graph of the current

@@ -9,10 +9,12 @@ Every iteration has the paper's four steps:
    random one without a network);
 3. **Simulation** of S steps from the new node, each the Q-network's best action (random
    moves without a network), ending early when it stops;
-4. **Back-propagation** of the real final reward of the state reached (collision, free
-   space, kinematic manipulation and regressor A: ``SceneOptEnv.final_reward_terms``) to
-   the new node and its ancestors; as the agent may stop at any moment, a simulation is
-   worth at least the final reward of the state it starts from.
+4. **Back-propagation** of the real reward of the state reached to the new node and its
+   ancestors: its final reward (collision, free space, kinematic manipulation and
+   regressor A: ``SceneOptEnv.final_reward_terms``) with the rest of the episode's
+   return, the shaping rewards still to come and the first-clear bonus
+   (``final_values``); as the agent may stop at any moment, a simulation is worth at
+   least the state it starts from.
 
 A node with n visits may have ``1 + ⌊√n⌋`` children (progressive widening): with a few
 dozen iterations over some 50–100 actions this is what lets the search look more than one
@@ -75,6 +77,7 @@ class MCTS:
         """The action to take from ``env``'s state, and the search tree."""
         root = Node(_searching_copy(env))
         root.untried = self._ranked([root.env])[0]
+        self._root_collision = env.geometry.collision
         self._lo, self._hi = math.inf, -math.inf
         done = 0
         while done < self.config.iterations:
@@ -128,7 +131,7 @@ class MCTS:
         all leaves stepping together, or the leaf's own final reward when that is higher
         (the agent may stop at any moment, so going on is worth at least stopping here)."""
         envs = [leaf.env if leaf.stopped else leaf.env.clone() for leaf in leaves]
-        here = final_values([leaf.env for leaf in leaves])
+        here = final_values([leaf.env for leaf in leaves], self._root_collision)
         active = [k for k, leaf in enumerate(leaves) if not leaf.stopped]
         for _ in range(self.config.rollout):
             active = [k for k in active if envs[k].steps < envs[k].config.steps]
@@ -143,7 +146,7 @@ class MCTS:
                 envs[k].steps += 1
                 still.append(k)
             active = still
-        return [max(a, b) for a, b in zip(here, final_values(envs))]
+        return [max(a, b) for a, b in zip(here, final_values(envs, self._root_collision))]
 
     # -- policies -------------------------------------------------------------------------
     def _ranked(self, envs: list) -> list[list[int]]:
@@ -176,20 +179,27 @@ def _searching_copy(env):
     return twin
 
 
-def final_values(envs: list) -> list[float]:
-    """The summed final reward of every state, regressor A scoring all of them in one batch."""
-    values = [sum(env.final_reward_terms(rationality=False).values()) for env in envs]
+def final_values(envs: list, root_collision: int = 0) -> list[float]:
+    """What the rest of the episode earns if it stops in each state, up to a constant of
+    the search: the final reward (regressor A scoring all states in one batch), the
+    shaping rewards still to come (telescoped to the potential Φ of the state), and the
+    first-clear bonus where the collisions of the root (``root_collision``) are gone."""
+    values = []
+    for env in envs:
+        rc = env.reward_config
+        bonus = rc.first_clear and not env.cleared and root_collision > 0 and env.geometry.collision == 0
+        values.append(sum(env.final_reward_terms(rationality=False).values()) + env.potential()
+                      + (rc.first_clear_bonus if bonus else 0.0))
     scored = [k for k, env in enumerate(envs) if env.reward_config.rationality]
-    if scored:
-        by_room: dict[str, list[int]] = {}
-        for k in scored:
-            by_room.setdefault(envs[k].room, []).append(k)
-        for room, ks in by_room.items():
-            rationality = envs[ks[0]].rationality
-            if hasattr(rationality, "regressor"):
-                scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
-            else:
-                scores = [rationality(envs[k].geometry.layout, room) for k in ks]
-            for k, p in zip(ks, scores):
-                values[k] += envs[k].reward_config.rationality_weight * float(p)
+    by_room: dict[str, list[int]] = {}
+    for k in scored:
+        by_room.setdefault(envs[k].room, []).append(k)
+    for room, ks in by_room.items():
+        rationality = envs[ks[0]].rationality
+        if hasattr(rationality, "regressor"):  # the shipped regressors score a batch at once
+            scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
+        else:
+            scores = [rationality(envs[k].geometry.layout, room) for k in ks]
+        for k, p in zip(ks, scores):
+            values[k] += envs[k].reward_config.rationality_weight * float(p)
     return values
