@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.walls import wall_distances
@@ -88,7 +89,7 @@ class GraphBuilder:
         obj_edges = proximity_edges(obj_p, layout.obj_size)
         linked = np.eye(self.n_objects, dtype=bool)
         linked[obj_edges[0], obj_edges[1]] = True
-        part_edges = proximity_edges(part_p, self.part_rest[:, :3], allowed=linked[o][:, o])
+        part_edges = proximity_edges(part_p, self.part_rest[:, :3], o, linked)
         return SceneGraph(
             obj_x=np.column_stack([obj_p, self.obj_rest]),
             obj_edge_index=obj_edges,
@@ -101,17 +102,39 @@ class GraphBuilder:
         )
 
 
-def proximity_edges(p: np.ndarray, e: np.ndarray, allowed: np.ndarray | None = None) -> np.ndarray:
+def proximity_edges(p: np.ndarray, e: np.ndarray, owner: np.ndarray | None = None,
+                    linked: np.ndarray | None = None) -> np.ndarray:
     """(2, E) directed edges (both ways) between nodes with ‖p1 − p2‖ ≤ (‖e1‖ + ‖e2‖)/2
-    (Eq. 1), optionally only where ``allowed`` (an (n, n) mask) is true. No self-loops."""
-    dist = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
+    (Eq. 1), in row-major order, no self-loops; with ``owner`` (n,) and ``linked`` (k, k),
+    only between nodes whose owners are linked."""
+    n = len(p)
+    if owner is None:
+        owner, linked = np.zeros(n, dtype=np.int64), np.ones((1, 1), dtype=bool)
     reach = np.linalg.norm(e, axis=1)
-    close = dist <= (reach[:, None] + reach[None, :]) / 2
-    np.fill_diagonal(close, False)
-    if allowed is not None:
-        close &= allowed
-    src, dst = np.nonzero(close)
-    return np.stack([src, dst]).astype(np.int64)
+    return _proximity_edges(np.ascontiguousarray(p, dtype=float), reach, np.ascontiguousarray(owner, dtype=np.int64),
+                            np.ascontiguousarray(linked))
+
+
+@njit(cache=True)
+def _proximity_edges(p, reach, owner, linked):
+    n = p.shape[0]
+    close = np.zeros((n, n), dtype=np.bool_)
+    count = 0
+    for i in range(n):
+        for j in range(n):
+            if i != j and linked[owner[i], owner[j]]:
+                dx, dy, dz = p[i, 0] - p[j, 0], p[i, 1] - p[j, 1], p[i, 2] - p[j, 2]
+                if np.sqrt(dx * dx + dy * dy + dz * dz) <= (reach[i] + reach[j]) / 2:
+                    close[i, j] = True
+                    count += 1
+    out = np.empty((2, count), dtype=np.int64)
+    k = 0
+    for i in range(n):
+        for j in range(n):
+            if close[i, j]:
+                out[0, k], out[1, k] = i, j
+                k += 1
+    return out
 
 
 def _compose_yaw(yaw: float, q: np.ndarray) -> np.ndarray:

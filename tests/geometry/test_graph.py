@@ -62,3 +62,20 @@ def test_graph_follows_moves(library):
     g = builder.build(layout)
     assert g.obj_edge_index.shape[1] == 2 and g.obj_x[1, 0] == pytest.approx(2.2)
     assert g.wall[1] == pytest.approx([1.3, 1.7, 1.5, 0.5])  # walls only, not objects
+
+
+def test_proximity_edges_match_the_dense_definition():
+    rng = np.random.default_rng(0)
+    for n, k in ((1, 1), (7, 3), (60, 9)):
+        p, e = rng.uniform(0, 4, (n, 3)), rng.uniform(0.1, 1.5, (n, 3))
+        owner = rng.integers(k, size=n)
+        linked = rng.random((k, k)) < 0.5
+        linked |= linked.T
+        dist = np.linalg.norm(p[:, None] - p[None], axis=-1)
+        reach = np.linalg.norm(e, axis=1)
+        close = (dist <= (reach[:, None] + reach[None]) / 2) & linked[owner][:, owner]
+        np.fill_diagonal(close, False)
+        assert np.array_equal(proximity_edges(p, e, owner, linked), np.stack(np.nonzero(close)))
+        close = dist <= (reach[:, None] + reach[None]) / 2
+        np.fill_diagonal(close, False)
+        assert np.array_equal(proximity_edges(p, e), np.stack(np.nonzero(close)))

@@ -77,4 +77,5 @@ def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
     assert data["room_type"] == "bedroom" and net.config.hidden == 128
     entry = json.loads((out / "manifest.json").read_text())["haisor-bedroom.pt"]
     assert entry["command"].startswith("python -m haisor_bench train haisor --room bedroom")
-    assert {"val_return", "val_collision", "val_free_space", "val_manipulation", "val_accuracy"} <= set(entry["metrics"])
+    assert {"val_return", "val_collision", "val_free_space", "val_manipulation", "val_accuracy"} <= \
+        set(entry["metrics"])

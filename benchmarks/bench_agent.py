@@ -1,0 +1,99 @@
+"""Speed of the HAISOR agent, on one core.
+
+1. One batched Q-network evaluation of 64 states of designer living rooms (target < 20 ms),
+   against the same network computing Eq. 6 literally (the two-layer MLP on every edge's
+   concatenated features), measured in the same run on the same weights;
+2. an 80-step ``haisor`` episode with the default search budget on a 12-object living room
+   (target < 30 s), beside the heuristic's episode on the same room.
+
+The network is the shipped checkpoint of living rooms when there is one, else an untrained
+one of the same shape (the time does not depend on the weights).
+
+    python -m benchmarks.bench_agent [--episodes 1]
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import torch
+
+from benchmarks.bench_geometry import twelve_object_room
+from haisor_bench.agents import load_agent, run_episode
+from haisor_bench.agents.haisor.agent import qnet_checkpoint
+from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.agents.haisor.qnet import EdgeMeanConv, HaisorQNet, collate, load_qnet, observation_data, save_qnet
+from haisor_bench.assets import AssetLibrary
+from haisor_bench.env import SceneOptEnv
+from haisor_bench.generators import make_source
+
+
+def literal_eq6(conv: EdgeMeanConv, x, edge_index, edge_attr):
+    """Eq. 6 as written: f([V_i; V_j; E_ij]) on every edge (self-loops included), then the mean."""
+    from torch_geometric.utils import add_self_loops, scatter
+
+    edge_index, edge_attr = add_self_loops(edge_index, edge_attr, fill_value=0.0, num_nodes=x.size(0))
+    src, dst = edge_index
+    w1 = torch.cat([conv.target.weight, conv.source.weight, conv.edge.weight], dim=1)
+    hidden = torch.relu(torch.cat([x[dst], x[src], edge_attr], dim=1) @ w1.T + conv.target.bias)
+    return scatter(conv.out(hidden), dst, dim=0, dim_size=x.size(0), reduce="mean")
+
+
+def timed(fn, repeat: int) -> float:
+    fn()
+    t0 = time.perf_counter()
+    for _ in range(repeat):
+        fn()
+    return (time.perf_counter() - t0) / repeat
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=1)
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    library = AssetLibrary.bundled()
+    path = qnet_checkpoint("haisor", "livingroom")
+    net = load_qnet(path)[0] if path.is_file() else HaisorQNet(QNetConfig(hidden=128, part_hidden=32))
+    source = make_source("designer", library)
+    env = SceneOptEnv(gen=source, room="livingroom", manip="kinematic")
+    states = []
+    for k in range(64):
+        obs, _ = env.reset(seed=k, options={"index": k})
+        states.append(observation_data(obs, env.action_mask()))
+    batch = collate(states)
+    with torch.inference_mode():
+        ours = timed(lambda: net(batch), 5)
+        originals = [conv.forward for conv in (*net.part_convs, *net.object_convs)]
+        for conv in (*net.part_convs, *net.object_convs):
+            conv.forward = lambda x, ei, ea, conv=conv: literal_eq6(conv, x, ei, ea)
+        literal = timed(lambda: net(batch), 5)
+        for conv, forward in zip((*net.part_convs, *net.object_convs), originals):
+            conv.forward = forward
+    print(f"Q-network ({'shipped' if path.is_file() else 'untrained'}), 64 states "
+          f"({batch.x_obj.shape[0]} objects, {batch.x_part.shape[0]} part nodes, one core):")
+    print(f"  {ours * 1e3:7.1f} ms   (target < 20 ms); Eq. 6 computed literally {literal * 1e3:7.1f} ms: "
+          f"{literal / ours:.1f}x")
+
+    room = twelve_object_room(library)
+    with tempfile.TemporaryDirectory() as folder:
+        checkpoint = path if path.is_file() else Path(folder) / "haisor-livingroom.pt"
+        if not path.is_file():
+            save_qnet(checkpoint, net, "livingroom", "haisor")
+        for name in ("heuristic", "haisor"):
+            agent = load_agent(name)(**({"checkpoint": checkpoint} if name == "haisor" else {}))
+            seconds, moves = [], []
+            for k in range(args.episodes):
+                t0 = time.perf_counter()
+                episode = run_episode(SceneOptEnv(scene=room, library=library, manip="kinematic"), agent, seed=k)
+                seconds.append(time.perf_counter() - t0)
+                moves.append(episode.moves)
+            target = "   (target < 30 s for 80 steps)" if name == "haisor" else ""
+            print(f"{name:9s} episode on a 12-object living room: {sum(seconds) / len(seconds):6.1f} s, "
+                  f"{sum(moves) / len(moves):.0f} moves{target}")
+
+if __name__ == "__main__":
+    main()
