@@ -164,6 +164,47 @@ class HaisorQNet(nn.Module):
                                 self.max_objects)
 
 
+class MLPQNet(nn.Module):
+    """The §7.4 ablation without graph convolution: a plain MLP over every object's
+    features (its own, its wall distances and the mean of its parts'), padded to V objects
+    and concatenated, with 4·V advantage outputs, a state value and a stop value combined
+    as the GCN's are (Eq. 10).
+
+    Shapes:
+        - input: a ``collate``d batch of B states
+        - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
+    """
+
+    def __init__(self, config: QNetConfig = QNetConfig(gcn=False), max_objects: int = 24):
+        super().__init__()
+        self.config, self.max_objects = config, max_objects
+        self.width = OBJECT_FEATURES + WALL_FEATURES + PART_FEATURES
+        h = config.hidden
+        self.body = nn.Sequential(nn.Linear(max_objects * self.width, h), nn.ReLU(inplace=True),
+                                  nn.Linear(h, h), nn.ReLU(inplace=True))
+        self.f_state, self.f_stop = nn.Linear(h, 1), nn.Linear(h, 1)
+        self.f_action = nn.Linear(h, N_MOVES * max_objects)
+
+    def forward(self, batch: Batch) -> torch.Tensor:
+        graph = batch.x_obj_batch
+        n_graphs = int(batch.num_graphs)
+        parts = scatter(batch.x_part, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")
+        rows = torch.cat([batch.x_obj, batch.wall, parts], dim=-1)
+        counts = torch.bincount(graph, minlength=n_graphs)
+        slot = torch.arange(graph.size(0)) - torch.repeat_interleave(torch.cumsum(counts, 0) - counts, counts)
+        padded = torch.zeros(n_graphs, self.max_objects, self.width)
+        padded[graph, slot] = rows
+        h = self.body(padded.flatten(1))
+        advantages = self.f_action(h).view(n_graphs, self.max_objects, N_MOVES)[graph, slot]
+        return dueling_q_values(self.f_state(h)[:, 0], advantages, self.f_stop(h)[:, 0], graph, batch.mask,
+                                self.max_objects)
+
+
+def make_qnet(config: QNetConfig = QNetConfig(), max_objects: int = 24) -> nn.Module:
+    """The network a config names: the GCN, or the MLP of the no-GCN ablation."""
+    return (HaisorQNet if config.gcn else MLPQNet)(config, max_objects)
+
+
 def dueling_q_values(state: torch.Tensor, advantages: torch.Tensor, stop: torch.Tensor, graph: torch.Tensor,
                      mask: torch.Tensor, max_objects: int) -> torch.Tensor:
     r"""Eq. 10 for every object of every state, padded to the action space:
@@ -206,7 +247,7 @@ class QEvaluator:
 CHECKPOINT_FORMAT = "haisor-qnet/1"
 
 
-def save_qnet(path: Path, net: HaisorQNet, room_type: str, variant: str, extra: dict | None = None) -> None:
+def save_qnet(path: Path, net: nn.Module, room_type: str, variant: str, extra: dict | None = None) -> None:
     """Weights in half precision with the network's config, written atomically."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -218,7 +259,7 @@ def save_qnet(path: Path, net: HaisorQNet, room_type: str, variant: str, extra: 
     tmp.replace(path)
 
 
-def load_qnet(path: Path, remedy: str = "") -> tuple[HaisorQNet, dict]:
+def load_qnet(path: Path, remedy: str = "") -> tuple[nn.Module, dict]:
     """A network saved by ``save_qnet`` and the checkpoint's contents; a missing or
     unreadable file is bad input naming it and ``remedy`` (the command that makes it)."""
     path = Path(path)
@@ -228,7 +269,7 @@ def load_qnet(path: Path, remedy: str = "") -> tuple[HaisorQNet, dict]:
         data = torch.load(path, map_location="cpu", weights_only=True)
         if data.get("format") != CHECKPOINT_FORMAT:
             raise ValueError(f"format is {data.get('format')!r}, not {CHECKPOINT_FORMAT}")
-        net = HaisorQNet(QNetConfig(**data["config"]), data["max_objects"])
+        net = make_qnet(QNetConfig(**data["config"]), data["max_objects"])
         net.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
     except Exception as exc:  # noqa: BLE001 - a truncated file, another format, other weights
         raise InputError(f"{path}: not a usable HAISOR checkpoint ({exc}){remedy}") from None

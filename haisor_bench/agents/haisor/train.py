@@ -31,7 +31,7 @@ from haisor_bench.agents.episode import run_episode
 from haisor_bench.agents.haisor.agent import VARIANTS, qnet_checkpoint
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.losses import double_dqn_target, large_margin_loss, td_loss
-from haisor_bench.agents.haisor.qnet import HaisorQNet, QEvaluator, collate, observation_data, save_qnet
+from haisor_bench.agents.haisor.qnet import QEvaluator, collate, make_qnet, observation_data, save_qnet
 from haisor_bench.agents.haisor.replay import PrioritizedReplay
 from haisor_bench.agents.registry import load_agent
 from haisor_bench.agents.settings import make_agent, parse_agent_args
@@ -113,7 +113,7 @@ class DQNLearner(Learner):
 
     def __init__(self, pool: list, val: list, cfg: HaisorTrainConfig, net_cfg: QNetConfig, env_config: EnvConfig,
                  reward: RewardConfig, demonstrator, library, rationality):
-        self.model = HaisorQNet(net_cfg, env_config.max_objects)
+        self.model = make_qnet(net_cfg, env_config.max_objects)
         self.target = copy.deepcopy(self.model)
         self.cfg, self.pool, self.val = cfg, pool, val
         self.epochs = max(1, cfg.env_steps // cfg.steps_per_round)

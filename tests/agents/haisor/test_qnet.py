@@ -80,3 +80,15 @@ def test_gradients_reach_both_graphs(states):
     q[torch.isfinite(q)].sum().backward()
     assert net.part_convs[0].source.weight.grad.abs().sum() > 0
     assert net.object_convs[-1].out.weight.grad.abs().sum() > 0 and net.f_stop[0].weight.grad.abs().sum() > 0
+
+
+def test_the_no_gcn_ablation_has_the_same_outputs_shape_and_masks(states):
+    from haisor_bench.agents.haisor.qnet import MLPQNet, make_qnet
+
+    net = make_qnet(QNetConfig(hidden=32, gcn=False))
+    assert isinstance(net, MLPQNet)
+    with torch.no_grad():
+        q = net(collate(states))
+    assert q.shape == (3, 100)
+    for row, state in zip(q, states):
+        assert torch.equal(torch.isfinite(row), state.mask[0])
