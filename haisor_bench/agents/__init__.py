@@ -2,7 +2,7 @@
 (``registry``), how their settings are typed (``settings``) and the one episode loop
 (``episode``)."""
 
-from haisor_bench.agents.base import Agent
+from haisor_bench.agents.base import Agent, prepare
 from haisor_bench.agents.episode import Episode, Step, run_episode
 from haisor_bench.agents.registry import (
     AGENTS, ENTRY_POINT_GROUP, agent_name, available_agents, load_agent, register_agent,
@@ -12,5 +12,5 @@ from haisor_bench.agents.settings import (
 )
 
 __all__ = ["AGENTS", "ENTRY_POINT_GROUP", "Agent", "Episode", "Setting", "Step", "agent_name", "agent_settings",
-           "available_agents", "describe_settings", "load_agent", "make_agent", "parse_agent_args", "register_agent",
+           "available_agents", "describe_settings", "load_agent", "make_agent", "parse_agent_args", "prepare", "register_agent",
            "resolve_settings", "run_episode"]

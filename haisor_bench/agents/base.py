@@ -9,12 +9,17 @@ Nothing needs to be inherited; ``Agent`` is the protocol the runner checks.
 A run makes one instance per worker and calls ``reset`` before every episode, so ``reset``
 clears whatever an episode leaves behind. An agent may also define ``setup(self, rooms)``,
 called once with the run's room types before the first episode: the place to load
-checkpoints, so that a missing one stops the run before it starts (exit status 2).
+checkpoints, so that a missing one stops the run before it starts (exit status 2); and
+``configure_env(self, config) -> config``, the ``EnvConfig`` it acts in (e.g. with the
+action-space extensions of §7.5).
 """
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from haisor_bench.env import EnvConfig
 
 
 @runtime_checkable
@@ -22,3 +27,12 @@ class Agent(Protocol):
     def reset(self, env, seed: int) -> None: ...
 
     def act(self, env) -> int: ...
+
+
+def prepare(agent, rooms: tuple[str, ...], config: EnvConfig) -> EnvConfig:
+    """Call the agent's optional hooks before a run: ``setup(rooms)``, then
+    ``configure_env(config)``; returns the environment configuration it acts in."""
+    if callable(getattr(agent, "setup", None)):
+        agent.setup(rooms)
+    configure_env = getattr(agent, "configure_env", None)
+    return configure_env(config) if callable(configure_env) else config

@@ -28,7 +28,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from haisor_bench import __version__
-from haisor_bench.agents import agent_name, load_agent, make_agent, resolve_settings, run_episode
+from haisor_bench.agents import agent_name, load_agent, make_agent, prepare, resolve_settings, run_episode
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
 from haisor_bench.bench.report import write_report
@@ -72,8 +72,7 @@ class RunContext:
         self.agent_name = agent_name(self.agent_cls, spec.agent)
         self.settings = resolve_settings(self.agent_cls, spec.task.agent, self.agent_name)  # bad ones fail here
         self.agent = make_agent(self.agent_cls, self.settings, self.agent_name)
-        if callable(getattr(self.agent, "setup", None)):
-            self.agent.setup(spec.task.rooms)
+        self.env_config = prepare(self.agent, spec.task.rooms, spec.task.env)
         folder = Path(spec.checkpoints) if spec.checkpoints else None
         self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
         self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
@@ -114,7 +113,7 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
     except Exception as exc:  # noqa: BLE001
         before, input_row = None, _failed(common, "input", "evaluation", exc, out)
     try:
-        env = SceneOptEnv(scene=scene, library=ctx.library, config=task.env, reward=task.reward,
+        env = SceneOptEnv(scene=scene, library=ctx.library, config=ctx.env_config, reward=task.reward,
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
         episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene

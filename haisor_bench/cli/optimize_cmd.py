@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
-from haisor_bench.agents import agent_name, load_agent, make_agent, parse_agent_args, run_episode
+from haisor_bench.agents import agent_name, load_agent, make_agent, parse_agent_args, prepare, run_episode
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_agent_options, add_assets_option, add_checkpoints_option, add_env_options
-from haisor_bench.env import SceneOptEnv
+from haisor_bench.env import EnvConfig, SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import Rationality, native_bfloat16
 from haisor_bench.scene import load_scene, save_scene
@@ -34,10 +35,8 @@ def run(args) -> int:
     cls = load_agent(args.agent)
     name = agent_name(cls, args.agent)
     agent = make_agent(cls, parse_agent_args(args.agent_arg), name)
-    if callable(getattr(agent, "setup", None)):
-        agent.setup((scene.room_type,))
-    env = SceneOptEnv(scene=scene, library=library, steps=args.steps, manip=args.manip,
-                      free_space_sampling=args.free_space_sampling,
+    config = replace(EnvConfig(), steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling)
+    env = SceneOptEnv(scene=scene, library=library, config=prepare(agent, (scene.room_type,), config),
                       rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
     episode = run_episode(env, agent, args.seed)
     save_scene(env.scene, args.out)

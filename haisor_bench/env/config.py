@@ -4,6 +4,7 @@ beside it. Ablations switch fields; they do not fork code."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from haisor_bench.geometry import FreeSpaceSampling
 from haisor_bench.metrics import Fidelity
@@ -30,11 +31,20 @@ class RewardConfig:
     """Eq. 5: R_ra = 100 · p_real from rationality regressor A, at the end."""
     gamma: float = 0.99
     """Discount of the per-step shaping differences (γ·Φ(s′) − Φ(s))."""
+    rotate_cost: float = -10.0
+    """§7.5: turning an object by +π/2 (the ``rotate`` extension), when it is taken."""
+    remove_cost: float = -25.0
+    """§7.5: removing an object (the ``remove`` extension) costs this × S, S the sum of its
+    bounding box's width, height and depth in metres."""
     collision: bool = True
     free_space: bool = True
     first_clear: bool = True
     manipulation: bool = True
     rationality: bool = True
+
+
+Extension = Literal["rotate", "remove"]
+"""The action-space extensions of §7.5: turn an object by +π/2, or take it out of the room."""
 
 
 @dataclass(frozen=True)
@@ -48,8 +58,11 @@ class EnvConfig:
     steps: int = 80
     """§7.2: the step budget; the episode is truncated after 80 actions."""
     max_objects: int = 24
-    """Objects the action space has room for: 4 · (max_objects + 1) actions (the last
-    object is the virtual stop object, whose 4 actions follow the real objects')."""
+    """Objects the action space has room for: K · (max_objects + 1) actions, K = 4 moves plus
+    the extensions (the last object is the virtual stop object, whose K actions follow the
+    real objects')."""
+    extensions: tuple[Extension, ...] = ()
+    """Extra actions per object after the four moves, in this order (§7.5)."""
     manip: Fidelity = "physics"
     """Fidelity of movable manipulation in the final reward and in a run's evaluation:
     "physics" (the SAPIEN humanoid, the reference), "kinematic" (the fast proxy, for

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -14,7 +15,7 @@ from gymnasium import spaces
 from gymnasium.spaces import GraphInstance
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.env.config import EnvConfig, RewardConfig
+from haisor_bench.env.config import EnvConfig, Extension, RewardConfig
 from haisor_bench.errors import InputError
 from haisor_bench.generators import DEFAULT_GENERATOR, SceneSource, make_source
 from haisor_bench.geometry import (
@@ -27,6 +28,7 @@ from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
 N_DIRECTIONS = len(MOVE_DIRECTIONS)
+EXTENSIONS: tuple[Extension, ...] = ("rotate", "remove")
 
 
 class SceneOptEnv(gym.Env):
@@ -101,8 +103,14 @@ class SceneOptEnv(gym.Env):
         self.source_seed = seed
         self.scene_pool = scene_pool
         self._initial = scene
+        unknown = [e for e in self.config.extensions if e not in EXTENSIONS]
+        if unknown or len(set(self.config.extensions)) < len(self.config.extensions):
+            raise InputError(f"extensions must be distinct names of {', '.join(EXTENSIONS)}, not "
+                             f"{', '.join(self.config.extensions)}")
+        self.per_object = N_DIRECTIONS + len(self.config.extensions)
+        """K: the actions of every object, the four moves and then the extensions."""
         v = self.config.max_objects
-        self.action_space = spaces.Discrete(N_DIRECTIONS * (v + 1))
+        self.action_space = spaces.Discrete(self.per_object * (v + 1))
         box = lambda n: spaces.Box(-np.inf, np.inf, (n,), np.float32)  # noqa: E731
         self.observation_space = spaces.Dict({
             "objects": spaces.Graph(node_space=box(OBJECT_FEATURES), edge_space=box(3)),
@@ -125,11 +133,8 @@ class SceneOptEnv(gym.Env):
         if len(scene.objects) > self.config.max_objects:
             raise InputError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
                              f"for {self.config.max_objects} (EnvConfig.max_objects)")
-        self._scene = scene
-        grid_seed = int(self.np_random.integers(2**31))
-        self.geometry = SceneGeometry.from_scene(scene, self.library.parts,
-                                                 self.config.free_space_sampling, grid_seed)
-        self._graphs = GraphBuilder(self.geometry.layout)
+        self._grid_seed = int(self.np_random.integers(2**31))
+        self._rebuild(scene)
         self.steps = 0
         self._collisions = self.geometry.collision
         self._cleared = False
@@ -147,7 +152,10 @@ class SceneOptEnv(gym.Env):
         terminated = action in self.stop_actions
         legal = True
         if not terminated:
+            cost = self.extension_cost(action)
             legal = self.move(action)
+            if legal and cost:
+                terms["extension"] = cost
             phi_c, phi_f = self._collision_potential(), self._free_potential()
             terms["collision"] = rc.gamma * phi_c - self._phi_collision
             terms["free_space"] = rc.gamma * phi_f - self._phi_free
@@ -166,16 +174,32 @@ class SceneOptEnv(gym.Env):
         return self.observation(), float(sum(terms.values())), terminated, truncated, info
 
     def move(self, action: int) -> bool:
-        """Apply a move action if it is legal, with no reward, step count or observation:
-        what ``step`` does to the scene, for searches that only need the state. Returns
-        whether it was legal (an illegal or stop action changes nothing)."""
+        """Apply a move (or an extension's) action if it is legal, with no reward, step
+        count or observation: what ``step`` does to the scene, for searches that only need
+        the state. Returns whether it was legal (an illegal or stop action changes nothing)."""
         action = int(action)
-        if not (0 <= action < N_DIRECTIONS * self.n_objects) or not self.action_mask()[action]:
+        if not (0 <= action < self.per_object * self.n_objects) or not self.action_mask()[action]:
             return False
-        i, d = divmod(action, N_DIRECTIONS)
-        dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
-        self.geometry.move(i, float(dx), float(dz))
+        i, d = divmod(action, self.per_object)
+        if d < N_DIRECTIONS:
+            dx, dz = MOVE_DIRECTIONS[d] * self.config.step_size
+            self.geometry.move(i, float(dx), float(dz))
+        elif self.config.extensions[d - N_DIRECTIONS] == "rotate":
+            objects = list(self.scene.objects)
+            objects[i] = replace(objects[i], yaw=math.remainder(objects[i].yaw + math.pi / 2, 2 * math.pi))
+            self._rebuild(replace(self._scene, objects=tuple(objects)))
+        else:
+            self._rebuild(replace(self._scene, objects=tuple(o for k, o in enumerate(self.scene.objects) if k != i)))
         return True
+
+    def extension_cost(self, action: int) -> float:
+        """The reward of an extension's action (§7.5), 0 for the rest."""
+        i, d = divmod(int(action), self.per_object)
+        if d < N_DIRECTIONS or i >= self.n_objects:
+            return 0.0
+        if self.config.extensions[d - N_DIRECTIONS] == "rotate":
+            return self.reward_config.rotate_cost
+        return self.reward_config.remove_cost * float(np.sum(self._scene.objects[i].size))
 
     def final_reward_terms(self, rationality: bool = True) -> dict[str, float]:
         """The end-of-episode rewards of the current state (§5.2); ``rationality=False``
@@ -224,29 +248,35 @@ class SceneOptEnv(gym.Env):
     def stop_actions(self) -> list[int]:
         """The four actions of the virtual stop object, after the real objects'."""
         n = self.n_objects
-        return [N_DIRECTIONS * n + d for d in range(N_DIRECTIONS)]
+        return [self.per_object * n + d for d in range(self.per_object)]
 
     def action_mask(self) -> np.ndarray:
-        """(action_space.n,) bool: moves that create no new wall collision, and stop."""
+        """(action_space.n,) bool: moves that create no new wall collision, the extensions'
+        actions likewise (a removal always, but of the last object), and stop."""
         mask = np.zeros(self.action_space.n, dtype=bool)
-        n = self.n_objects
-        mask[: N_DIRECTIONS * n] = self.geometry.legal_moves(self.config.step_size).ravel()
+        n, k = self.n_objects, self.per_object
+        legal = np.zeros((n, k), dtype=bool)
+        legal[:, :N_DIRECTIONS] = self.geometry.legal_moves(self.config.step_size)
+        for column, extension in enumerate(self.config.extensions, start=N_DIRECTIONS):
+            legal[:, column] = self.geometry.legal_turns() if extension == "rotate" else n > 1
+        mask[: k * n] = legal.ravel()
         mask[self.stop_actions] = True
         return mask
 
-    @staticmethod
-    def encode(i: int, direction: int) -> int:
-        return i * N_DIRECTIONS + direction
+    def encode(self, i: int, action: int) -> int:
+        """The action number of object ``i``'s action ``action`` (0–3 the moves of
+        ``MOVE_DIRECTIONS``, then the extensions in ``EnvConfig.extensions``' order)."""
+        return i * self.per_object + action
 
     def describe_action(self, action: int) -> tuple[str | None, str | None]:
-        """(object id, direction name) of a move, ("stop", None) of a stop action,
-        (None, None) of an action that names no object."""
-        i, d = divmod(int(action), N_DIRECTIONS)
+        """(object id, direction or extension name) of an object's action, ("stop", None)
+        of a stop action, (None, None) of an action that names no object."""
+        i, d = divmod(int(action), self.per_object)
         if action < 0 or i > self.n_objects:
             return None, None
         if i == self.n_objects:
             return "stop", None
-        return self._scene.objects[i].id, DIRECTION_NAMES[d]
+        return self._scene.objects[i].id, (DIRECTION_NAMES + self.config.extensions)[d]
 
     @property
     def scene(self) -> Scene:
@@ -264,6 +294,14 @@ class SceneOptEnv(gym.Env):
         return twin
 
     # -- internals --------------------------------------------------------------------
+    def _rebuild(self, scene: Scene) -> None:
+        """The geometry and graphs of ``scene`` (at reset, and after an object turns or is
+        removed: objects otherwise only translate, which the geometry follows itself)."""
+        self._scene = scene
+        self.geometry = SceneGeometry.from_scene(scene, self.library.parts, self.config.free_space_sampling,
+                                                 self._grid_seed)
+        self._graphs = GraphBuilder(self.geometry.layout)
+
     def _collision_potential(self) -> float:
         rc = self.reward_config
         return rc.collision_weight * self.geometry.iou() if rc.collision else 0.0

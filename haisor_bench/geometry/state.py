@@ -4,6 +4,7 @@ every tree-search rollout reads."""
 from __future__ import annotations
 
 import copy
+import math
 
 import numpy as np
 
@@ -14,6 +15,7 @@ from haisor_bench.geometry.freespace import (
 )
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.walls import wall_distances
+from haisor_bench.spatial import rotate_xz
 
 # Move directions of the action space, indexed d = 0..3: +x, −x, +z, −z (paper Eq. 3).
 MOVE_DIRECTIONS = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
@@ -100,6 +102,18 @@ class SceneGeometry:
         lay = self.layout
         outside = col.moved_outside(lay.part_start, lay.part_poly, lay.floor, MOVE_DIRECTIONS * step)
         legal = outside <= col.WALL_TOLERANCE
+        legal[self.wall_colliding()] = True
+        return legal
+
+    def legal_turns(self) -> np.ndarray:
+        """(N,) whether turning each object by +π/2 about its position creates no new wall
+        collision (the ``rotate`` extension, §7.5); an object through a wall may turn."""
+        lay = self.layout
+        pivot = lay.obj_pos[lay.part_owner][:, None, :][:, :, [0, 2]]
+        turned = np.ascontiguousarray(rotate_xz(lay.part_poly - pivot, math.pi / 2) + pivot)
+        outside = np.zeros(len(turned))
+        col.outside_areas(np.arange(len(turned), dtype=np.int64), turned, lay.floor, outside)
+        legal = np.maximum.reduceat(outside, lay.part_start[:-1]) <= col.WALL_TOLERANCE
         legal[self.wall_colliding()] = True
         return legal
 

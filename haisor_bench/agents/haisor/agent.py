@@ -19,7 +19,8 @@ import numpy as np
 from haisor_bench.agents.haisor.config import SearchConfig
 from haisor_bench.agents.haisor.mcts import MCTS
 from haisor_bench.agents.haisor.qnet import QEvaluator, load_qnet
-from haisor_bench.env import RewardConfig
+from haisor_bench.env import EnvConfig, RewardConfig
+from haisor_bench.env.config import Extension
 from haisor_bench.errors import InputError
 from haisor_bench.manifest import checkpoints_dir
 
@@ -44,6 +45,8 @@ class HaisorAgent:
             (default: the shipped ones).
         iterations, rollout, exploration: the search's budget, S and C (Eq. 13); by
             default the variant's (``SearchConfig``: 20, 20, 1.4).
+        extensions: extra actions (§7.5): ``rotate`` (+π/2, reward −10) and ``remove``
+            (reward −25·S, S the sum of the object's width, height and depth).
     """
 
     name = "haisor"
@@ -54,8 +57,9 @@ class HaisorAgent:
     """The reward terms the variant was trained on and searches with."""
 
     def __init__(self, checkpoint: Path | None = None, iterations: int | None = None, rollout: int | None = None,
-                 exploration: float | None = None):
+                 exploration: float | None = None, extensions: tuple[Extension, ...] = ()):
         self.checkpoint = checkpoint
+        self.extensions = extensions
         given = {"iterations": iterations, "rollout": rollout, "exploration": exploration}
         self.search = replace(self.search_config, **{k: v for k, v in given.items() if v is not None})
         if self.search.iterations < 1 or self.search.rollout < 0:
@@ -83,6 +87,11 @@ class HaisorAgent:
                 raise InputError(f"{path} was trained on {data['room_type']}s, not {room}s")
             self._networks[room] = QEvaluator(net)
         return self._networks[room]
+
+    def configure_env(self, config: EnvConfig) -> EnvConfig:
+        """The action space the agent acts in: the task's, with the extensions asked for
+        (``--agent-arg extensions=rotate,remove``, §7.5)."""
+        return replace(config, extensions=self.extensions) if self.extensions else config
 
     def reset(self, env, seed: int) -> None:
         self.rng = np.random.default_rng(seed)

@@ -165,7 +165,8 @@ class MCTS:
         if self.q is None:  # random legal moves (a random rollout does not choose to stop)
             out = []
             for env in envs:
-                moves = np.flatnonzero(env.action_mask()[: 4 * env.n_objects])
+                legal = np.flatnonzero(env.action_mask()[: env.per_object * env.n_objects])
+                moves = legal[legal % env.per_object < 4]
                 out.append(int(self.rng.choice(moves)) if len(moves) else env.stop_actions[0])
             return out
         return [int(np.argmax(values)) for values in self.q(envs)]

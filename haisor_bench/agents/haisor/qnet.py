@@ -239,9 +239,36 @@ class QEvaluator:
         self.net = net.eval()
 
     def __call__(self, envs: list) -> np.ndarray:
-        data = [observation_data(env.observation(), env.action_mask()) for env in envs]
+        """(B, A) Q-values. Where the environments have extension actions (§7.5) the
+        network has no head for, those take the value of stopping: the search tries them
+        after the moves the network prefers, and its simulations value them."""
+        masks = [env.action_mask() for env in envs]
+        moves_only = [self._moves_mask(env, mask) for env, mask in zip(envs, masks)]
+        data = [observation_data(env.observation(), mask) for env, mask in zip(envs, moves_only)]
         with torch.inference_mode():
-            return self.net(collate(data)).numpy()
+            q = self.net(collate(data)).numpy()
+        if all(env.per_object == N_MOVES for env in envs):
+            return q
+        out = np.full((len(envs), len(masks[0])), -np.inf, dtype=q.dtype)
+        for b, (env, mask) in enumerate(zip(envs, masks)):
+            n, k = env.n_objects, env.per_object
+            rows = q[b].reshape(-1, N_MOVES)
+            full = np.repeat(rows[n, :1], (self.net.max_objects + 1) * k).reshape(-1, k)
+            full[:n, :N_MOVES] = rows[:n]
+            out[b] = np.where(mask, full.ravel(), -np.inf)
+        return out
+
+    @staticmethod
+    def _moves_mask(env, mask: np.ndarray) -> np.ndarray:
+        """The mask of the network's own action layout (four moves per object, then stop)."""
+        if env.per_object == N_MOVES:
+            return mask
+        n, k = env.n_objects, env.per_object
+        rows = mask.reshape(-1, k)[:, :N_MOVES]
+        out = np.zeros(N_MOVES * (len(mask) // k), dtype=bool)
+        out[: N_MOVES * n] = rows[:n].ravel()
+        out[N_MOVES * n: N_MOVES * (n + 1)] = True
+        return out
 
 
 CHECKPOINT_FORMAT = "haisor-qnet/1"
