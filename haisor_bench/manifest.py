@@ -5,8 +5,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
+
+from haisor_bench.errors import InputError
 
 from haisor_bench.paths import assets_dir
 
@@ -15,6 +18,38 @@ MANIFEST = "manifest.json"
 
 def checkpoints_dir() -> Path:
     return assets_dir() / "checkpoints"
+
+
+T = TypeVar("T")
+
+
+def write_checkpoint(path: Path, payload: dict) -> None:
+    """``torch.save`` of a checkpoint's contents, written atomically."""
+    import torch
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    torch.save(payload, tmp)
+    tmp.replace(path)
+
+
+def read_checkpoint(path: Path, fmt: str, what: str, remedy: str, build: Callable[[dict], T]) -> T:
+    """``build(contents)`` of a checkpoint of format ``fmt``. A missing file, another
+    format, a truncated file or weights that do not fit are bad input naming the file, what
+    it should be and ``remedy`` (the command that makes it)."""
+    import torch
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"{path}: no {what}{remedy}")
+    try:
+        data = torch.load(path, map_location="cpu", weights_only=True)
+        if data.get("format") != fmt:
+            raise ValueError(f"format is {data.get('format')!r}, not {fmt}")
+        return build(data)
+    except Exception as exc:  # noqa: BLE001 - whatever the file holds, it is not the checkpoint
+        raise InputError(f"{path}: not a usable {what} ({exc}){remedy}") from None
 
 
 def file_sha256(path: Path) -> str:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import inspect
 
 from haisor_bench.agents import available_agents, describe_settings, load_agent
+from haisor_bench.cli.common import print_names
 
 
 def configure(parser) -> None:
@@ -22,9 +23,6 @@ def run(args) -> int:
         for line in settings:
             print(f"  {line}")
         return 0
-    agents = available_agents()
-    width = max(map(len, agents), default=0)
-    for name, description in agents.items():
-        print(f"{name:{width}s}  {description}")
-    print("\nAny agent class can also be named as package.module:ClassName; `agents NAME` lists its settings.")
+    print_names(available_agents(),
+                "Any agent class can also be named as package.module:ClassName; `agents NAME` lists its settings.")
     return 0

@@ -48,6 +48,14 @@ def add_checkpoints_option(parser) -> None:
                         help="folder of the rationality checkpoints (default: assets/checkpoints)")
 
 
+def print_names(described: dict[str, str], footer: str) -> None:
+    """One line per name with its description, aligned, then ``footer``."""
+    width = max(map(len, described), default=0)
+    for name, description in described.items():
+        print(f"{name:{width}s}  {description}")
+    print(f"\n{footer}")
+
+
 def print_json(data) -> None:
     json.dump(_rounded(data), sys.stdout, indent=2)
     sys.stdout.write("\n")

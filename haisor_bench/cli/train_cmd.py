@@ -18,7 +18,7 @@ from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import BACKENDS, make_executor
-from haisor_bench.cli.common import add_assets_option
+from haisor_bench.cli.common import add_assets_option, print_names
 from haisor_bench.generators.batch import make_scenes
 from haisor_bench.manifest import checkpoints_dir
 from haisor_bench.training import TRAIN_SEED, TrainContext, available_trainers, load_trainer
@@ -53,11 +53,7 @@ def model_parser(name: str, trainer, parser_class=argparse.ArgumentParser) -> ar
 
 def run(args) -> int:
     if args.model is None:
-        trainers = available_trainers()
-        width = max(map(len, trainers), default=0)
-        for name, description in trainers.items():
-            print(f"{name:{width}s}  {description}")
-        print("\n`train MODEL --help` shows a model's options.")
+        print_names(available_trainers(), "`train MODEL --help` shows a model's options.")
         return 0
     trainer = load_trainer(args.model)()
     options = model_parser(args.model, trainer, args.parser_class).parse_args(args.options)

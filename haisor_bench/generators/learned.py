@@ -27,7 +27,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.stats import compare
-from haisor_bench.manifest import checkpoints_dir
+from haisor_bench.manifest import checkpoints_dir, read_checkpoint, write_checkpoint
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
@@ -202,29 +202,8 @@ def generator_checkpoint(kind: str, room_type: str, folder: Path | None = None) 
 
 
 def save_generator(path: Path, kind: str, room_type: str, config: dict, model: nn.Module, extra: dict) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    torch.save({"format": f"haisor-{kind}/1", "room_type": room_type, "config": config,
-                "state_dict": model.state_dict(), **extra}, tmp)
-    tmp.replace(path)
-
-
-def load_generator(path: Path, kind: str) -> dict:
-    """A checkpoint's contents; a missing or unreadable one is bad input naming the path
-    and the command that makes it."""
-    path = Path(path)
-    room = path.stem.split("-", 1)[-1]
-    remedy = f" (make it with: python -m haisor_bench train {kind} --room {room})"
-    if not path.is_file():
-        raise InputError(f"{path}: no {kind} checkpoint{remedy}")
-    try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
-        if data.get("format") != f"haisor-{kind}/1":
-            raise ValueError(f"format is {data.get('format')!r}")
-    except Exception as exc:
-        raise InputError(f"{path}: not a usable {kind} checkpoint ({exc}){remedy}") from exc
-    return data
+    write_checkpoint(path, {"format": f"haisor-{kind}/1", "room_type": room_type, "config": config,
+                            "state_dict": model.state_dict(), **extra})
 
 
 # -- the scene source -------------------------------------------------------------------
@@ -254,12 +233,17 @@ class LearnedGenerator:
             given = self.checkpoints
             path = given if given is not None and given.suffix == ".pt" \
                 else generator_checkpoint(self.name, room_type, given)
-            data = load_generator(path, self.name)
-            if data["room_type"] != room_type:
-                raise InputError(f"{path} generates {data['room_type']}s, not {room_type}s")
-            net = self.build(data)
-            net.load_state_dict(data["state_dict"])
-            self._networks[room_type] = net.eval()
+            remedy = f" (make it with: python -m haisor_bench train {self.name} --room {room_type})"
+
+            def build(data: dict) -> tuple[nn.Module, str]:
+                net = self.build(data)
+                net.load_state_dict(data["state_dict"])
+                return net.eval(), data["room_type"]
+
+            net, trained_on = read_checkpoint(path, f"haisor-{self.name}/1", f"{self.name} checkpoint", remedy, build)
+            if trained_on != room_type:
+                raise InputError(f"{path} generates {trained_on}s, not {room_type}s")
+            self._networks[room_type] = net
         return self._networks[room_type]
 
     def build(self, data: dict) -> nn.Module:
@@ -357,4 +341,4 @@ def _wrap(angle: float) -> float:
 
 __all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "LearnedGenerator",
            "LearnedGeneratorTrainer", "MixtureOfLogistics", "RoomArrays", "decode_boxes", "encode_scene", "floor_image",
-           "furnish", "generator_checkpoint", "load_generator", "register_learned", "save_generator", "transformed"]
+           "furnish", "generator_checkpoint", "register_learned", "save_generator", "transformed"]

@@ -19,7 +19,7 @@ import torch
 
 from haisor_bench.errors import InputError
 from haisor_bench.geometry.layout import Layout
-from haisor_bench.manifest import checkpoints_dir
+from haisor_bench.manifest import checkpoints_dir, read_checkpoint, write_checkpoint
 from haisor_bench.metrics.resnet import ResNet18, fold_batchnorm
 from haisor_bench.raster.channels import N_CHANNELS, rasterize_layout
 from haisor_bench.scene.categories import ROOM_TYPES
@@ -71,21 +71,16 @@ class RationalityRegressor:
     def load(cls, path: Path, bfloat16: bool = False) -> "RationalityRegressor":
         """A checkpoint written by ``save_checkpoint``; a missing or unreadable file is bad
         input naming the path and the command that makes it."""
-        path = Path(path)
-        room, half = _names_from(path)
+        room, half = _names_from(Path(path))
         remedy = f" (make it with: {train_command(room, half)})" if room else ""
-        if not path.is_file():
-            raise InputError(f"{path}: no rationality checkpoint{remedy}")
-        try:
-            data = torch.load(path, map_location="cpu", weights_only=True)
-            if data.get("format") != CHECKPOINT_FORMAT:
-                raise ValueError(f"format is {data.get('format')!r}, not {CHECKPOINT_FORMAT}")
+
+        def build(data: dict) -> RationalityRegressor:
             config = RegressorConfig(**data["config"])
             model = ResNet18(N_CHANNELS, config.width)
             model.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
-        except Exception as exc:  # a truncated file, another format, other weights
-            raise InputError(f"{path}: not a usable rationality checkpoint ({exc}){remedy}") from exc
-        return cls(model, config, data["room_type"], data["half"], bfloat16)
+            return cls(model, config, data["room_type"], data["half"], bfloat16)
+
+        return read_checkpoint(path, CHECKPOINT_FORMAT, "rationality checkpoint", remedy, build)
 
     @torch.inference_mode()
     def score_rasters(self, rasters: np.ndarray) -> np.ndarray:
@@ -155,13 +150,9 @@ def _load_once(path: str, mtime_ns: int, size: int, bfloat16: bool) -> Rationali
 def save_checkpoint(model: ResNet18, config: RegressorConfig, room_type: str, half: str, path: Path) -> None:
     """Weights in half precision (half the bytes; scores move by under 0.002, far less than
     the regressor's error), written atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     state = {k: (v.half() if v.is_floating_point() else v) for k, v in model.state_dict().items()}
-    tmp = path.with_suffix(".tmp")
-    torch.save({"format": CHECKPOINT_FORMAT, "room_type": room_type, "half": half, "config": asdict(config),
-                "state_dict": state}, tmp)
-    tmp.replace(path)
+    write_checkpoint(path, {"format": CHECKPOINT_FORMAT, "room_type": room_type, "half": half, "config": asdict(config),
+                            "state_dict": state})
 
 
 def _names_from(path: Path) -> tuple[str | None, str | None]:

@@ -22,7 +22,7 @@ from torch_geometric.nn import MessagePassing
 from torch_geometric.utils import add_self_loops, scatter
 
 from haisor_bench.agents.haisor.config import QNetConfig
-from haisor_bench.errors import InputError
+from haisor_bench.manifest import read_checkpoint, write_checkpoint
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
 
 N_MOVES = 4
@@ -276,28 +276,18 @@ CHECKPOINT_FORMAT = "haisor-qnet/1"
 
 def save_qnet(path: Path, net: nn.Module, room_type: str, variant: str, extra: dict | None = None) -> None:
     """Weights in half precision with the network's config, written atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
-    tmp = path.with_suffix(".tmp")
-    torch.save({"format": CHECKPOINT_FORMAT, "room_type": room_type, "variant": variant,
-                "config": asdict(net.config), "max_objects": net.max_objects, "state_dict": state,
-                **(extra or {})}, tmp)
-    tmp.replace(path)
+    write_checkpoint(path, {"format": CHECKPOINT_FORMAT, "room_type": room_type, "variant": variant,
+                            "config": asdict(net.config), "max_objects": net.max_objects, "state_dict": state,
+                            **(extra or {})})
 
 
 def load_qnet(path: Path, remedy: str = "") -> tuple[nn.Module, dict]:
     """A network saved by ``save_qnet`` and the checkpoint's contents; a missing or
     unreadable file is bad input naming it and ``remedy`` (the command that makes it)."""
-    path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{path}: no HAISOR checkpoint{remedy}")
-    try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
-        if data.get("format") != CHECKPOINT_FORMAT:
-            raise ValueError(f"format is {data.get('format')!r}, not {CHECKPOINT_FORMAT}")
+    def build(data: dict) -> tuple[nn.Module, dict]:
         net = make_qnet(QNetConfig(**data["config"]), data["max_objects"])
         net.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
-    except Exception as exc:  # noqa: BLE001 - a truncated file, another format, other weights
-        raise InputError(f"{path}: not a usable HAISOR checkpoint ({exc}){remedy}") from None
-    return net.eval(), data
+        return net.eval(), data
+
+    return read_checkpoint(path, CHECKPOINT_FORMAT, "HAISOR checkpoint", remedy, build)
