@@ -110,9 +110,7 @@ class MCTS:
             child_env.move(action)
             child_env.steps += 1
         child = Node(child_env, node, action, stopped=stop or child_env.steps >= child_env.config.steps, pending=1)
-        if not child.stopped:
-            child.untried = self._ranked([child_env])[0]
-        node.children[action] = child
+        node.children[action] = child  # its actions are ranked with the rest of the wave's (``_values``)
         return child
 
     def _uct(self, child: Node, parent_visits: int) -> float:
@@ -130,6 +128,9 @@ class MCTS:
         """Each leaf's value: the final reward after S steps of the rollout policy from it,
         all leaves stepping together, or the leaf's own final reward when that is higher
         (the agent may stop at any moment, so going on is worth at least stopping here)."""
+        fresh = [leaf for leaf in leaves if not leaf.stopped and not leaf.visits and not leaf.untried]
+        for leaf, ranked in zip(fresh, self._ranked([leaf.env for leaf in fresh]) if fresh else []):
+            leaf.untried = ranked
         envs = [leaf.env if leaf.stopped else leaf.env.clone() for leaf in leaves]
         here = final_values([leaf.env for leaf in leaves], self._root_collision)
         active = [k for k, leaf in enumerate(leaves) if not leaf.stopped]
