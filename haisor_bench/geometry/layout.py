@@ -55,6 +55,9 @@ class Layout:
         self.path_cache: dict = {}
         """Opening paths of movable parts by (part, yaw): shared with copies, as moves
         only translate (``geometry.manipulation``)."""
+        self.trial_cache: dict = {}
+        """Kinematic trials by the positions of the objects within a part's reach, shared
+        with copies likewise: a search meets the same neighbourhoods again and again."""
 
     @property
     def n_objects(self) -> int:

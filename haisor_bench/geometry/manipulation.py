@@ -51,6 +51,8 @@ GRASP_DISTANCES = (0.30, 0.37, 0.44, 0.51)  # m from the handle to the root, alo
 GRASP_OFFSETS = (0.12, 0.0, 0.24, -0.12)  # m sideways; positive puts the handle to the right
 PATH_SAMPLES = 40  # samples of the opening path after the closed state
 REACH = 0.6  # m, the farthest the handle may be from the root, horizontally, and still be held
+STANCE_RADIUS = max(STAND_DISTANCE, *(math.hypot(d, o) for d in GRASP_DISTANCES for o in GRASP_OFFSETS))
+"""m, the farthest a standing or grasping root is from the handle."""
 
 
 def openable(part: Part) -> bool:
@@ -190,12 +192,40 @@ class PartTrial:
 
 
 def kinematic_trials(layout: Layout, samples: int = PATH_SAMPLES) -> list[PartTrial]:
-    """The kinematic proxy for every openable part of the layout."""
-    trials = []
+    """The kinematic proxy for every openable part of the layout. A trial depends only on
+    where the objects within the part's reach (``_PartPath.reach``) are, so it is kept in
+    ``layout.trial_cache`` under their positions."""
+    trials, boxes = [], None
     for k, part in enumerate(layout.parts):
         if openable(part):
-            trials.append(_trial(layout, k, part, samples))
+            if boxes is None:
+                boxes = _object_boxes(layout)
+            key = _neighbourhood(layout, k, _part_path(layout, k, part, samples), boxes)
+            trial = layout.trial_cache.get(key)
+            if trial is None:
+                trial = layout.trial_cache[key] = _trial(layout, k, part, samples)
+            trials.append(trial)
     return trials
+
+
+def _object_boxes(layout: Layout) -> np.ndarray:
+    """(n, 4) every object's footprint bounds (x min, z min, x max, z max) over its parts."""
+    starts = layout.part_start[:-1]
+    lo = np.minimum.reduceat(layout.part_poly.min(axis=1), starts)
+    hi = np.maximum.reduceat(layout.part_poly.max(axis=1), starts)
+    return np.hstack([lo, hi])
+
+
+def _neighbourhood(layout: Layout, k: int, path: _PartPath, boxes: np.ndarray) -> tuple:
+    """Part ``k``, the objects whose footprints meet its reach, and where they are."""
+    i = int(layout.part_owner[k])
+    x, z = layout.obj_pos[i, 0], layout.obj_pos[i, 2]
+    reach = path.reach + np.array([x, z, x, z])
+    near = (boxes[:, 0] <= reach[2]) & (boxes[:, 2] >= reach[0]) & (boxes[:, 1] <= reach[3]) & \
+        (boxes[:, 3] >= reach[1])
+    near[i] = True
+    where = np.flatnonzero(near)
+    return k, len(path.turns), where.tobytes(), np.round(layout.obj_pos[where][:, [0, 2]], 6).tobytes()
 
 
 def stand_facing(layout: Layout, root: np.ndarray, facing: float, exclude: int) -> float | None:
@@ -230,6 +260,7 @@ class _PartPath:
     carries: bool  # the person goes with the part (not under a lid, whose axis is horizontal)
     handle: np.ndarray  # (3,) the closed handle, likewise
     normal: np.ndarray  # (3,) the pulled face's outward normal in the world
+    reach: np.ndarray  # (4,) bounds (x min, z min, x max, z max) of all a trial tests, likewise
 
 
 def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
@@ -263,8 +294,14 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
     # A turn θ about +y turns directions in the (x, z) plane by −θ (x → −z).
     turns = -np.arctan2(rotations[:, 0, 2], rotations[:, 0, 0])
     carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
+    # Every root the person takes (standing, grasping, carried along rigidly with the
+    # handle) lies within STANCE_RADIUS of a handle sample; the footprint adds its corner.
+    margin = STANCE_RADIUS + math.hypot(HUMAN_WIDTH, HUMAN_DEPTH) / 2 + 1e-6
+    xz = np.concatenate([corners.reshape(-1, 3)[:, [0, 2]], handles[:, [0, 2]]])
+    lo = np.minimum(xz.min(axis=0), handles[:, [0, 2]].min(axis=0) - margin)
+    hi = np.maximum(xz.max(axis=0), handles[:, [0, 2]].max(axis=0) + margin)
     path = _PartPath(corners, handles, rotations, shifts, turns, carries, obj_rot @ handle0,
-                     obj_rot @ opening_normal(part))
+                     obj_rot @ opening_normal(part), np.concatenate([lo, hi]))
     layout.path_cache[key] = path
     return path
 

@@ -37,9 +37,11 @@ class SceneGeometry:
         rows = np.arange(n, dtype=np.int64)
         self.inter = np.zeros((n, n))
         self.outside = np.zeros(n)
-        self.counts = np.zeros((2,) + grid.points.shape[:2], dtype=np.int32)
+        self._counts = np.zeros((2,) + grid.points.shape[:2], dtype=np.int32)
         self._update_rows(rows)
-        self._stamp(rows, +1)
+        self._stamped_poly = layout.part_poly.copy()  # the footprints ``counts`` holds
+        self._stamp(rows, self._stamped_poly, +1)
+        self._unstamped: set[int] = set()  # objects moved since: restamped when free space is read
         self._walls = wall_distances(layout)
         self._free_area: float | None = None  # cached until the next move
 
@@ -49,13 +51,13 @@ class SceneGeometry:
         return cls(layout, make_grid(layout.floor, sampling, seed))
 
     def move(self, i: int, dx: float, dz: float) -> None:
-        """Translate object ``i`` and refresh what its parts touch."""
+        """Translate object ``i`` and refresh what its parts touch (the free-space grid
+        when it is next read: a search's rollouts move many times between two reads)."""
         sl = self.layout.parts_of(i)
         rows = np.arange(sl.start, sl.stop, dtype=np.int64)
-        self._stamp(rows, -1)
         self.layout.translate(i, dx, dz)
         self._update_rows(rows)
-        self._stamp(rows, +1)
+        self._unstamped.add(i)
         self._walls[i] = wall_distances(self.layout, [i])[0]
         self._free_area = None
 
@@ -64,7 +66,9 @@ class SceneGeometry:
         new.layout = self.layout.copy()
         new.inter = self.inter.copy()
         new.outside = self.outside.copy()
-        new.counts = self.counts.copy()
+        new._counts = self._counts.copy()
+        new._stamped_poly = self._stamped_poly.copy()
+        new._unstamped = set(self._unstamped)
         new._walls = self._walls.copy()
         return new
 
@@ -139,8 +143,24 @@ class SceneGeometry:
                          lay.part_owner, self.inter)
         col.outside_areas(rows, lay.part_poly, lay.floor, self.outside)
 
-    def _stamp(self, rows: np.ndarray, sign: int) -> None:
+    @property
+    def counts(self) -> np.ndarray:
+        """(2, gx, gz) per grid point, how many parts block a person there standing square
+        on and turned (``freespace.stamp_blocked``)."""
+        self._restamp()
+        return self._counts
+
+    def _restamp(self) -> None:
+        """Move the footprints of the objects moved since the last read in ``counts``."""
+        for i in sorted(self._unstamped):
+            sl = self.layout.parts_of(i)
+            rows = np.arange(sl.start, sl.stop, dtype=np.int64)
+            self._stamp(rows, self._stamped_poly, -1)
+            self._stamped_poly[sl] = self.layout.part_poly[sl]
+            self._stamp(rows, self._stamped_poly, +1)
+        self._unstamped.clear()
+
+    def _stamp(self, rows: np.ndarray, polygons: np.ndarray, sign: int) -> None:
         g = self.grid
-        stamp_blocked(self.counts, g.points, g.x0, g.z0, g.dx, g.dz, HUMAN_WIDTH / 2,
-                      HUMAN_DEPTH / 2, rows, self.layout.part_poly, self.layout.part_y,
-                      HUMAN_HEIGHT, sign)
+        stamp_blocked(self._counts, g.points, g.x0, g.z0, g.dx, g.dz, HUMAN_WIDTH / 2,
+                      HUMAN_DEPTH / 2, rows, polygons, self.layout.part_y, HUMAN_HEIGHT, sign)

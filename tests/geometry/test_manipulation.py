@@ -126,3 +126,28 @@ def test_the_vectorised_proxy_gives_the_outcomes_of_the_sample_by_sample_referen
                 assert [t.p for t in kinematic_trials(twin)] == pytest.approx([t.p for t in fast], abs=1e-12)
                 checked += len(fast)
     assert checked > 50
+
+
+def test_kept_trials_equal_fresh_ones_along_random_walks(library):
+    """The trial cache keys a part's trial by the objects within its reach: along random
+    walks of moves (objects pushed into and out of each other's reach) every kept trial is
+    the one computed afresh."""
+    from haisor_bench.generators import make_source
+    from haisor_bench.geometry.manipulation import PATH_SAMPLES, _trial, openable
+
+    rng = np.random.default_rng(5)
+    reused = 0
+    for source in ("designer", "atiss"):
+        for room in ("bedroom", "livingroom"):
+            layout = Layout(make_source(source, library).scene(room, 7, 0), library.parts)
+            for _ in range(60):
+                kept = len(layout.trial_cache)
+                i = int(rng.integers(layout.n_objects))
+                dx, dz = rng.choice([-0.3, -0.2, -0.1, 0.1, 0.2, 0.3], size=2)
+                layout.translate(i, float(dx), float(dz))
+                cached = kinematic_trials(layout)
+                fresh = [_trial(layout, k, part, PATH_SAMPLES) for k, part in enumerate(layout.parts) if openable(part)]
+                assert [(t.part_index, t.stand_ok, t.p, t.reason) for t in cached] == \
+                    [(t.part_index, t.stand_ok, t.p, t.reason) for t in fresh]
+                reused += kept + len(cached) - len(layout.trial_cache)
+    assert reused > 100  # most moves leave most parts' neighbourhoods as they were

@@ -17,7 +17,7 @@ from typing import ClassVar
 import numpy as np
 
 from haisor_bench.agents.haisor.config import SearchConfig
-from haisor_bench.agents.haisor.mcts import MCTS
+from haisor_bench.agents.haisor.mcts import MCTS, StateMemo
 from haisor_bench.agents.haisor.qnet import QEvaluator, load_qnet
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.env.config import Extension
@@ -96,13 +96,14 @@ class HaisorAgent:
     def reset(self, env, seed: int) -> None:
         self.rng = np.random.default_rng(seed)
         self.q = self._network(env.room)
+        self.memo = StateMemo()  # the states this episode's searches evaluate, shared by its steps
 
     def act(self, env) -> int:
         if not self.search.search:
             return int(np.argmax(self.q([env])[0]))
         searching = env.clone()
         searching.reward_config = self.reward
-        action, _ = MCTS(self.search, self.q, self.rng).search(searching)
+        action, _ = MCTS(self.search, self.q, self.rng, memo=self.memo).search(searching)
         return action
 
 

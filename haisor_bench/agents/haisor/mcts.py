@@ -22,6 +22,10 @@ move ahead. Stopping is one of the actions: its child is the node's own state, v
 without a simulation. The agent takes the root's child of the highest mean value, so it
 stops when stopping is worth more than every move it tried. Iterations run in waves whose
 simulations step together, so the network evaluates a whole wave's states in one batch.
+
+States recur: the Q-network's rollouts are deterministic, so the next step's search walks
+much of this step's tree and rollouts again. A ``StateMemo`` kept for the episode holds
+the Q-values and stop values of every state met, keyed by where the objects are.
 """
 
 from __future__ import annotations
@@ -38,6 +42,37 @@ QFunction = Callable[[list], np.ndarray]
 """``q(envs) -> (B, A)`` Q-values of environment states, −∞ for illegal actions."""
 
 
+def state_key(env) -> bytes:
+    """The state as the search sees it: every object's category, position and yaw (the
+    observation, the action mask and the final reward depend on nothing else)."""
+    layout = env.geometry.layout
+    return np.round(np.concatenate([layout.obj_category, layout.obj_pos.ravel(), layout.obj_yaw]), 6).tobytes()
+
+
+@dataclass
+class StateMemo:
+    """Q-values and stop values (``final_values`` without the first-clear bonus) of the
+    states an episode's searches have evaluated; valid for one room, network and reward."""
+
+    q: dict[bytes, np.ndarray] = field(default_factory=dict)
+    stop: dict[bytes, float] = field(default_factory=dict)
+    hits: int = 0
+    misses: int = 0
+
+    def lookup(self, table: dict, envs: list, compute: Callable[[list], list]) -> list:
+        """``table``'s value of each state, computing the missing ones in one call."""
+        keys = [state_key(env) for env in envs]
+        missing = {}
+        for env, key in zip(envs, keys):
+            if key not in table and key not in missing:
+                missing[key] = env
+        self.misses += len(missing)
+        self.hits += len(keys) - len(missing)
+        if missing:
+            table.update(zip(missing, compute(list(missing.values()))))
+        return [table[key] for key in keys]
+
+
 @dataclass(eq=False)
 class Node:
     env: object  # a SceneOptEnv clone in this node's state
@@ -45,7 +80,7 @@ class Node:
     action: int | None = None  # the action from the parent
     stopped: bool = False  # the stop action's child: the parent's state, final
     children: dict[int, Node] = field(default_factory=dict)
-    untried: list[int] = field(default_factory=list)  # best first
+    untried: list[int] | None = None  # best first; None until the node's actions are ranked
     visits: int = 0
     value_sum: float = 0.0
     pending: int = 0  # selections of the current wave not yet valued
@@ -68,15 +103,17 @@ class MCTS:
         q: the Q-function, or None.
         rng: the episode's random stream (ties, pure MCTS).
         wave: simulations stepped together in one batch.
+        memo: the episode's memo of evaluated states (a new one by default).
     """
 
-    def __init__(self, config: SearchConfig, q: QFunction | None, rng: np.random.Generator, wave: int = 10):
+    def __init__(self, config: SearchConfig, q: QFunction | None, rng: np.random.Generator, wave: int = 10,
+                 memo: StateMemo | None = None):
         self.config, self.q, self.rng, self.wave = config, q, rng, wave
+        self.memo = memo if memo is not None else StateMemo()
 
     def search(self, env) -> tuple[int, Node]:
         """The action to take from ``env``'s state, and the search tree."""
         root = Node(_searching_copy(env))
-        root.untried = self._ranked([root.env])[0]
         self._root_collision = env.geometry.collision
         self._lo, self._hi = math.inf, -math.inf
         done = 0
@@ -98,9 +135,11 @@ class MCTS:
     def _select_and_expand(self, root: Node) -> Node:
         node = root
         node.pending += 1
+        self._rank_if_new(node)
         while not node.can_grow() and node.children:
             node = max(node.children.values(), key=lambda c: self._uct(c, node.visits + node.pending))
             node.pending += 1
+            self._rank_if_new(node)
         if not node.can_grow():
             return node  # a stop child (or a node with nothing to try): revalued as it is
         action = node.untried.pop(0)
@@ -112,6 +151,11 @@ class MCTS:
         child = Node(child_env, node, action, stopped=stop or child_env.steps >= child_env.config.steps, pending=1)
         node.children[action] = child  # its actions are ranked with the rest of the wave's (``_values``)
         return child
+
+    def _rank_if_new(self, node: Node) -> None:
+        """Rank a node's actions when a selection reaches it before its wave ranked them."""
+        if node.untried is None and not node.stopped:
+            node.untried = self._ranked([node.env])[0]
 
     def _uct(self, child: Node, parent_visits: int) -> float:
         """Eq. 13 on values normalised over the search; a wave's pending selections count
@@ -128,11 +172,11 @@ class MCTS:
         """Each leaf's value: the final reward after S steps of the rollout policy from it,
         all leaves stepping together, or the leaf's own final reward when that is higher
         (the agent may stop at any moment, so going on is worth at least stopping here)."""
-        fresh = [leaf for leaf in leaves if not leaf.stopped and not leaf.visits and not leaf.untried]
+        fresh = list({id(leaf): leaf for leaf in leaves if not leaf.stopped and leaf.untried is None}.values())
         for leaf, ranked in zip(fresh, self._ranked([leaf.env for leaf in fresh]) if fresh else []):
             leaf.untried = ranked
         envs = [leaf.env if leaf.stopped else leaf.env.clone() for leaf in leaves]
-        here = final_values([leaf.env for leaf in leaves], self._root_collision)
+        here = final_values([leaf.env for leaf in leaves], self._root_collision, self.memo)
         active = [k for k, leaf in enumerate(leaves) if not leaf.stopped]
         for _ in range(self.config.rollout):
             active = [k for k in active if envs[k].steps < envs[k].config.steps]
@@ -147,7 +191,7 @@ class MCTS:
                 envs[k].steps += 1
                 still.append(k)
             active = still
-        return [max(a, b) for a, b in zip(here, final_values(envs, self._root_collision))]
+        return [max(a, b) for a, b in zip(here, final_values(envs, self._root_collision, self.memo))]
 
     # -- policies -------------------------------------------------------------------------
     def _ranked(self, envs: list) -> list[list[int]]:
@@ -157,7 +201,7 @@ class MCTS:
             ranked = [self.rng.permutation(np.flatnonzero(env.action_mask())) for env in envs]
         else:
             ranked = []
-            for values in self.q(envs):
+            for values in self._q(envs):
                 legal = np.flatnonzero(np.isfinite(values))
                 ranked.append(legal[np.argsort(-values[legal], kind="stable")])
         return [[int(a) for a in actions if a not in env.stop_actions[1:]] for env, actions in zip(envs, ranked)]
@@ -170,7 +214,10 @@ class MCTS:
                 moves = legal[legal % env.per_object < 4]
                 out.append(int(self.rng.choice(moves)) if len(moves) else env.stop_actions[0])
             return out
-        return [int(np.argmax(values)) for values in self.q(envs)]
+        return [int(np.argmax(values)) for values in self._q(envs)]
+
+    def _q(self, envs: list) -> list[np.ndarray]:
+        return self.memo.lookup(self.memo.q, envs, lambda missing: list(self.q(missing)))
 
 
 def _searching_copy(env):
@@ -181,17 +228,23 @@ def _searching_copy(env):
     return twin
 
 
-def final_values(envs: list, root_collision: int = 0) -> list[float]:
+def final_values(envs: list, root_collision: int = 0, memo: StateMemo | None = None) -> list[float]:
     """What the rest of the episode earns if it stops in each state, up to a constant of
     the search: the final reward (regressor A scoring all states in one batch), the
     shaping rewards still to come (telescoped to the potential Φ of the state), and the
     first-clear bonus where the collisions of the root (``root_collision``) are gone."""
+    stops = memo.lookup(memo.stop, envs, stop_values) if memo is not None else stop_values(envs)
     values = []
-    for env in envs:
+    for env, value in zip(envs, stops):
         rc = env.reward_config
         bonus = rc.first_clear and not env.cleared and root_collision > 0 and env.geometry.collision == 0
-        values.append(sum(env.final_reward_terms(rationality=False).values()) + env.potential()
-                      + (rc.first_clear_bonus if bonus else 0.0))
+        values.append(value + (rc.first_clear_bonus if bonus else 0.0))
+    return values
+
+
+def stop_values(envs: list) -> list[float]:
+    """The final reward and the potential Φ of each state (``final_values`` but the bonus)."""
+    values = [sum(env.final_reward_terms(rationality=False).values()) + env.potential() for env in envs]
     scored = [k for k, env in enumerate(envs) if env.reward_config.rationality]
     by_room: dict[str, list[int]] = {}
     for k in scored:

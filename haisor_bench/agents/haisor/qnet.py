@@ -65,7 +65,26 @@ def observation_data(obs: dict, mask: np.ndarray) -> SceneGraphData:
 
 
 def collate(states: list[SceneGraphData]) -> Batch:
-    return Batch.from_data_list(states, follow_batch=["x_obj", "x_part"])
+    """The states as one PyG ``Batch``: what ``Batch.from_data_list(states, follow_batch=
+    ["x_obj", "x_part"])`` gives for the attributes the networks read, built directly (the
+    search collates a few states hundreds of times per step, where the generic collation's
+    per-attribute bookkeeping costs more than the network)."""
+    n_obj = torch.tensor([s.x_obj.size(0) for s in states])
+    n_part = torch.tensor([s.x_part.size(0) for s in states])
+    obj_start, part_start = torch.cumsum(n_obj, 0) - n_obj, torch.cumsum(n_part, 0) - n_part
+    graphs = torch.arange(len(states))
+    batch = Batch(
+        x_obj=torch.cat([s.x_obj for s in states]), wall=torch.cat([s.wall for s in states]),
+        edge_index_obj=torch.cat([s.edge_index_obj + o for s, o in zip(states, obj_start.tolist())], dim=1),
+        edge_attr_obj=torch.cat([s.edge_attr_obj for s in states]),
+        x_part=torch.cat([s.x_part for s in states]),
+        edge_index_part=torch.cat([s.edge_index_part + o for s, o in zip(states, part_start.tolist())], dim=1),
+        edge_attr_part=torch.cat([s.edge_attr_part for s in states]),
+        part_owner=torch.cat([s.part_owner + o for s, o in zip(states, obj_start.tolist())]),
+        mask=torch.cat([s.mask for s in states]),
+        x_obj_batch=torch.repeat_interleave(graphs, n_obj), x_part_batch=torch.repeat_interleave(graphs, n_part))
+    batch._num_graphs = len(states)
+    return batch
 
 
 def _mlp(n_in: int, hidden: int, n_out: int) -> nn.Sequential:

@@ -47,3 +47,31 @@ def test_the_search_finds_the_separating_move_the_q_function_ranks_second():
 def test_pure_mcts_without_a_network_finds_it_too():
     action, _ = MCTS(SearchConfig(iterations=60, rollout=2, use_q=False), None, np.random.default_rng(3)).search(env())
     assert action in SEPARATING
+
+
+def test_an_episodes_memo_changes_no_decision_and_saves_evaluations():
+    """Searching step after step with one ``StateMemo`` takes the actions that searching
+    with none takes, evaluating fewer states."""
+    from haisor_bench.agents.haisor.mcts import StateMemo
+
+    config = SearchConfig(iterations=12, rollout=3)
+    counted = {"states": 0}
+
+    def q(envs):
+        counted["states"] += len(envs)
+        return misleading_q(envs)
+
+    def actions(memo_per_episode: bool) -> list[int]:
+        e, memo, out = env(), StateMemo(), []
+        for _ in range(4):
+            search = MCTS(config, q, np.random.default_rng(len(out)), memo=memo if memo_per_episode else None)
+            action, _ = search.search(e)
+            out.append(action)
+            e.step(action)
+        return out
+
+    without = actions(False)
+    fresh = counted["states"]
+    counted["states"] = 0
+    assert actions(True) == without
+    assert counted["states"] < fresh

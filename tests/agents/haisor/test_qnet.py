@@ -74,6 +74,17 @@ def test_shapes_masks_and_batching_on_scenes_of_different_sizes(states):
     assert torch.allclose(torch.nan_to_num(batched, neginf=0), torch.nan_to_num(alone, neginf=0), atol=1e-5)
 
 
+def test_collate_gives_what_pyg_collation_gives(states):
+    from torch_geometric.data import Batch
+
+    ours = collate(states)
+    pyg = Batch.from_data_list(states, follow_batch=["x_obj", "x_part"])
+    assert ours.num_graphs == pyg.num_graphs == 3
+    for key in ("x_obj", "wall", "edge_index_obj", "edge_attr_obj", "x_part", "edge_index_part", "edge_attr_part",
+                "part_owner", "mask", "x_obj_batch", "x_part_batch"):
+        assert torch.equal(getattr(ours, key), getattr(pyg, key)), key
+
+
 def test_gradients_reach_both_graphs(states):
     net = HaisorQNet(QNetConfig(hidden=32, part_hidden=16))
     q = net(collate(states))
