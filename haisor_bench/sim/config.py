@@ -37,6 +37,10 @@ class TrialConfig:
     """s without progress that end a pull."""
     stall_progress: float = 0.002
     """fraction of the travel that counts as progress."""
+    settle_time: float = 0.3
+    """s the part rests after a pull that ends short, the hand let go and the person still:
+    the reading is the travel the part keeps, not how far the lead pressed it into an
+    obstacle."""
     penetration: float = 0.004
     """m of contact depth that counts as a collision."""
     ik_iterations: int = 60

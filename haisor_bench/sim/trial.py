@@ -93,7 +93,8 @@ def _trial(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int, cfg: Tri
     humanoid.set_state(grasp.q)
     attachment = attach(world, humanoid, sim_part, part, part_world_frame(layout, k)[0], grasp.hand_pose)
     try:
-        result = _pull(world, humanoid, sim_part, PullController(humanoid, layout, k, grasp, attachment, cfg), cfg)
+        result = _pull(world, humanoid, sim_part, PullController(humanoid, layout, k, grasp, attachment, cfg),
+                       attachment, cfg)
     finally:
         attachment.release()
     result.trace = {**trace, **result.trace}
@@ -210,15 +211,21 @@ class Attachment:
     """The hand locked to a part (free to turn about the handle's axis), the hand's
     collisions with the part filtered; ``release`` undoes both."""
 
-    drive: sapien.physx.PhysxDriveComponent
+    drive: sapien.physx.PhysxDriveComponent | None
     saved_groups: list
     hand_pose: sapien.Pose  # the hand's pose when it took the handle
     handle_axis: np.ndarray  # SAPIEN frame
 
+    def let_go(self) -> None:
+        """Open the hand: the lock goes, the filtered collisions stay until ``release``."""
+        if self.drive is not None:
+            self.drive.entity.remove_component(self.drive)  # the drive lives on the part's entity
+            self.drive = None
+
     def release(self) -> None:
+        self.let_go()
         for shape, groups in self.saved_groups:
             shape.set_collision_groups(groups)
-        self.drive.entity.remove_component(self.drive)  # the drive lives on the part's entity
 
 
 def attach(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, part, obj_rot: np.ndarray,
@@ -311,16 +318,31 @@ class PullController:
 
 
 def _pull(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, controller: PullController,
-          cfg: TrialConfig) -> TrialResult:
+          attachment: Attachment, cfg: TrialConfig) -> TrialResult:
     dt = world.scene.timestep
     travel = controller.part.joint.travel
     art = humanoid.articulation
     part_art = sim_part.articulation
     best, still = 0.0, 0.0
     trace = {"base": [], "hand": [], "q": []}
-    for step in range(int(cfg.max_time / dt)):
+
+    def step(count: int, holding: bool = True) -> None:
         value = float(part_art.qpos[sim_part.dof_index])
-        fraction = controller.done(value) / travel
+        humanoid.drive(*(controller.command(value, dt) if holding else
+                         (controller.q_target, np.zeros_like(controller.q_target))))
+        art.set_qf(art.compute_passive_force(gravity=True, coriolis_and_centrifugal=False))
+        world.scene.step()
+        if not np.isfinite(art.qpos).all():
+            raise RuntimeError("the simulation diverged (NaN)")
+        if count % 5 == 0:
+            trace["base"].append([float(art.qpos[0]), -float(art.qpos[1]), -float(art.qpos[2])])
+            hand = points_from_sapien(np.asarray(humanoid.links["right_tcp_link"].entity_pose.p))
+            trace["hand"].append(hand[[0, 2]].tolist())
+            trace["q"].append(controller.done(value))
+
+    steps = int(cfg.max_time / dt)
+    for n in range(steps):
+        fraction = controller.done(float(part_art.qpos[sim_part.dof_index])) / travel
         if fraction >= 0.999:
             break
         if fraction > best + cfg.stall_progress:
@@ -329,16 +351,11 @@ def _pull(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, controller
             still += dt
             if still > cfg.stall_time:
                 break
-        humanoid.drive(*controller.command(value, dt))
-        art.set_qf(art.compute_passive_force(gravity=True, coriolis_and_centrifugal=False))
-        world.scene.step()
-        if not np.isfinite(art.qpos).all():
-            raise RuntimeError("the simulation diverged (NaN)")
-        if step % 5 == 0:
-            trace["base"].append([float(art.qpos[0]), -float(art.qpos[1]), -float(art.qpos[2])])
-            hand = points_from_sapien(np.asarray(humanoid.links["right_tcp_link"].entity_pose.p))
-            trace["hand"].append(hand[[0, 2]].tolist())
-            trace["q"].append(controller.done(value))
+        step(n)
+    if controller.done(float(part_art.qpos[sim_part.dof_index])) / travel < 0.999:
+        attachment.let_go()  # the person stands still and lets go: the travel the part keeps
+        for n in range(steps, steps + int(round(cfg.settle_time / dt))):
+            step(n, holding=False)
     final = controller.done(float(part_art.qpos[sim_part.dof_index])) / travel
     p = float(np.clip(final, 0.0, 1.0))
     return TrialResult(p, True, "opened" if p >= 0.999 else "stopped", trace)
