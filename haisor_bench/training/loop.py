@@ -232,8 +232,8 @@ def write_history(history: list[dict], path: Path) -> Path:
 
 
 def plot_curves(history: list[dict], best_epoch: int, title: str, path: Path) -> Path:
-    """Training and validation losses by epoch (left) and the other validation numbers
-    (right), the kept epoch marked."""
+    """Training and validation losses by epoch in the first panel, then one panel for each
+    other number of the history (each on its own scale), the kept epoch marked."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -242,16 +242,23 @@ def plot_curves(history: list[dict], best_epoch: int, title: str, path: Path) ->
     epochs = [row["epoch"] for row in history]
     keys = [k for k in history[0] if k not in ("epoch", "seconds")]
     losses = [k for k in keys if k.startswith("train_") or k == "val_loss" or f"train_{k[4:]}" in keys]
-    others = [k for k in keys if k not in losses]
-    fig, axes = plt.subplots(1, 2 if others else 1, figsize=(9 if others else 5, 3.4), squeeze=False)
-    for ax, group, label in zip(axes[0], (losses, others), ("loss", "validation")):
+    panels = [losses] + [[k] for k in keys if k not in losses]
+    cols = min(4, len(panels))
+    rows = -(-len(panels) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols if cols > 1 else 5, 2.7 * rows), squeeze=False)
+    for ax, group in zip(axes.flat, panels):
         for key in group:
             ax.plot(epochs, [row.get(key, math.nan) for row in history], label=key.replace("_", " "),
-                    ls="--" if key.startswith("val_") and key in losses else "-")
+                    ls="--" if key.startswith("val_") and key in losses else "-", marker="." if len(epochs) < 30 else "")
         ax.axvline(best_epoch, color="#7f7f7f", ls=":", lw=1)
         ax.set_xlabel("epoch")
-        ax.set_ylabel(label)
-        ax.legend(frameon=False, fontsize=7)
+        if group is losses:
+            ax.set_ylabel("loss")
+            ax.legend(frameon=False, fontsize=7)
+        else:
+            ax.set_title(group[0].replace("_", " "), fontsize=9)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
     fig.suptitle(f"{title}: kept epoch {best_epoch}" if title else f"kept epoch {best_epoch}", fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
