@@ -64,10 +64,12 @@ class ReplaySample:
 
 
 class PrioritizedReplay:
-    """A ring buffer of transitions with proportional prioritized sampling.
+    """A ring buffer of transitions with proportional prioritized sampling. Transitions
+    added with ``keep=True`` (demonstrations, as DQfD keeps its demonstration data) stay for
+    good at the front of the buffer; the ring overwrites the others, oldest first.
 
     Args:
-        capacity: transitions kept (the oldest are overwritten).
+        capacity: transitions kept in all.
         alpha: α, how strongly priorities shape sampling (0: uniform).
         epsilon: added to every priority, so none is zero.
     """
@@ -78,16 +80,25 @@ class PrioritizedReplay:
         self.items: list[Any] = [None] * capacity
         self.size = 0
         self.next = 0
+        self.kept = 0  # slots 0 … kept − 1 hold the transitions added with ``keep``
         self.max_priority = 1.0
 
     def __len__(self) -> int:
         return self.size
 
-    def add(self, item: Any) -> None:
-        self.items[self.next] = item
-        self.tree.update(np.array([self.next]), np.array([self.max_priority ** self.alpha]))
-        self.next = (self.next + 1) % self.capacity
-        self.size = min(self.size + 1, self.capacity)
+    def add(self, item: Any, keep: bool = False) -> None:
+        """Store ``item`` with the largest priority seen. ``keep``: never overwrite it (it
+        takes the slot after the kept ones, whose ring item, if any, is lost; the ring
+        always keeps one slot)."""
+        keep = keep and self.kept < self.capacity - 1
+        slot = self.kept if keep else self.next
+        self.items[slot] = item
+        self.tree.update(np.array([slot]), np.array([self.max_priority ** self.alpha]))
+        if keep:
+            self.kept += 1
+        if slot == self.next:
+            self.next = slot + 1 if self.kept <= slot + 1 < self.capacity else self.kept
+        self.size = min(max(self.size, slot + 1), self.capacity)
 
     def sample(self, batch_size: int, beta: float, rng: np.random.Generator) -> ReplaySample:
         """``batch_size`` transitions, one from each equal slice of the total priority."""

@@ -67,6 +67,12 @@ class HaisorTrainConfig:
     target_update: int = 100
     """Updates between hard copies of the online network into the target network."""
     replay_capacity: int = 20_000
+    """The network's own transitions kept (the ring buffer's), beside the demonstrations."""
+    keep_demonstrations: bool = True
+    """Demonstrations stay in the replay for the whole training, as DQfD keeps its
+    demonstration data, so the large-margin loss (Eq. 12) acts to the end. Overwritten by
+    the ring (the first trainings here), they were gone after 30,000 steps, the margin loss
+    fell to 0 and the greedy policy collapsed to stopping at once (validation moves 0)."""
     per_alpha: float = 0.4
     """α of prioritized replay."""
     per_beta_start: float = 0.2
@@ -121,7 +127,8 @@ class DQNLearner(Learner):
         self.learning_rate, self.weight_decay, self.clip_grad_norm = cfg.learning_rate, cfg.weight_decay, \
             cfg.clip_grad_norm
         self.title = "haisor: DQN"
-        self.replay = PrioritizedReplay(cfg.replay_capacity, cfg.per_alpha)
+        demonstrations = cfg.imitation_steps + cfg.parallel_envs if cfg.keep_demonstrations else 0
+        self.replay = PrioritizedReplay(cfg.replay_capacity + demonstrations, cfg.per_alpha)
         self.envs = [SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
                                  rationality=rationality) for _ in range(cfg.parallel_envs)]
         self.demonstrator = demonstrator
@@ -153,7 +160,8 @@ class DQNLearner(Learner):
                 done = terminated or truncated
                 env.episode_return += reward
                 nxt = state if done else observation_data(env.observation(), env.action_mask())
-                self.replay.add(Transition(state, int(action), float(reward), nxt, done, demo))
+                self.replay.add(Transition(state, int(action), float(reward), nxt, done, demo),
+                                keep=demo and self.cfg.keep_demonstrations)
                 self.env_steps += 1
                 env.last_data = nxt
                 if not done:

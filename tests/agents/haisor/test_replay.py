@@ -41,3 +41,19 @@ def test_new_transitions_get_the_largest_priority_and_old_ones_are_overwritten()
     replay.add(3)  # overwrites transition 0 with the largest priority seen, 5
     assert len(replay) == 3 and replay.items == [3, 1, 2]
     assert replay.probabilities() == pytest.approx([5 / 7, 1 / 7, 1 / 7])
+
+
+def test_kept_transitions_outlive_the_ring():
+    replay = PrioritizedReplay(capacity=5, alpha=1.0, epsilon=0.0)
+    for k in range(2):
+        replay.add(f"demo{k}", keep=True)
+    for k in range(10):
+        replay.add(f"agent{k}")
+    assert len(replay) == 5
+    assert sorted(replay.items) == ["agent7", "agent8", "agent9", "demo0", "demo1"]
+    # a demonstration arriving late takes the slot after the kept ones
+    replay.add("demo2", keep=True)
+    replay.add("agent10")
+    assert {"demo0", "demo1", "demo2", "agent10"} <= set(replay.items) and len(replay) == 5
+    replay.add("agent11")
+    assert {"demo0", "demo1", "demo2"} <= set(replay.items)
