@@ -85,15 +85,20 @@ def main() -> None:
             save_qnet(checkpoint, net, "livingroom", "haisor")
         for name in ("heuristic", "haisor"):
             agent = load_agent(name)(**({"checkpoint": checkpoint} if name == "haisor" else {}))
-            seconds, moves = [], []
+            seconds, steps = [], []
             for k in range(args.episodes):
                 t0 = time.perf_counter()
                 episode = run_episode(SceneOptEnv(scene=room, library=library, manip="kinematic"), agent, seed=k)
                 seconds.append(time.perf_counter() - t0)
-                moves.append(episode.moves)
-            target = "   (target < 30 s for 80 steps)" if name == "haisor" else ""
-            print(f"{name:9s} episode on a 12-object living room: {sum(seconds) / len(seconds):6.1f} s, "
-                  f"{sum(moves) / len(moves):.0f} moves{target}")
+                steps.append(len(episode.steps))
+            per_step = sum(seconds) / sum(steps)
+            line = (f"{name:9s} episode on a 12-object living room: {sum(seconds) / len(seconds):6.1f} s, "
+                    f"{sum(steps) / len(steps):.0f} steps, {per_step * 1e3:.0f} ms a step")
+            if name == "haisor":
+                memo = agent.memo
+                line += (f"; 80 steps at this rate {80 * per_step:.1f} s (target < 30 s); the episode's memo "
+                         f"answered {memo.hits / max(1, memo.hits + memo.misses) * 100:.0f}% of evaluations")
+            print(line)
 
 if __name__ == "__main__":
     main()

@@ -199,7 +199,9 @@ def _hand_target(handle_s: np.ndarray, normal_s: np.ndarray, tilt: float) -> sap
     n = n / np.linalg.norm(n) if np.linalg.norm(n) > 0.5 else np.array([0.0, 0.0, 1.0])
     x = -n * math.cos(tilt) + np.array([0.0, 0.0, -1.0]) * math.sin(tilt)
     x /= np.linalg.norm(x)
-    up = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.95 else -n
+    # Thumb up; with the fingers pointing down into a lid, the thumb toward the person's
+    # facing (the scene's −z, a lid being approached from the front: SAPIEN's +y).
+    up = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.95 else (-n if abs(n[2]) < 0.5 else np.array([0.0, 1.0, 0.0]))
     z = up - x * np.dot(up, x)
     z /= np.linalg.norm(z)
     position = np.asarray(handle_s) + np.asarray(normal_s) * GRASP_STANDOFF

@@ -97,3 +97,14 @@ def test_models_in_the_data_set_layout_outside_the_bundled_library(fixtures):
         opened = trials(free, library)
         assert len(opened) == model.n_movable and all(t.p >= 0.95 for t in opened.values()), opened
         assert all(t.p == 0.0 and not t.stand_ok for t in trials(against_wall, library).values())
+
+
+def test_the_hand_target_of_a_lid_is_a_proper_rotation():
+    from haisor_bench.sim.trial import _hand_target
+    from haisor_bench.spatial import quat_to_matrix
+
+    for normal in ([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]):
+        for tilt in (0.0, 0.5):
+            rot = quat_to_matrix(np.asarray(_hand_target(np.zeros(3), np.array(normal), tilt).q))
+            assert np.isfinite(rot).all()
+            assert np.allclose(rot.T @ rot, np.eye(3), atol=1e-5) and np.linalg.det(rot) > 0
