@@ -1,10 +1,10 @@
 """Calibration of the kinematic manipulation proxy against the SAPIEN trial, and its speed.
 
 Runs both on the same movable parts of designer rooms and of generated (perturbed
-designer) rooms, and prints their agreement (|p_phys − p_kin| ≤ 0.2; target ≥ 90%), a
+designer) rooms, and prints their agreement (|p_phys − p_kin| ≤ 0.2; target ≥ 95%), a
 table of outcomes, and each one's time per part. The proxy is timed on rooms it has not
-seen (every opening path computed afresh) and again on the same rooms (paths cached, as in
-an episode, where objects only translate), against the proxy as first written, sample by
+seen (every opening path computed afresh) and again on the same rooms (paths and trials
+kept, as in an episode, where objects only translate and most neighbourhoods stay as they were), against the proxy as first written, sample by
 sample in Python (``kinematic_reference.py``, same outcomes), measured in the same run.
 ``--rates`` also reruns physics at other simulation rates on the first parts, to show that
 100 Hz gives the outcomes of 500 Hz.
@@ -97,13 +97,13 @@ def main() -> None:
     p_phys = np.array([r.p for r in phys])
     agree = np.abs(p_kin - p_phys) <= 0.2
     print(f"parts: {len(cases)} from {', '.join(SOURCES)} (bedrooms and living rooms)")
-    print(f"agreement |p_phys - p_kin| <= 0.2: {agree.mean() * 100:.1f}%   (target >= 90%)")
+    print(f"agreement |p_phys - p_kin| <= 0.2: {agree.mean() * 100:.1f}%   (target >= 95%)")
     print(f"mean p: kinematic {p_kin.mean():.3f}, physics {p_phys.mean():.3f}; "
           f"mean |difference| {np.abs(p_kin - p_phys).mean():.3f}")
     print(f"time per part: kinematic {t_kin * 1e3:.2f} ms, physics {t_phys * 1e3:.1f} ms "
           f"at {round(1 / base.timestep)} Hz (ratio {t_phys / t_kin:.0f}x)")
-    print(f"kinematic proxy per part: {t_kin * 1e3:.2f} ms on new rooms, {t_warm * 1e3:.2f} ms with the paths "
-          f"cached; the sample-by-sample reference {t_ref * 1e3:.2f} ms: {t_ref / t_kin:.1f}x and "
+    print(f"kinematic proxy per part: {t_kin * 1e3:.2f} ms on new rooms, {t_warm * 1e3:.2f} ms on the same rooms "
+          f"again (paths and trials kept, as an episode keeps them); the sample-by-sample reference {t_ref * 1e3:.2f} ms: {t_ref / t_kin:.1f}x and "
           f"{t_ref / t_warm:.1f}x faster (target >= 10x); outcomes {'the same' if same else 'DIFFERENT'} "
           f"on all {sum(map(len, by_scene))} parts of the {len(scenes)} rooms")
     outcomes = collections.Counter((r.reason, "agree" if a else "differ") for r, a in zip(phys, agree))
