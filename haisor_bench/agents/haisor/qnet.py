@@ -127,8 +127,13 @@ class EdgeMeanConv(MessagePassing):
             layer.reset_parameters()
 
     def forward(self, x: torch.Tensor, edge_index: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
+        # The message, mean aggregation and update of ``propagate``, called directly: the
+        # search runs this layer on small batches thousands of times a step, where the
+        # generic dispatch costs more than the arithmetic.
         edge_index, edge_attr = add_self_loops(edge_index, edge_attr, fill_value=0.0, num_nodes=x.size(0))
-        return self.propagate(edge_index, a=self.target(x), b=self.source(x), edge_attr=edge_attr)
+        source, target = edge_index
+        messages = self.message(self.target(x)[target], self.source(x)[source], edge_attr)
+        return self.update(scatter(messages, target, dim=0, dim_size=x.size(0), reduce="mean"))
 
     def message(self, a_i: torch.Tensor, b_j: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
         return torch.relu(a_i + b_j + self.edge(edge_attr))

@@ -103,3 +103,14 @@ def test_the_no_gcn_ablation_has_the_same_outputs_shape_and_masks(states):
     assert q.shape == (3, 100)
     for row, state in zip(q, states):
         assert torch.equal(torch.isfinite(row), state.mask[0])
+
+
+def test_the_factorised_layer_is_eq6_computed_literally():
+    from benchmarks.bench_agent import literal_eq6
+    from haisor_bench.agents.haisor.qnet import EdgeMeanConv
+
+    torch.manual_seed(0)
+    conv = EdgeMeanConv(11, 16, 16)
+    x, edge_index, edge_attr = torch.randn(30, 11), torch.randint(0, 30, (2, 80)), torch.randn(80, 3)
+    with torch.no_grad():
+        assert torch.allclose(conv(x, edge_index, edge_attr), literal_eq6(conv, x, edge_index, edge_attr), atol=1e-5)
