@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 
 from haisor_bench.geometry import VOLUME_TOLERANCE, prism_overlap
@@ -15,9 +17,21 @@ class HeuristicAgent:
 
     Pulls objects out of walls toward the room's centre, pushes one of each colliding pair
     away from the other, and keeps 0.3 m free in front of objects with movable parts;
-    stops when nothing applies."""
+    stops when nothing applies.
+
+    Args:
+        choice: which pair and which of its objects move. "random": a random pair, a random
+            one of its two objects first (the paper's heuristic). "deepest": the pair that
+            overlaps most (rule 3's intrusions after every collision), its smaller object
+            first, so the action is a function of the state: a demonstrator for imitation
+            (Eq. 12), whose margin cannot drop below c on states where the demonstrated
+            action is one of several drawn at random.
+    """
 
     name = "heuristic"
+
+    def __init__(self, choice: Literal["random", "deepest"] = "random"):
+        self.choice = choice
 
     def reset(self, env, seed: int) -> None:
         self.rng = np.random.default_rng(seed)
@@ -34,17 +48,32 @@ class HeuristicAgent:
             if action is not None:
                 return action
         # Rule 1, with rule 3's clearance counted as part of the object: one of a
-        # colliding pair, picked at random, moves away from the other along the dominant
-        # axis of the vector between them.
-        pairs = list(geo.colliding_pairs()) + self._clearance_intrusions(layout)
-        for k in self.rng.permutation(len(pairs)):
-            i, j = pairs[k]
-            first = self.rng.random() < 0.5
-            for mover, other in ((i, j), (j, i)) if first else ((j, i), (i, j)):
+        # colliding pair (picked as ``choice`` says) moves away from the other along the
+        # dominant axis of the vector between them.
+        for i, j in self._ordered(geo, list(geo.colliding_pairs()), self._clearance_intrusions(layout)):
+            for mover, other in ((i, j), (j, i)):
                 action = self._move(env, mask, mover, pos[mover] - pos[other])
                 if action is not None:
                     return action
         return env.stop_actions[0]
+
+    def _ordered(self, geo, collisions: list[tuple[int, int]], intrusions: list[tuple[int, int]]):
+        """The pairs in the order they are tried, each with its first mover first (random
+        mode draws each pair's order only when the pair is reached)."""
+        if self.choice == "random":
+            pairs = collisions + intrusions
+            for k in self.rng.permutation(len(pairs)):
+                i, j = pairs[k]
+                yield (i, j) if self.rng.random() < 0.5 else (j, i)
+            return
+        layout = geo.layout
+        owner = layout.part_owner
+        overlap = np.zeros((layout.n_objects, layout.n_objects))
+        np.add.at(overlap, (owner[:, None], owner[None, :]), geo.inter)
+        volume = np.prod(layout.obj_size, axis=1)
+        for pairs in (collisions, intrusions):
+            for i, j in sorted(pairs, key=lambda p: (-overlap[p], p)):
+                yield (j, i) if volume[j] < volume[i] else (i, j)
 
     def _move(self, env, mask, i: int, direction: np.ndarray) -> int | None:
         """The legal move of object ``i`` along the dominant axis of ``direction``, else

@@ -48,3 +48,19 @@ def test_random_agent_picks_legal_actions_and_repeats_with_its_seed():
     assert runs[0] == runs[1]
     many = [a for seed in range(8) for a in episode(RandomAgent(), scene, seed=seed)[1]]
     assert len(set(many)) > 4
+
+
+def test_the_deepest_choice_moves_the_smaller_object_of_the_deepest_overlap_whatever_the_seed():
+    # The shelf overlaps the big cabinet by 0.12 m³, the small cabinet overlaps it by
+    # 0.02 m³: the shelf (smaller than the big cabinet) moves first, away from it (−x).
+    scene = make_scene(RECT, [("cabinet", None, (2.0, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("shelf", None, (1.4, 1.5), 0.0, (0.6, 1.0, 0.6)),
+                              ("cabinet", None, (2.6, 1.5), 0.0, (0.4, 0.5, 0.4))])
+    runs = [episode(HeuristicAgent(choice="deepest"), scene, seed=seed)[1] for seed in range(4)]
+    env = SceneOptEnv(scene=scene, manip="kinematic")
+    env.reset(seed=0)
+    assert runs[0][0] == env.encode(1, 1)
+    assert all(run == runs[0] for run in runs)
+    assert env.geometry.n_obj == 2
+    final, _ = episode(HeuristicAgent(choice="deepest"), scene)
+    assert final.geometry.collision == 0

@@ -44,6 +44,9 @@ from haisor_bench.training.heldout import AGENT_ROOMS_SEED, refuse_held_out
 from haisor_bench.typed import dataclass_from_mapping
 
 SOURCES = ("atiss", "sync2gen", "perturbed:designer")
+HEURISTIC_DEMONSTRATION = ("choice=deepest",)
+"""The heuristic's settings as a demonstrator: its action a function of the state, which
+Eq. 12 can be fitted to (with the random choice, 18,000 updates left the margin loss at c)."""
 
 
 @dataclass(frozen=True)
@@ -82,8 +85,10 @@ class HaisorTrainConfig:
     epsilon_end: float = 0.05
     epsilon_steps: int = 30_000
     """Environment steps over which ε falls from its start to its end."""
-    imitation_steps: int = 10_000
-    """The first environment steps, taken by the demonstrator (0: no imitation)."""
+    imitation_steps: int = 20_000
+    """The first environment steps, taken by the demonstrator (0: no imitation). At 10,000
+    (3,000 updates) the margin loss had fallen only from 5.0 to about 4.3 when the network's
+    own transitions began to fill the replay."""
     margin: float = 5.0
     """c of the large-margin loss (Eq. 12)."""
     margin_weight: float = 1.0
@@ -290,6 +295,9 @@ class HaisorTrainer(Trainer):
                             help="training rooms per source (default: %(default)s)")
         parser.add_argument("--demonstrator", default="heuristic", metavar="AGENT",
                             help="the agent whose moves are imitated first (default: heuristic)")
+        parser.add_argument("--demonstrator-arg", action="append", default=None, metavar="KEY=VALUE",
+                            help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
+                                 f"{' '.join(HEURISTIC_DEMONSTRATION)}, its state-determined choice)")
         parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                             help="any other field of the training config (HaisorTrainConfig), repeatable")
 
@@ -310,7 +318,11 @@ class HaisorTrainer(Trainer):
                  for source in SOURCES}
         pool = [s for source in SOURCES for s in rooms[source][: cfg.pool_rooms]]
         val = [s for source in SOURCES for s in rooms[source][cfg.pool_rooms:]]
-        demonstrator = make_agent(load_agent(args.demonstrator))
+        demonstrator_args = args.demonstrator_arg
+        if demonstrator_args is None:
+            demonstrator_args = list(HEURISTIC_DEMONSTRATION) if args.demonstrator == "heuristic" else []
+        demonstrator = make_agent(load_agent(args.demonstrator), parse_agent_args(demonstrator_args),
+                                  "--demonstrator-arg")
         env_config = EnvConfig(manip="kinematic")
         rationality = Rationality("A", bfloat16=native_bfloat16())
         files = TrainFiles(out)
@@ -320,6 +332,7 @@ class HaisorTrainer(Trainer):
         save_qnet(out, result.model, args.room, name, {"train_config": asdict(cfg)})
         best = result.best
         data = {"sources": list(SOURCES), "seed": AGENT_ROOMS_SEED,
+                "demonstrator": {"agent": args.demonstrator, "settings": demonstrator_args},
                 "rooms": f"indices 0..{cfg.pool_rooms - 1} of each source ({len(pool)} rooms)",
                 "validation": f"indices {cfg.pool_rooms}..{n - 1} of each source ({len(val)} rooms)"}
         metrics = {k: best[k] for k in best if k.startswith("val_")}

@@ -79,3 +79,4 @@ def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
     assert entry["command"].startswith("python -m haisor_bench train haisor --room bedroom")
     assert {"val_return", "val_collision", "val_free_space", "val_manipulation", "val_accuracy"} <= \
         set(entry["metrics"])
+    assert entry["data"]["demonstrator"] == {"agent": "heuristic", "settings": ["choice=deepest"]}
