@@ -69,7 +69,7 @@ def main() -> None:
         ours = timed(lambda: net(batch), 5)
         originals = [conv.forward for conv in (*net.part_convs, *net.object_convs)]
         for conv in (*net.part_convs, *net.object_convs):
-            conv.forward = lambda x, ei, ea, conv=conv: literal_eq6(conv, x, ei, ea)
+            conv.forward = lambda x, ei, pos, conv=conv: literal_eq6(conv, x, ei, pos[ei[0]] - pos[ei[1]])
         literal = timed(lambda: net(batch), 5)
         for conv, forward in zip((*net.part_convs, *net.object_convs), originals):
             conv.forward = forward

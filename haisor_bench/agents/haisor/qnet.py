@@ -31,10 +31,12 @@ EDGE_FEATURES = 3
 
 
 class SceneGraphData(Data):
-    """One state: ``x_obj`` (N, 11 + C) with ``wall`` (N, 4), the object graph
-    (``edge_index_obj``, ``edge_attr_obj``), ``x_part`` (M, 11), the part graph and
-    ``part_owner`` (M,), and ``mask`` (1, 4·(V + 1)) of legal actions. Batching offsets the
-    part graph by parts and the owners by objects."""
+    """One state: ``x_obj`` (N, 11 + C) with ``wall`` (N, 4), the object graph's
+    ``edge_index_obj``, ``x_part`` (M, 11), the part graph's ``edge_index_part`` and
+    ``part_owner`` (M,), and ``mask`` (1, 4·(V + 1)) of legal actions. The edge features
+    p_j − p_i are differences of the nodes' positions, the first three columns of ``x_obj``
+    and ``x_part``, so they are not stored. Batching offsets the part graph by parts and the
+    owners by objects."""
 
     def __inc__(self, key, value, *args, **kwargs):
         if key == "edge_index_part":
@@ -56,10 +58,8 @@ def observation_data(obs: dict, mask: np.ndarray) -> SceneGraphData:
     return SceneGraphData(
         x_obj=torch.from_numpy(objects.nodes), wall=torch.from_numpy(obs["wall"]),
         edge_index_obj=torch.from_numpy(objects.edge_links.T.astype(np.int64)),
-        edge_attr_obj=torch.from_numpy(objects.edges),
         x_part=torch.from_numpy(parts.nodes),
         edge_index_part=torch.from_numpy(parts.edge_links.T.astype(np.int64)),
-        edge_attr_part=torch.from_numpy(parts.edges),
         part_owner=torch.from_numpy(obs["part_owner"].astype(np.int64)),
         mask=torch.from_numpy(np.ascontiguousarray(mask))[None], num_nodes=objects.nodes.shape[0])
 
@@ -76,10 +76,8 @@ def collate(states: list[SceneGraphData]) -> Batch:
     batch = Batch(
         x_obj=torch.cat([s.x_obj for s in states]), wall=torch.cat([s.wall for s in states]),
         edge_index_obj=torch.cat([s.edge_index_obj + o for s, o in zip(states, obj_start.tolist())], dim=1),
-        edge_attr_obj=torch.cat([s.edge_attr_obj for s in states]),
         x_part=torch.cat([s.x_part for s in states]),
         edge_index_part=torch.cat([s.edge_index_part + o for s, o in zip(states, part_start.tolist())], dim=1),
-        edge_attr_part=torch.cat([s.edge_attr_part for s in states]),
         part_owner=torch.cat([s.part_owner + o for s, o in zip(states, obj_start.tolist())]),
         mask=torch.cat([s.mask for s in states]),
         x_obj_batch=torch.repeat_interleave(graphs, n_obj), x_part_batch=torch.repeat_interleave(graphs, n_part))
@@ -97,11 +95,16 @@ class EdgeMeanConv(MessagePassing):
     .. math::
         V_i^{(k+1)} = \frac{1}{N_i} \sum_{(i, j) \in E} f^{(k)}([V_i^{(k)}; V_j^{(k)}; E_{ij}])
 
-    with :math:`f^{(k)}(z) = W_2\,\mathrm{ReLU}(W_1 z + b_1) + b_2` and :math:`E_{ij} = p_i - p_j`.
-    Every node also receives its own message (a self-loop with :math:`E_{ii} = 0`), so a node
-    without neighbours keeps its features. As :math:`W_2` commutes with the mean, the layer
-    applies it after the aggregation, and :math:`W_1` splits into its node and edge blocks,
-    so only additions and the ReLU happen per edge (the same function, far fewer products).
+    with :math:`f^{(k)}(z) = W_2\,\mathrm{ReLU}(W_1 z + b_1) + b_2` and the edge features the
+    difference of the two nodes' positions, :math:`E_{ij} = p_j - p_i` (the environment's,
+    source minus target). Every node also receives its own message (a self-loop with
+    :math:`E_{ii} = 0`), so a node without neighbours keeps its features.
+
+    The layer computes the same function with far fewer products. :math:`W_2` commutes with the
+    mean, so it is applied after the aggregation. :math:`W_1` splits into blocks for
+    :math:`V_i`, :math:`V_j` and :math:`E_{ij}`, and the edge block acts on a difference of
+    positions, :math:`W_e E_{ij} = W_e p_j - W_e p_i`, so it folds into the two node terms.
+    Per edge only an addition and the ReLU remain.
 
     Args:
         in_channels: node feature width.
@@ -109,7 +112,7 @@ class EdgeMeanConv(MessagePassing):
         hidden: the MLP's hidden width.
 
     Shapes:
-        - x: (N, in_channels); edge_index: (2, E); edge_attr: (E, 3)
+        - x: (N, in_channels); edge_index: (2, E); pos: (N, 3) the positions p
         - output: (N, out_channels)
     """
 
@@ -126,17 +129,18 @@ class EdgeMeanConv(MessagePassing):
         for layer in (self.target, self.source, self.edge, self.out):
             layer.reset_parameters()
 
-    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, pos: torch.Tensor) -> torch.Tensor:
         # The message, mean aggregation and update of ``propagate``, called directly: the
         # search runs this layer on small batches thousands of times a step, where the
         # generic dispatch costs more than the arithmetic.
-        edge_index, edge_attr = add_self_loops(edge_index, edge_attr, fill_value=0.0, num_nodes=x.size(0))
+        edge_index, _ = add_self_loops(edge_index, num_nodes=x.size(0))
         source, target = edge_index
-        messages = self.message(self.target(x)[target], self.source(x)[source], edge_attr)
+        moved = self.edge(pos)
+        messages = self.message((self.target(x) - moved)[target], (self.source(x) + moved)[source])
         return self.update(scatter(messages, target, dim=0, dim_size=x.size(0), reduce="mean"))
 
-    def message(self, a_i: torch.Tensor, b_j: torch.Tensor, edge_attr: torch.Tensor) -> torch.Tensor:
-        return torch.relu(a_i + b_j + self.edge(edge_attr))
+    def message(self, a_i: torch.Tensor, b_j: torch.Tensor) -> torch.Tensor:
+        return torch.relu(a_i + b_j)
 
     def update(self, aggregated: torch.Tensor) -> torch.Tensor:
         return self.out(aggregated)
@@ -171,11 +175,11 @@ class HaisorQNet(nn.Module):
         """(N, hidden): every object's features after both graphs' message passing."""
         x = batch.x_part
         for conv in self.part_convs:
-            x = torch.relu(conv(x, batch.edge_index_part, batch.edge_attr_part))
+            x = torch.relu(conv(x, batch.edge_index_part, batch.x_part[:, :3]))
         pooled = scatter(x, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")  # Eq. 7
         x = torch.cat([pooled, batch.x_obj, batch.wall], dim=-1)
         for conv in self.object_convs:
-            x = torch.relu(conv(x, batch.edge_index_obj, batch.edge_attr_obj))
+            x = torch.relu(conv(x, batch.edge_index_obj, batch.x_obj[:, :3]))
         return x
 
     def forward(self, batch: Batch) -> torch.Tensor:

@@ -27,7 +27,7 @@ def test_edge_mean_conv_is_eq_6_on_a_4_node_graph():
         neighbours = [(j, edge_attr[k]) for k, (j, t) in enumerate(edge_index.T.tolist()) if t == i]
         neighbours.append((i, torch.zeros(3)))  # the self-loop
         expected.append(torch.stack([f(torch.cat([x[i], x[j], e])) for j, e in neighbours]).mean(0))
-    out = conv(x, edge_index, edge_attr)
+    out = conv(x, edge_index, p)
     assert out.shape == (4, 7)
     assert torch.allclose(out, torch.stack(expected), atol=1e-5)
 
@@ -50,13 +50,19 @@ def test_eq_10_on_hand_made_numbers():
 
 
 @pytest.fixture(scope="module")
-def states():
+def env_obs():
+    """Observations (with action masks) of three living rooms of different sizes."""
     env = SceneOptEnv(gen="perturbed:designer", room="livingroom", manip="kinematic")
     out = []
     for seed in range(3):
         obs, _ = env.reset(seed=seed)
-        out.append(observation_data(obs, env.action_mask()))
+        out.append((obs, env.action_mask()))
     return out
+
+
+@pytest.fixture(scope="module")
+def states(env_obs):
+    return [observation_data(obs, mask) for obs, mask in env_obs]
 
 
 def test_shapes_masks_and_batching_on_scenes_of_different_sizes(states):
@@ -80,8 +86,8 @@ def test_collate_gives_what_pyg_collation_gives(states):
     ours = collate(states)
     pyg = Batch.from_data_list(states, follow_batch=["x_obj", "x_part"])
     assert ours.num_graphs == pyg.num_graphs == 3
-    for key in ("x_obj", "wall", "edge_index_obj", "edge_attr_obj", "x_part", "edge_index_part", "edge_attr_part",
-                "part_owner", "mask", "x_obj_batch", "x_part_batch"):
+    for key in ("x_obj", "wall", "edge_index_obj", "x_part", "edge_index_part", "part_owner", "mask", "x_obj_batch",
+                "x_part_batch"):
         assert torch.equal(getattr(ours, key), getattr(pyg, key)), key
 
 
@@ -111,6 +117,17 @@ def test_the_factorised_layer_is_eq6_computed_literally():
 
     torch.manual_seed(0)
     conv = EdgeMeanConv(11, 16, 16)
-    x, edge_index, edge_attr = torch.randn(30, 11), torch.randint(0, 30, (2, 80)), torch.randn(80, 3)
+    x, edge_index, pos = torch.randn(30, 11), torch.randint(0, 30, (2, 80)), torch.randn(30, 3)
+    edge_attr = pos[edge_index[0]] - pos[edge_index[1]]
     with torch.no_grad():
-        assert torch.allclose(conv(x, edge_index, edge_attr), literal_eq6(conv, x, edge_index, edge_attr), atol=1e-5)
+        assert torch.allclose(conv(x, edge_index, pos), literal_eq6(conv, x, edge_index, edge_attr), atol=1e-5)
+
+
+def test_the_environments_edge_features_are_the_position_differences_the_network_folds_in(env_obs):
+    # The network reads p from the nodes' first three columns; the environment's edge
+    # features must be p_source − p_target of those columns (to float32 rounding).
+    for obs, _ in env_obs:
+        for graph in (obs["objects"], obs["parts"]):
+            source, target = graph.edge_links.T
+            p = graph.nodes[:, :3]
+            assert np.allclose(graph.edges, p[source] - p[target], atol=1e-6, rtol=0)
