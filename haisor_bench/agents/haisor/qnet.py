@@ -136,11 +136,15 @@ class EdgeMeanConv(MessagePassing):
         edge_index, _ = add_self_loops(edge_index, num_nodes=x.size(0))
         source, target = edge_index
         moved = self.edge(pos)
-        messages = self.message((self.target(x) - moved)[target], (self.source(x) + moved)[source])
+        # index_select, not advanced indexing: the same rows, several times faster on CPU.
+        messages = self.message((self.target(x) - moved).index_select(0, target),
+                                (self.source(x) + moved).index_select(0, source))
         return self.update(scatter(messages, target, dim=0, dim_size=x.size(0), reduce="mean"))
 
     def message(self, a_i: torch.Tensor, b_j: torch.Tensor) -> torch.Tensor:
-        return torch.relu(a_i + b_j)
+        # In place on the freshly gathered (E, hidden) rows: the largest tensors of a forward
+        # pass, where each new allocation costs about as much as the arithmetic.
+        return a_i.add_(b_j).relu_()
 
     def update(self, aggregated: torch.Tensor) -> torch.Tensor:
         return self.out(aggregated)
