@@ -19,7 +19,7 @@ import torch
 from torch import nn
 from torch_geometric.data import Batch, Data
 from torch_geometric.nn import MessagePassing
-from torch_geometric.utils import add_self_loops, scatter
+from torch_geometric.utils import scatter
 
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.manifest import read_checkpoint, write_checkpoint
@@ -133,13 +133,15 @@ class EdgeMeanConv(MessagePassing):
         # The message, mean aggregation and update of ``propagate``, called directly: the
         # search runs this layer on small batches thousands of times a step, where the
         # generic dispatch costs more than the arithmetic.
-        edge_index, _ = add_self_loops(edge_index, num_nodes=x.size(0))
+        n = x.size(0)
         source, target = edge_index
         moved = self.edge(pos)
+        a, b = self.target(x) - moved, self.source(x) + moved
         # index_select, not advanced indexing: the same rows, several times faster on CPU.
-        messages = self.message((self.target(x) - moved).index_select(0, target),
-                                (self.source(x) + moved).index_select(0, source))
-        return self.update(scatter(messages, target, dim=0, dim_size=x.size(0), reduce="mean"))
+        messages = self.message(a.index_select(0, target), b.index_select(0, source))
+        total = scatter(messages, target, dim=0, dim_size=n, reduce="sum") + self.message(a.clone(), b)  # + self-loop
+        count = torch.bincount(target, minlength=n).add_(1).unsqueeze(1)
+        return self.update(total / count)
 
     def message(self, a_i: torch.Tensor, b_j: torch.Tensor) -> torch.Tensor:
         # In place on the freshly gathered (E, hidden) rows: the largest tensors of a forward
