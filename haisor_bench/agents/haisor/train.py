@@ -45,8 +45,9 @@ from haisor_bench.typed import dataclass_from_mapping
 
 SOURCES = ("atiss", "sync2gen", "perturbed:designer")
 HEURISTIC_DEMONSTRATION = ("choice=deepest",)
-"""The heuristic's settings as a demonstrator: its action a function of the state, which
-Eq. 12 can be fitted to (with the random choice, 18,000 updates left the margin loss at c)."""
+"""The heuristic's settings as a demonstrator: its action a function of the state, so that
+Eq. 12 can reach 0. With the random choice its expected value is at least c wherever the
+demonstrator draws among several pairs."""
 
 
 @dataclass(frozen=True)
