@@ -11,11 +11,14 @@ clears whatever an episode leaves behind. An agent may also define ``setup(self,
 called once with the run's room types before the first episode: the place to load
 checkpoints, so that a missing one stops the run before it starts (exit status 2); and
 ``configure_env(self, config) -> config``, the ``EnvConfig`` it acts in (e.g. with the
-action-space extensions of §7.5).
+action-space extensions of §7.5); and ``checkpoints(self, rooms) -> list[Path]``, the files
+it loads for those room types, whose SHA-256 the run's ``config.json`` records beside the
+regressors'.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
@@ -36,3 +39,9 @@ def prepare(agent, rooms: tuple[str, ...], config: EnvConfig) -> EnvConfig:
         agent.setup(rooms)
     configure_env = getattr(agent, "configure_env", None)
     return configure_env(config) if callable(configure_env) else config
+
+
+def agent_checkpoints(agent, rooms: tuple[str, ...]) -> list[Path]:
+    """The files the agent loads for ``rooms`` (its optional ``checkpoints`` hook)."""
+    hook = getattr(agent, "checkpoints", None)
+    return [Path(path) for path in hook(rooms)] if callable(hook) else []

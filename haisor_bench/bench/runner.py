@@ -28,7 +28,9 @@ from pathlib import Path
 from tqdm import tqdm
 
 from haisor_bench import __version__
-from haisor_bench.agents import agent_name, load_agent, make_agent, prepare, resolve_settings, run_episode
+from haisor_bench.agents import (
+    agent_checkpoints, agent_name, load_agent, make_agent, prepare, resolve_settings, run_episode,
+)
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
 from haisor_bench.bench.report import write_report
@@ -82,9 +84,11 @@ class RunContext:
                 self.reward_rationality.regressor(room)
 
     def checkpoints(self) -> dict[str, str]:
-        """SHA-256 of every checkpoint the run uses, by file name."""
+        """SHA-256 of every checkpoint the run uses (the regressors' and the agent's), by file name."""
+        rooms = self.spec.task.rooms
         used = [self.accuracy] + ([self.reward_rationality] if self.spec.task.reward.rationality else [])
-        return {path.name: file_sha256(path) for r in used for path in r.paths(self.spec.task.rooms).values()}
+        paths = [path for r in used for path in r.paths(rooms).values()] + agent_checkpoints(self.agent, rooms)
+        return {path.name: file_sha256(path) for path in paths}
 
     def evaluate(self, scene, seed: int) -> dict:
         task = self.spec.task

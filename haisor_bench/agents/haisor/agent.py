@@ -76,12 +76,19 @@ class HaisorAgent:
         for room in rooms:
             self._network(room)
 
+    def checkpoints(self, rooms: tuple[str, ...]) -> list[Path]:
+        """The Q-network files of ``rooms`` (none for pure MCTS)."""
+        return [self._checkpoint_path(room) for room in rooms] if self.needs_network else []
+
+    def _checkpoint_path(self, room: str) -> Path:
+        given = Path(self.checkpoint) if self.checkpoint else None
+        return given if given is not None and given.suffix == ".pt" else qnet_checkpoint(self.variant, room, given)
+
     def _network(self, room: str) -> QEvaluator | None:
         if not self.needs_network:
             return None
         if room not in self._networks:
-            given = Path(self.checkpoint) if self.checkpoint else None
-            path = given if given is not None and given.suffix == ".pt" else qnet_checkpoint(self.variant, room, given)
+            path = self._checkpoint_path(room)
             net, data = load_qnet(path, f" (train it with: {train_command(self.variant, room)})")
             if data["room_type"] != room:
                 raise InputError(f"{path} was trained on {data['room_type']}s, not {room}s")

@@ -56,3 +56,20 @@ def test_a_missing_checkpoint_names_the_command_that_trains_it(tmp_path):
     assert done.returncode == 2 and done.stderr.count("\n") == 1
     assert "train it with: python -m haisor_bench train haisor --room livingroom" in done.stderr
     assert not (tmp_path / "run" / "results.jsonl").exists()
+
+
+def test_a_run_records_the_hash_of_the_network_it_searched_with(tmp_path):
+    import json
+
+    from haisor_bench.manifest import file_sha256
+
+    torch.manual_seed(0)
+    path = tmp_path / "haisor-livingroom.pt"
+    save_qnet(path, HaisorQNet(QNetConfig(hidden=16, part_hidden=8)), "livingroom", "haisor")
+    done = run_cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--agent-arg", "iterations=2",
+                   "--agent-arg", "rollout=1", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
+                   "--steps", "2", "--manip", "kinematic", "--no-images", "--out", tmp_path / "run")
+    assert done.returncode == 0, done.stderr
+    recorded = json.loads((tmp_path / "run" / "config.json").read_text())["checkpoints"]
+    assert recorded["haisor-livingroom.pt"] == file_sha256(path)
+    assert {"rationality-livingroom-A.pt", "rationality-livingroom-B.pt"} <= set(recorded)
