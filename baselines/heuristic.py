@@ -23,9 +23,9 @@ class HeuristicAgent:
         choice: which pair and which of its objects move. "random": a random pair, a random
             one of its two objects first (the paper's heuristic). "deepest": the pair that
             overlaps most (rule 3's intrusions after every collision), its smaller object
-            first, so the action is a function of the state: a demonstrator for imitation
-            (Eq. 12), whose margin cannot drop below c on states where the demonstrated
-            action is one of several drawn at random.
+            first, so the action is a function of the state: the demonstrator for
+            imitation (Eq. 12), whose loss cannot fall below the margin c on states where
+            the demonstrated action is drawn at random among several.
     """
 
     name = "heuristic"
