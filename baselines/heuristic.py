@@ -66,11 +66,8 @@ class HeuristicAgent:
                 i, j = pairs[k]
                 yield (i, j) if self.rng.random() < 0.5 else (j, i)
             return
-        layout = geo.layout
-        owner = layout.part_owner
-        overlap = np.zeros((layout.n_objects, layout.n_objects))
-        np.add.at(overlap, (owner[:, None], owner[None, :]), geo.inter)
-        volume = np.prod(layout.obj_size, axis=1)
+        overlap = geo.object_overlaps()
+        volume = np.prod(geo.layout.obj_size, axis=1)
         for pairs in (collisions, intrusions):
             for i, j in sorted(pairs, key=lambda p: (-overlap[p], p)):
                 yield (j, i) if volume[j] < volume[i] else (i, j)

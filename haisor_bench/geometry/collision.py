@@ -76,12 +76,18 @@ def prism_overlap(poly_a: np.ndarray, ya: tuple[float, float], poly_b: np.ndarra
     return float(box_overlap_volume(a, len(a), ya[0], ya[1], b, len(b), yb[0], yb[1]))
 
 
-def object_pair_max(inter: np.ndarray, part_start: np.ndarray) -> np.ndarray:
-    """(N, N) largest part-pair intersection volume of each object pair."""
+def object_pair_reduce(inter: np.ndarray, part_start: np.ndarray, ufunc: np.ufunc) -> np.ndarray:
+    """(N, N) the part-pair intersection volumes of each object pair reduced by ``ufunc``
+    (``np.maximum``: the largest; ``np.add``: the total)."""
     if inter.size == 0:
         return np.zeros((len(part_start) - 1,) * 2)
     starts = part_start[:-1]
-    return np.maximum.reduceat(np.maximum.reduceat(inter, starts, axis=0), starts, axis=1)
+    return ufunc.reduceat(ufunc.reduceat(inter, starts, axis=0), starts, axis=1)
+
+
+def object_pair_max(inter: np.ndarray, part_start: np.ndarray) -> np.ndarray:
+    """(N, N) largest part-pair intersection volume of each object pair."""
+    return object_pair_reduce(inter, part_start, np.maximum)
 
 
 def count_object_collisions(inter: np.ndarray, part_start: np.ndarray) -> int:

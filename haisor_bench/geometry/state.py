@@ -95,6 +95,10 @@ class SceneGeometry:
     def colliding_pairs(self) -> list[tuple[int, int]]:
         return col.colliding_pairs(self.inter, self.layout.part_start)
 
+    def object_overlaps(self) -> np.ndarray:
+        """(N, N) total intersection volume of every object pair's parts (m³)."""
+        return col.object_pair_reduce(self.inter, self.layout.part_start, np.add)
+
     def iou(self) -> float:
         """Mean summed part IoU (the collision reward is −80 times this, §5.2 (1))."""
         return col.iou_score(self.inter, self.layout.part_volume)
