@@ -14,8 +14,8 @@ from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WID
 from haisor_bench.geometry.kernels import box_overlap_volume, clip_area, ellipse_hits_convex, polygon_area
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
-    PATH_SAMPLES, REACH, PartTrial, _footprint_hits, body_plan, footprint_clear, grasp_stances, handle_point,
-    openable, part_world_frame, stand_facing, standing_pose,
+    HAND_TURN, PATH_SAMPLES, REACH, PartTrial, _footprint_hits, body_plan, footprint_clear, grasp_stances,
+    handle_inside, handle_point, openable, part_world_frame, stand_facing, standing_pose,
 )
 from haisor_bench.scene.model import Part
 from haisor_bench.spatial import quat_to_matrix
@@ -32,6 +32,8 @@ def reference_trial(layout: Layout, k: int, part: Part, samples: int = PATH_SAMP
     root, facing = standing_pose(handle_w, normal_w)
     if stand_facing(layout, root, facing, k) is None:
         return PartTrial(i, k, False, 0.0, "cannot stand in front of the part")
+    if not handle_inside(layout, handle_w):
+        return PartTrial(i, k, True, 0.0, "cannot reach the handle")
     stance = next(((r, a) for r, a in grasp_stances(handle_w, normal_w) if footprint_clear(layout, r, a, k)), None)
     if stance is None:
         return PartTrial(i, k, True, 0.0, "no room to take the handle")
@@ -55,7 +57,7 @@ def reference_trial(layout: Layout, k: int, part: Part, samples: int = PATH_SAMP
         root, facing = body_plan(part, obj_rot, obj_pos, *stance, q)
         human[s] = root[0], root[1], facing + math.pi / 2  # the long axis runs across the facing
         handles[s] = (obj_rot @ (rot @ handle0 + t) + obj_pos)[[0, 2]]
-    blocked = _first_blocked_reference(polys, n_vertices, heights, human, handles, REACH,
+    blocked = _first_blocked_reference(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
                              HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
                              WALL_TOLERANCE, HUMAN_HEIGHT)
@@ -86,14 +88,15 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, a, b, part_poly, part_y,
+def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, hand_turn, a, b, part_poly, part_y,
                    owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
     """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
     never is). ``plan`` holds the person's planned root and footprint axis angle per
     sample: they follow it while their footprint is clear there, else stay put and pull
     on with the arm. The pull stops when the handle is beyond ``reach`` of where they
-    stand, when the part runs into them, or when it runs deeper into another object's
-    part, or further out of the floor, than it was closed."""
+    stand, when the plan has turned more than ``hand_turn`` past the way they face, when
+    the part runs into them, or when it runs deeper into another object's part, or
+    further out of the floor, than it was closed."""
     nf = floor.shape[0]
     n_parts = part_poly.shape[0]
     closed = np.zeros(n_parts)
@@ -113,7 +116,7 @@ def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, a
         else:
             stuck = True
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
-        if dx * dx + dz * dz > reach * reach:
+        if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
         nv = n_vertices[s]
         poly = polys[s, :nv]

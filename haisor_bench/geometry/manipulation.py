@@ -19,7 +19,10 @@ humanoid by construction:
   goes with it, keeping their grasp: they step back by a drawer's travel and walk an arc
   about a door's hinge; under a lid (a horizontal axis) they stay (``body_plan``). Where
   furniture or a wall is in their way they stop there and pull on with the arm, until the
-  handle is out of reach (``REACH``) or the part runs into them.
+  handle is out of reach (``REACH``), the part runs into them, or a door's handle has
+  turned the hand further than the wrist follows (``HAND_TURN``).
+- **Walls.** A handle behind a wall (outside the floor, the object pushed through it)
+  cannot be taken.
 
 The proxy samples that path and reports, per part, whether the person can stand, and the
 fraction of travel before the part runs deeper into another object or out of the floor,
@@ -38,7 +41,7 @@ from numba import njit
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE
 from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH
 from haisor_bench.geometry.kernels import (
-    box_overlap_volume, clip_area, ellipse_hits_convex, ellipse_inside_polygon, polygon_area,
+    box_overlap_volume, clip_area, ellipse_hits_convex, ellipse_inside_polygon, point_in_polygon, polygon_area,
 )
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.scene.model import Part
@@ -51,6 +54,9 @@ GRASP_DISTANCES = (0.30, 0.37, 0.44, 0.51)  # m from the handle to the root, alo
 GRASP_OFFSETS = (0.12, 0.0, 0.24, -0.12)  # m sideways; positive puts the handle to the right
 PATH_SAMPLES = 40  # samples of the opening path after the closed state
 REACH = 0.6  # m, the farthest the handle may be from the root, horizontally, and still be held
+HAND_TURN = 0.3
+"""rad a door's handle may turn the hand beyond the body once the person stands stuck: the
+humanoid's wrist and arm follow a door no further (its doors stop about where the body does)."""
 STANCE_RADIUS = max(STAND_DISTANCE, *(math.hypot(d, o) for d in GRASP_DISTANCES for o in GRASP_OFFSETS))
 """m, the farthest a standing or grasping root is from the handle."""
 
@@ -228,6 +234,11 @@ def _neighbourhood(layout: Layout, k: int, path: _PartPath, boxes: np.ndarray) -
     return k, len(path.turns), where.tobytes(), np.round(layout.obj_pos[where][:, [0, 2]], 6).tobytes()
 
 
+def handle_inside(layout: Layout, handle: np.ndarray) -> bool:
+    """The handle (world) is over the floor, not behind a wall the object was pushed through."""
+    return bool(point_in_polygon(float(handle[0]), float(handle[2]), layout.floor, layout.floor.shape[0]))
+
+
 def stand_facing(layout: Layout, root: np.ndarray, facing: float, exclude: int) -> float | None:
     """The facing angle at which the person fits at ``root``: square on, else turned a
     quarter (None when neither fits)."""
@@ -314,6 +325,8 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
     root, facing = standing_pose(handle_w, path.normal)
     if stand_facing(layout, root, facing, k) is None:
         return PartTrial(i, k, False, 0.0, "cannot stand in front of the part")
+    if not handle_inside(layout, handle_w):
+        return PartTrial(i, k, True, 0.0, "cannot reach the handle")
     stance = next(((r, a) for r, a in grasp_stances(handle_w, path.normal) if footprint_clear(layout, r, a, k)),
                   None)
     if stance is None:
@@ -330,7 +343,7 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
     else:
         human[:] = rx, rz, facing + math.pi / 2
     handles = np.ascontiguousarray((path.handles + pos)[:, [0, 2]])
-    blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH,
+    blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
                              HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
                              WALL_TOLERANCE, HUMAN_HEIGHT)
@@ -407,14 +420,15 @@ def _footprint_hits(x, z, axis_angle, a, b, part_poly, part_y, exclude, floor, m
 
 
 @njit(cache=True)
-def _first_blocked(polys, n_vertices, heights, plan, handles, reach, a, b, part_poly, part_y,
+def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, a, b, part_poly, part_y,
                    owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
     """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
     never is). ``plan`` holds the person's planned root and footprint axis angle per
     sample: they follow it while their footprint is clear there, else stay put and pull
     on with the arm. The pull stops when the handle is beyond ``reach`` of where they
-    stand, when the part runs into them, or when it runs deeper into another object's
-    part, or further out of the floor, than it was closed."""
+    stand, when the plan has turned more than ``hand_turn`` past the way they face (the
+    hand holding a door turns with it), when the part runs into them, or when it runs
+    deeper into another object's part, or further out of the floor, than it was closed."""
     nf = floor.shape[0]
     n_parts = part_poly.shape[0]
     lo = np.empty((n_parts, 2))  # the other parts' bounding boxes: disjoint ones cannot overlap
@@ -440,7 +454,7 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, a, b, part_
         else:
             stuck = True
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
-        if dx * dx + dz * dz > reach * reach:
+        if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
         nv = n_vertices[s]
         poly = polys[s, :nv]

@@ -35,8 +35,13 @@ def test_free_drawers_and_doors_open_fully(library):
                              ("cabinet", "cabinet-04", (3.0, 4.5), math.pi, (1.0, 0.8, 0.506))])
     result = trials(scene, library)
     assert len(result) == 4 + 3 + 4
+    # The wardrobe's middle door turns about the middle: walking round with it, the person
+    # meets the wardrobe's other door at 65° and holds on for HAND_TURN more. (The humanoid
+    # side-steps there and opens it fully: a known disagreement of the proxy.)
+    middle = result.pop(("wardrobe_1", "link_1"))
+    assert middle.stand_ok and 0.7 <= middle.p < 0.95
     assert all(t.stand_ok and t.p >= 0.95 for t in result.values())
-    assert sum(t.p == 1.0 for t in result.values()) >= 10
+    assert sum(t.p == 1.0 for t in result.values()) >= 9
 
 
 def test_part_facing_a_wall_cannot_be_stood_at(library):
@@ -70,6 +75,40 @@ def test_door_swinging_into_a_neighbour(library):
                              ("cabinet", None, (2.6, 1.7), 0.0, (0.4, 1.0, 0.4))])
     (door,) = trials(scene, library).values()
     assert door.stand_ok and 0.0 < door.p < 1.0
+
+
+def test_a_handle_behind_a_wall_cannot_be_taken(library):
+    # The dresser pushed 0.28 m through the wall at z = 0: its drawer fronts face the room
+    # from 3 cm behind the wall; the person stands in the room, the handles are in the wall.
+    scene = make_scene(BIG, [("dresser", "dresser-01", (3.0, -0.28), 0.0, (0.8, 0.85, 0.506))])
+    result = trials(scene, library)
+    assert len(result) == 4
+    assert all(t.stand_ok and t.p == 0.0 and t.reason == "cannot reach the handle" for t in result.values())
+
+
+def test_a_door_stops_about_where_the_person_walking_its_arc_is_stopped(library, monkeypatch):
+    # The wardrobe's door is hinged at its right edge, 0.1 m from the wall at x = 6: the
+    # person walking round with the handle meets the wall part way. Held still, the hand
+    # turns with the door by HAND_TURN at most; with no limit the door would go on.
+    from haisor_bench.geometry import manipulation
+
+    scene = make_scene(BIG, [("wardrobe", "wardrobe-04", (5.6, 1.0), 0.0, (0.6, 1.9, 0.606))])
+    (door,) = trials(scene, library).values()
+    layout = Layout(scene, library.parts)
+    k = door.part_index
+    part = layout.parts[k]
+    rot, pos, _, _ = manipulation.part_world_frame(layout, k)
+    stance = next(s for s in manipulation.grasp_stances(*manipulation.part_world_frame(layout, k)[2:])
+                  if manipulation.footprint_clear(layout, *s, k))
+    qs = np.linspace(part.joint.closed, part.joint.opened, manipulation.PATH_SAMPLES + 1)
+    stuck = next(q for q in qs if not manipulation.footprint_clear(
+        layout, *manipulation.body_plan(part, rot, pos, *stance, q), k))
+    opened = door.p * part.joint.travel
+    step = part.joint.travel / manipulation.PATH_SAMPLES
+    assert stuck - step <= opened <= stuck + manipulation.HAND_TURN + step
+    monkeypatch.setattr(manipulation, "HAND_TURN", math.inf)
+    (unlimited,) = trials(scene, library).values()
+    assert unlimited.p > door.p
 
 
 def test_a_neighbour_in_no_path_changes_nothing(library):

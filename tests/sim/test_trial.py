@@ -62,6 +62,24 @@ def test_a_door_beside_a_cabinet_stops_part_way(library):
     assert door.stand_ok and 0.0 < door.p < 0.95
 
 
+def test_a_handle_behind_a_wall_cannot_be_reached(library):
+    # The dresser pushed through the wall: its handles are 3 cm inside the wall's box.
+    scene = make_scene(BIG, [("dresser", "dresser-01", (3.0, -0.28), 0.0, (0.8, 0.85, 0.506))])
+    result = trials(scene, library)
+    assert len(result) == 4
+    assert all(t.stand_ok and t.p == 0.0 and t.reason == "cannot reach the handle" for t in result.values())
+
+
+def test_a_door_whose_opener_meets_a_wall_stops_where_the_proxy_says(library):
+    # The wardrobe's hinge 0.1 m from the wall: the humanoid walking round with the door
+    # is stopped by the wall, and the door with it (the proxy's HAND_TURN rule).
+    scene = make_scene(BIG, [("wardrobe", "wardrobe-04", (5.6, 1.0), 0.0, (0.6, 1.9, 0.606))])
+    (door,) = trials(scene, library).values()
+    (proxy,) = kinematic_trials(Layout(scene, library.parts))
+    assert door.stand_ok and 0.2 < door.p < 0.6
+    assert abs(door.p - proxy.p) <= 0.2
+
+
 def test_a_failing_simulation_fails_the_part_not_the_run(library, monkeypatch):
     scene = make_scene(BIG, [DRESSER])
     world = build_world(scene, library)
