@@ -314,3 +314,23 @@ class SceneOptEnv(gym.Env):
         geo = self.geometry
         return {"scene_id": self._scene.id, "steps": self.steps, "collision": geo.collision,
                 "n_obj": geo.n_obj, "n_wall": geo.n_wall, "iou": geo.iou(), "free_space": geo.free_space}
+
+
+def final_rewards(envs: list[SceneOptEnv]) -> list[float]:
+    """The final reward (§5.2) of each state, ``sum(env.final_reward_terms().values())``,
+    with regressor A scoring each room type's states in one batch: what searches over many
+    states call."""
+    values = [sum(env.final_reward_terms(rationality=False).values()) for env in envs]
+    by_room: dict[str, list[int]] = {}
+    for k, env in enumerate(envs):
+        if env.reward_config.rationality:
+            by_room.setdefault(env.room, []).append(k)
+    for room, ks in by_room.items():
+        rationality = envs[ks[0]].rationality
+        if hasattr(rationality, "regressor"):  # the shipped regressors score a batch at once
+            scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
+        else:
+            scores = [rationality(envs[k].geometry.layout, room) for k in ks]
+        for k, p in zip(ks, scores):
+            values[k] += envs[k].reward_config.rationality_weight * float(p)
+    return values

@@ -1,7 +1,11 @@
+import pytest
+
 from baselines.heuristic import HeuristicAgent
 from baselines.random_agent import RandomAgent
+from baselines.sa import SimulatedAnnealingAgent
 from haisor_bench.agents import run_episode
 from haisor_bench.env import SceneOptEnv
+from haisor_bench.errors import InputError
 from tests.conftest import RECT, make_scene
 
 
@@ -64,3 +68,54 @@ def test_the_deepest_choice_moves_the_smaller_object_of_the_deepest_overlap_what
     assert env.geometry.n_obj == 2
     final, _ = episode(HeuristicAgent(choice="deepest"), scene)
     assert final.geometry.collision == 0
+
+
+def test_annealing_separates_a_collision_in_legal_moves_within_the_budget_and_repeats_with_its_seed():
+    # Two overlapping cabinets in an empty room, no regressor: the energy is collision,
+    # free space and manipulation, and the annealing's best state has no collision.
+    scene = make_scene(RECT, [("cabinet", None, (1.5, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("cabinet", None, (1.8, 1.6), 0.0, (1.0, 1.0, 1.0))])
+
+    def run(seed, steps=30):
+        env = SceneOptEnv(scene=scene, steps=steps, manip="kinematic", rationality=lambda layout, room: 0.0)
+        actions = run_episode(env, SimulatedAnnealingAgent(iterations=600), seed).actions
+        return env, actions
+
+    env, actions = run(0)
+    assert env.geometry.collision == 0
+    moves = [a for a in actions if a not in env.stop_actions]
+    assert 0 < len(moves) <= 30 and all(a < env.per_object * env.n_objects for a in moves)
+    assert run(0)[1] == actions
+    # A budget of 2 moves cannot separate them: the plan uses at most 2.
+    tight, tight_actions = run(0, steps=2)
+    assert len(tight_actions) <= 2 and tight.geometry.collision > 0
+
+
+def test_annealing_plays_the_moves_to_the_best_state_it_met():
+    from haisor_bench.env import final_rewards
+
+    scene = make_scene(RECT, [("cabinet", None, (1.5, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("shelf", None, (1.9, 1.5), 0.0, (0.6, 1.0, 0.6)),
+                              ("cabinet", None, (3.2, 2.2), 0.0, (0.6, 1.0, 0.6))])
+    env = SceneOptEnv(scene=scene, manip="kinematic", rationality=lambda layout, room: 0.0)
+    env.reset(seed=1)
+    agent = SimulatedAnnealingAgent(iterations=400)
+    agent.reset(env, 5)
+    start = final_rewards([env])[0]
+    replay = env.clone()
+    for action in agent.plan:
+        assert replay.action_mask()[action] and replay.move(action)
+    assert final_rewards([replay])[0] >= start
+
+
+def test_a_move_and_its_inverse_cancel_in_the_plan():
+    extend = SimulatedAnnealingAgent._extended
+    # Object 0 +x, object 1 +z, object 0 −x: object 0's moves cancel, object 1's stays.
+    assert extend(extend([], 0, 4), 4 + 2, 4) == [0, 6]
+    assert extend([0, 6], 1, 4) == [6]
+    assert extend([0, 6], 3, 4) == [0, 6, 3]  # −z of object 0 does not undo its +x
+
+
+def test_annealing_settings_are_checked():
+    with pytest.raises(InputError):
+        SimulatedAnnealingAgent(cooling=1.5)

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from haisor_bench.agents.haisor.config import SearchConfig
+from haisor_bench.env.scene_opt import final_rewards
 
 QFunction = Callable[[list], np.ndarray]
 """``q(envs) -> (B, A)`` Q-values of environment states, −∞ for illegal actions."""
@@ -244,17 +245,4 @@ def final_values(envs: list, root_collision: int = 0, memo: StateMemo | None = N
 
 def stop_values(envs: list) -> list[float]:
     """The final reward and the potential Φ of each state (``final_values`` but the bonus)."""
-    values = [sum(env.final_reward_terms(rationality=False).values()) + env.potential() for env in envs]
-    scored = [k for k, env in enumerate(envs) if env.reward_config.rationality]
-    by_room: dict[str, list[int]] = {}
-    for k in scored:
-        by_room.setdefault(envs[k].room, []).append(k)
-    for room, ks in by_room.items():
-        rationality = envs[ks[0]].rationality
-        if hasattr(rationality, "regressor"):  # the shipped regressors score a batch at once
-            scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
-        else:
-            scores = [rationality(envs[k].geometry.layout, room) for k in ks]
-        for k, p in zip(ks, scores):
-            values[k] += envs[k].reward_config.rationality_weight * float(p)
-    return values
+    return [value + env.potential() for env, value in zip(envs, final_rewards(envs))]
