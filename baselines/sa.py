@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from haisor_bench.agents.target import PlannedAgent
 from haisor_bench.env import final_rewards
 from haisor_bench.errors import InputError
 
@@ -14,7 +15,7 @@ N_MOVES = 4  # the moves ±x, ±z of Eq. 3; the inverse of move d is d ^ 1
 MAX_BATCH = 32  # proposals valued in one call at most
 
 
-class SimulatedAnnealingAgent:
+class SimulatedAnnealingAgent(PlannedAgent):
     """Simulated annealing over the scene, then the moves that reach its best state.
 
     At ``reset`` it anneals on a copy of the episode's scene: each iteration proposes one
@@ -39,18 +40,7 @@ class SimulatedAnnealingAgent:
             raise InputError("agent 'sa': iterations ≥ 0, t0 > 0, 0 < cooling ≤ 1 and cooling_every ≥ 1")
         self.iterations, self.t0, self.cooling, self.cooling_every = iterations, t0, cooling, cooling_every
 
-    def reset(self, env, seed: int) -> None:
-        self.rng = np.random.default_rng(seed)
-        self.plan = self.anneal(env)
-        self.played = 0
-
-    def act(self, env) -> int:
-        if self.played < len(self.plan):
-            self.played += 1
-            return self.plan[self.played - 1]
-        return env.stop_actions[0]
-
-    def anneal(self, env) -> list[int]:
+    def plan(self, env, rng: np.random.Generator) -> list[int]:
         """The moves from ``env``'s state to the best state the annealing meets.
 
         Regressor A scores a batch of states in about the time of one, so proposals are
@@ -73,7 +63,7 @@ class SimulatedAnnealingAgent:
             chain = acceptance >= 0.5
             wait = 1 / max(1 - acceptance if chain else acceptance, 1 / MAX_BATCH)
             size = int(min(MAX_BATCH, self.iterations - it, round(wait)))
-            candidates, over_budget = self._speculate(state, path, size, budget, chain)
+            candidates, over_budget = self._speculate(state, path, size, budget, chain, rng)
             if not candidates and not over_budget:
                 break  # nothing can move
             valued = [c for _, _, c in candidates if c is not None]
@@ -86,7 +76,7 @@ class SimulatedAnnealingAgent:
                 e = next(energies)
                 temperature = self.t0 * self.cooling ** ((it + used) // self.cooling_every)
                 used += 1
-                if e <= energy or self.rng.random() < math.exp((energy - e) / temperature):
+                if e <= energy or rng.random() < math.exp((energy - e) / temperature):
                     accepted += 1
                     state, energy, path = candidate, e, new_path
                     if energy < best:
@@ -101,14 +91,14 @@ class SimulatedAnnealingAgent:
             it += max(used, 1)
         return best_path
 
-    def _speculate(self, state, path: list[int], size: int, budget: int, chain: bool):
+    def _speculate(self, state, path: list[int], size: int, budget: int, chain: bool, rng):
         """Up to ``size`` proposals as (action, path after it, state after it): a chain, each
         from the previous one's state, or all from ``state``, with (action, None, None) for
         one beyond the step budget. A chain stops before such a proposal and says so."""
         out = []
         here, here_path = state, path
         for _ in range(size):
-            action = self._proposal(here)
+            action = self._proposal(here, rng)
             if action is None:
                 return out, False
             new_path = self._extended(here_path, action, state.per_object)
@@ -124,13 +114,13 @@ class SimulatedAnnealingAgent:
                 here, here_path = candidate, new_path
         return out, False
 
-    def _proposal(self, env) -> int | None:
+    def _proposal(self, env, rng) -> int | None:
         """A random legal move of a random object (None when no object can move)."""
         mask = env.action_mask()[: env.per_object * env.n_objects].reshape(env.n_objects, env.per_object)
         moves = np.flatnonzero(mask[:, :N_MOVES].ravel())
         if not len(moves):
             return None
-        i, d = divmod(int(self.rng.choice(moves)), N_MOVES)
+        i, d = divmod(int(rng.choice(moves)), N_MOVES)
         return i * env.per_object + d
 
     @staticmethod

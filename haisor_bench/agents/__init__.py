@@ -1,6 +1,6 @@
 """The agent plug-in API: what an agent is (``base``), where agents are found
-(``registry``), how their settings are typed (``settings``) and the one episode loop
-(``episode``)."""
+(``registry``), how their settings are typed (``settings``), the one episode loop
+(``episode``), and agents that plan their episode or walk to a target layout (``target``)."""
 
 from haisor_bench.agents.base import Agent, agent_checkpoints, prepare
 from haisor_bench.agents.episode import Episode, Step, run_episode
@@ -10,7 +10,9 @@ from haisor_bench.agents.registry import (
 from haisor_bench.agents.settings import (
     Setting, agent_settings, describe_settings, make_agent, parse_agent_args, resolve_settings,
 )
+from haisor_bench.agents.target import PlannedAgent, TargetLayoutAgent, moves_toward
 
-__all__ = ["AGENTS", "ENTRY_POINT_GROUP", "Agent", "Episode", "Setting", "Step", "agent_checkpoints", "agent_name",
-           "agent_settings", "available_agents", "describe_settings", "load_agent", "make_agent", "parse_agent_args",
-           "prepare", "register_agent", "resolve_settings", "run_episode"]
+__all__ = ["AGENTS", "ENTRY_POINT_GROUP", "Agent", "Episode", "PlannedAgent", "Setting", "Step", "TargetLayoutAgent",
+           "agent_checkpoints", "agent_name", "agent_settings", "available_agents", "describe_settings", "load_agent",
+           "make_agent", "moves_toward", "parse_agent_args", "prepare", "register_agent", "resolve_settings",
+           "run_episode"]

@@ -1,4 +1,5 @@
 import pytest
+import torch
 
 from baselines.heuristic import HeuristicAgent
 from baselines.random_agent import RandomAgent
@@ -103,7 +104,7 @@ def test_annealing_plays_the_moves_to_the_best_state_it_met():
     agent.reset(env, 5)
     start = final_rewards([env])[0]
     replay = env.clone()
-    for action in agent.plan:
+    for action in agent.actions:
         assert replay.action_mask()[action] and replay.move(action)
     assert final_rewards([replay])[0] >= start
 
@@ -119,3 +120,44 @@ def test_a_move_and_its_inverse_cancel_in_the_plan():
 def test_annealing_settings_are_checked():
     with pytest.raises(InputError):
         SimulatedAnnealingAgent(cooling=1.5)
+
+
+def test_sync2gen_opt_terms_on_hand_made_numbers():
+    from baselines.sync2gen_opt import HUMAN_PASSAGE, _LayoutTerms
+    from haisor_bench.assets import AssetLibrary
+    from haisor_bench.geometry import Layout
+
+    def energy(objects, weights):
+        layout = Layout(make_scene(RECT, objects), AssetLibrary.bundled().parts)
+        t = torch.tensor(layout.obj_pos[:, [0, 2]], requires_grad=True)
+        return _LayoutTerms(layout, *weights)(t).item()
+
+    # Overlapping 0.2 m × 1 m: the collision term is w_c × 0.2 m².
+    overlap = [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)), ("cabinet", None, (1.8, 1.5), 0.0, (1.0, 1.0, 1.0))]
+    assert energy(overlap, (100.0, 0.0, 0.0)) == pytest.approx(100 * 0.2)
+    # 0.3 m apart, narrower than a passage: w_f × g (c − g).
+    gap = [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)), ("cabinet", None, (2.3, 1.5), 0.0, (1.0, 1.0, 1.0))]
+    assert energy(gap, (0.0, 0.0, 10.0)) == pytest.approx(10 * 0.3 * (HUMAN_PASSAGE - 0.3), rel=1e-4)
+    # Two corners 0.1 m through the wall at x = 0: w_w × 2 × 0.1².
+    wall = [("cabinet", None, (0.4, 1.5), 0.0, (1.0, 1.0, 1.0))]
+    assert energy(wall, (0.0, 100.0, 0.0)) == pytest.approx(100 * 2 * 0.01, rel=1e-4)
+    # A shelf above a low table: their heights do not meet, no collision.
+    stacked = [("coffee_table", None, (1.0, 1.5), 0.0, (1.0, 0.4, 1.0)),
+               ("shelf", None, (1.0, 1.5), 0.0, (1.0, 0.4, 1.0), 1.5)]
+    assert energy(stacked, (100.0, 0.0, 0.0)) == 0.0
+
+
+def test_sync2gen_opt_resolves_collisions_of_a_generated_room_with_legal_moves():
+    from baselines.sync2gen_opt import Sync2GenOptAgent
+
+    env = SceneOptEnv(gen="sync2gen", room="livingroom", manip="kinematic")
+    env.reset(seed=3)
+    before = env.geometry.collision
+    agent = Sync2GenOptAgent()
+    steps = run_episode(env, agent, 3).steps
+    assert before > 0 and env.geometry.collision < before
+    assert 0 < len(agent.actions) <= 80 and not any(step.illegal for step in steps)
+    again = Sync2GenOptAgent()
+    env.reset(seed=3)
+    again.reset(env, 3)
+    assert again.actions == agent.actions
