@@ -17,6 +17,7 @@ import hashlib
 import json
 import os
 import platform
+import re
 import sys
 import traceback
 import zlib
@@ -193,6 +194,11 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     bar.close()
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
     return out
+
+
+def slug(text: str) -> str:
+    """A directory name from agent and task names, which may hold ``module:Class`` or a path."""
+    return re.sub(r"[^A-Za-z0-9._-]+", ".", text).strip(".")
 
 
 def read_rows(out: Path) -> list[dict]:

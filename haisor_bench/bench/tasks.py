@@ -89,8 +89,18 @@ def tasks_dir() -> Path:
 def _discover() -> Registry[Path]:
     registry: Registry[Path] = Registry("task")
     for path in sorted(tasks_dir().glob("*.toml")):
-        registry.add(path.stem, path, _description(path))
+        if not _is_suite_file(path):
+            registry.add(path.stem, path, _description(path))
     return registry
+
+
+def _is_suite_file(path: Path) -> bool:
+    """A suite (``bench.suites``) rather than a task: its ``[suite]`` table says so. An
+    unreadable file counts as a task, whose loading reports what is wrong."""
+    try:
+        return "suite" in tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return False
 
 
 def _description(path: Path) -> str:
@@ -114,6 +124,7 @@ def load_task(spec: str | Path) -> Task:
 
 
 def available_tasks() -> dict[str, str]:
+    """The task files of ``tasks/`` (suites apart) and their first comment lines."""
     registry = _discover()
     return {name: registry.description(name) for name in registry}
 

@@ -12,9 +12,10 @@ from haisor_bench.env import EnvConfig
 from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
 
 
-def add_agent_options(parser) -> None:
-    parser.add_argument("--agent", required=True, metavar="NAME",
-                        help="a registered agent (see `agents`) or package.module:ClassName")
+def add_agent_options(parser, required: bool = True) -> None:
+    parser.add_argument("--agent", required=required, metavar="NAME",
+                        help="a registered agent (see `agents`) or package.module:ClassName"
+                        + ("" if required else " (a suite names its own)"))
     parser.add_argument("--agent-arg", action="append", default=[], metavar="KEY=VALUE",
                         help="a setting of the agent, repeatable (`agents NAME` lists them)")
 

@@ -1,22 +1,24 @@
-"""``run``: a benchmark run of one agent on a task."""
+"""``run``: a benchmark run of one agent on a task, or of a suite (agents × tasks)."""
 
 from __future__ import annotations
 
-import re
 import sys
 from pathlib import Path
 
 from haisor_bench.agents import parse_agent_args
 from haisor_bench.bench import RunSpec, Task, failed_rows, load_task, override, read_rows, run_benchmark
+from haisor_bench.bench.runner import slug
+from haisor_bench.bench.suites import is_suite, load_suite, run_suite
 from haisor_bench.bench.executors import BACKENDS, make_executor
 from haisor_bench.cli.common import add_agent_options, add_assets_option, add_checkpoints_option, add_env_options
+from haisor_bench.errors import InputError
 from haisor_bench.scene import ROOM_TYPES
 
 DEFAULTS = Task()
 
 
 def configure(parser) -> None:
-    add_agent_options(parser)
+    add_agent_options(parser, required=False)
     parser.add_argument("--gen", default=None, metavar="NAME", help=f"scene source (default: {DEFAULTS.generator})")
     parser.add_argument("--room", choices=ROOM_TYPES, default=None,
                         help="one room type (default: both)")
@@ -26,7 +28,8 @@ def configure(parser) -> None:
                         help=f"seed of scenes and episodes (default: {DEFAULTS.seed})")
     add_env_options(parser, override=True)
     parser.add_argument("--task", default=None, metavar="FILE",
-                        help="a task file, or the name of one in tasks/; options given here override it")
+                        help="a task or suite file, or the name of one in tasks/ (table1, table3: the paper's "
+                             "Tables 1 and 3); options given here override it")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/AGENT-TASK-seedS)")
     parser.add_argument("--workers", type=int, default=1, help="parallel workers (default: 1)")
@@ -41,13 +44,17 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    if args.task and is_suite(args.task):
+        return _run_suite(args)
+    if not args.agent:
+        raise InputError("run needs --agent NAME (or a suite: --task table1)")
     task = load_task(args.task) if args.task else DEFAULTS
     task = override(task, generator=args.gen, rooms=(args.room,) if args.room else None, scenes=args.scenes,
                     seed=args.seed, steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
                     agent=parse_agent_args(args.agent_arg) or None)
     if not args.task:
         task = override(task, name=f"{task.generator}-{'-'.join(task.rooms) if args.room else 'all'}")
-    out = args.out or Path("runs") / _slug(f"{args.agent}-{task.name}-seed{task.seed}")
+    out = args.out or Path("runs") / slug(f"{args.agent}-{task.name}-seed{task.seed}")
     spec = RunSpec(task=task, agent=args.agent, out=out, assets=str(args.assets) if args.assets else None,
                    checkpoints=str(args.checkpoints) if args.checkpoints else None,
                    images=not args.no_images)
@@ -55,14 +62,30 @@ def run(args) -> int:
     run_benchmark(spec, executor, resume=args.resume, command=args.command_line)
     print((out / "report.md").read_text(encoding="utf-8"))
     print(f"results in {out}")
-    failed = failed_rows(read_rows(out))
-    if failed:
-        print(f"{len(failed)} scene runs failed (status \"failed\" in {out / 'results.jsonl'}; tracebacks in "
-              f"{out / 'errors'})", file=sys.stderr)
-        return 3
-    return 0
+    return _failures([out])
 
 
-def _slug(text: str) -> str:
-    """A directory name from agent and task names, which may hold ``module:Class`` or a path."""
-    return re.sub(r"[^A-Za-z0-9._-]+", ".", text).strip(".")
+def _run_suite(args) -> int:
+    given = [flag for flag, value in (("--agent", args.agent), ("--agent-arg", args.agent_arg), ("--gen", args.gen),
+                                      ("--room", args.room)) if value]
+    if given:
+        raise InputError(f"{args.task} is a suite, which names its agents and tasks: drop {', '.join(given)}")
+    suite = load_suite(args.task).with_tasks(scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,
+                                             free_space_sampling=args.free_space_sampling)
+    out = args.out or Path("runs") / slug(f"{suite.name}-seed{suite.tasks[0].seed}")
+    executor = make_executor(args.backend, args.workers, args.address)
+    run_suite(suite, out, executor, resume=args.resume, command=args.command_line,
+              assets=str(args.assets) if args.assets else None,
+              checkpoints=str(args.checkpoints) if args.checkpoints else None, images=not args.no_images)
+    print((out / "report.md").read_text(encoding="utf-8"))
+    print(f"results in {out}")
+    return _failures([run_dir for _, _, run_dir in suite.runs(out)])
+
+
+def _failures(run_dirs: list[Path]) -> int:
+    failed = [(d, len(failed_rows(read_rows(d)))) for d in run_dirs]
+    for run_dir, n in failed:
+        if n:
+            print(f"{n} scene runs failed (status \"failed\" in {run_dir / 'results.jsonl'}; tracebacks in "
+                  f"{run_dir / 'errors'})", file=sys.stderr)
+    return 3 if any(n for _, n in failed) else 0

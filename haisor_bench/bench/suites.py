@@ -1,0 +1,146 @@
+"""Suites: several agents on several tasks, in one run directory (the paper's Tables 1 and 3).
+
+A suite file is TOML in ``tasks/`` with a ``[suite]`` table: ``tasks`` (task files or
+names in ``tasks/``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``,
+which override every task's; ``[agents.NAME]`` tables hold an agent's settings. Every agent
+sees the same scenes and episode seeds of a task. The run directory holds ``suite.json``,
+one run directory per task and agent (``TASK/AGENT/``, as ``run`` writes them) and
+``report.md``, one table per task.
+"""
+
+from __future__ import annotations
+
+import json
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from haisor_bench.bench.executors import Executor
+from haisor_bench.bench.report import merge_runs, table1
+from haisor_bench.bench.runner import RunSpec, read_rows, run_benchmark, slug
+from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
+from haisor_bench.errors import InputError
+from haisor_bench.scene.io import write_text_atomic
+
+
+@dataclass(frozen=True)
+class Suite:
+    """Agents × tasks."""
+
+    name: str
+    tasks: tuple[Task, ...]
+    agents: tuple[str, ...]
+    settings: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """Each agent's settings (its ``[agents.NAME]`` table)."""
+
+    def with_tasks(self, **changes) -> Suite:
+        """The suite with ``override(task, **changes)`` applied to every task."""
+        return replace(self, tasks=tuple(override(t, **changes) for t in self.tasks))
+
+    def runs(self, out: Path) -> list[tuple[Task, str, Path]]:
+        """(task with the agent's settings, agent, run directory) of every run, task by task."""
+        return [(override(task, agent=self.settings.get(agent) or None), agent, out / task.name / slug(agent))
+                for task in self.tasks for agent in self.agents]
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "tasks": [t.to_dict() for t in self.tasks], "agents": list(self.agents),
+                "settings": self.settings}
+
+
+def is_suite(spec: str | Path) -> bool:
+    """Whether ``spec`` (a path or a name in ``tasks/``) is a suite file."""
+    path = _path(spec)
+    return path is not None and "suite" in _read(path)
+
+
+def load_suite(spec: str | Path) -> Suite:
+    path = _path(spec)
+    if path is None:
+        raise InputError(f"no suite file {spec!r}")
+    data = _read(path)
+    body = data.pop("suite", None)
+    agents_tables = data.pop("agents", {})
+    source = str(path)
+    if data:
+        raise InputError(f"{source}: unknown key {next(iter(data))!r} (a suite has [suite] and [agents.NAME])")
+    if not isinstance(body, dict):
+        raise InputError(f"{source}: [suite] must be a table")
+    unknown = set(body) - {"tasks", "agents", "scenes", "seed"}
+    if unknown:
+        raise InputError(f"{source}: [suite]: unknown key {min(unknown)!r} (known: tasks, agents, scenes, seed)")
+    names, agents = body.get("tasks"), body.get("agents")
+    if not names or not agents or not all(isinstance(x, str) for x in [*names, *agents]):
+        raise InputError(f"{source}: [suite] needs tasks and agents, lists of names")
+    if not isinstance(agents_tables, dict) or not all(isinstance(v, dict) for v in agents_tables.values()):
+        raise InputError(f"{source}: [agents.NAME] must be tables of settings")
+    stray = set(agents_tables) - set(agents)
+    if stray:
+        raise InputError(f"{source}: settings for {min(stray)!r}, which is not one of the suite's agents")
+    tasks = tuple(load_task(_beside(path, name)) for name in names)
+    suite = Suite(path.stem, tasks, tuple(agents), dict(agents_tables))
+    return suite.with_tasks(scenes=body.get("scenes"), seed=body.get("seed"))
+
+
+def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume: bool = False,
+              show_progress: bool = True, command: list[str] | None = None, **spec_options) -> Path:
+    """Run every agent of ``suite`` on every task into ``out``; ``resume`` continues it.
+    ``spec_options`` go to every ``RunSpec`` (assets, images, checkpoints)."""
+    runs = suite.runs(out)
+    config = {"suite": suite.to_dict(), "command": command or []}
+    saved = out / "suite.json"
+    if saved.exists():
+        if not resume:
+            raise InputError(f"{out}: holds a suite run already; --resume continues it, or choose another --out")
+        if json.loads(saved.read_text(encoding="utf-8"))["suite"] != config["suite"]:
+            raise InputError(f"{out}: --resume with another suite (tasks, agents, scenes or seed) than the one there")
+    elif resume:
+        raise InputError(f"{out}: no suite run to resume there")
+    else:
+        started = [d for _, _, d in runs if (d / "results.jsonl").exists()]
+        if started:
+            raise InputError(f"{started[0]}: holds results that are not of a suite run; choose another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(saved, json.dumps(config, indent=2) + "\n")
+    for task, agent, run_dir in runs:
+        run_benchmark(RunSpec(task=task, agent=agent, out=run_dir, **spec_options), executor,
+                      resume=(run_dir / "results.jsonl").exists(), show_progress=show_progress, command=command)
+    write_suite_report(suite, out)
+    return out
+
+
+def write_suite_report(suite: Suite, out: Path) -> None:
+    text = [f"# Suite {suite.name}", ""]
+    for task in suite.tasks:
+        sources = [(run_dir, read_rows(run_dir)) for t, _, run_dir in suite.runs(out) if t.name == task.name]
+        rooms = ", ".join(task.rooms)
+        text += [f"## {task.name}", "", (f"{task.generator}, {rooms}: {task.scenes} scenes each, seed {task.seed}, "
+                                         f"{task.env.steps} steps, manipulation by {task.env.manip}."),
+                 "", table1(merge_runs(sources)), ""]
+    write_text_atomic(out / "report.md", "\n".join(text))
+
+
+def available_suites() -> list[str]:
+    """The suite files of ``tasks/``."""
+    return sorted(p.stem for p in tasks_dir().glob("*.toml") if is_suite(p))
+
+
+def _path(spec: str | Path) -> Path | None:
+    path = Path(spec)
+    if path.is_file():
+        return path
+    named = tasks_dir() / f"{spec}.toml"
+    return named if named.is_file() else None
+
+
+def _beside(suite_path: Path, name: str) -> Path | str:
+    """A suite's task: a file beside the suite file, else a name in ``tasks/``."""
+    near = suite_path.parent / (name if name.endswith(".toml") else f"{name}.toml")
+    return near if near.is_file() else name
+
+
+def _read(path: Path) -> dict:
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"{path}: cannot read: {exc}") from None
