@@ -138,17 +138,18 @@ def test_report_merges_runs(tmp_path):
     result = run_cli("report", a, b, "--out", tmp_path / "r")
     assert result.returncode == 0, result.stderr
     text = (tmp_path / "r" / "report.md").read_text()
-    lines = [line for line in text.splitlines() if line.startswith("| ")]
+    table = text[text.index("## perturbed:designer"):text.index("## Leaderboard")]
+    lines = [line for line in table.splitlines() if line.startswith("| ")]
     assert [line.split(" | ")[0] for line in lines[1:]] == ["| Original (input)", "| heuristic", "| random"]
-    assert "2 bedrooms, 2 living rooms" in text
+    assert "⚠" in table  # 2 scenes a cell
     assert run_cli("report", tmp_path / "nope").returncode == 2
 
 
 def test_default_run_directories_are_plain_names():
-    from haisor_bench.cli.run_cmd import _slug
+    from haisor_bench.bench.runner import slug
 
-    assert _slug("heuristic-perturbed:designer-all-seed0") == "heuristic-perturbed.designer-all-seed0"
-    assert "/" not in _slug("pkg.mod:Agent-3dfront:/data/rooms-all-seed1")
+    assert slug("heuristic-perturbed:designer-all-seed0") == "heuristic-perturbed.designer-all-seed0"
+    assert "/" not in slug("pkg.mod:Agent-3dfront:/data/rooms-all-seed1")
 
 
 def test_a_scene_too_large_for_the_action_space_is_bad_input(tmp_path):

@@ -1,0 +1,225 @@
+"""The report of several runs: Markdown, a self-contained HTML page, figures and the tidy CSV.
+
+The paper's Table 1 layout per generator (mean and 95% bootstrap interval, best value bold,
+a warning where a cell has fewer than ``FEW_SCENES`` scenes), the leaderboard (mean rank over
+the cells and metrics), paired per-scene differences against the input and a reference
+agent with Wilcoxon signed-rank tests, bar charts per metric, before/after pictures of a
+few scenes per cell, failed scenes and illegal actions, and what produced every run.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+from pathlib import Path
+
+import cv2
+import matplotlib
+import numpy as np
+import pandas as pd
+
+from haisor_bench.bench.report import ROOM_TITLES
+from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
+from haisor_bench.errors import InputError
+from haisor_bench.metrics import table_metrics
+from haisor_bench.scene.io import write_text_atomic
+
+FEW_SCENES = 10
+"""A cell with fewer scenes is marked: its interval says little."""
+SIGNIFICANT = 0.05
+PICTURES_PER_CELL = 2
+
+
+def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference: str | None = None,
+                      allow_mixed: bool = False) -> list[Path]:
+    """Write ``report.md``, ``report.html``, ``results.csv`` and ``figures/`` into ``out``
+    from the tidy rows ``df`` of the runs in ``paths``; returns the files written."""
+    problems = mismatches(df)
+    if problems and not allow_mixed:
+        raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
+    out.mkdir(parents=True, exist_ok=True)
+    table = cells(df)
+    agents = ["input"] + [a for a in dict.fromkeys(df["agent"]) if a != "input"]
+    reference = reference or (agents[-1] if len(agents) > 1 else None)
+    if reference is not None and reference not in agents:
+        raise InputError(f"--reference {reference!r} is none of the runs' agents ({', '.join(agents)})")
+    board = leaderboard(table)
+    against_input = paired(df, "input")
+    against_reference = paired(df, reference) if reference not in (None, "input") else None
+    figures = _bar_charts(table, agents, out / "figures")
+    csv = out / "results.csv"
+    df.to_csv(csv, index=False)
+    runs = run_folders(paths)
+
+    md = [f"# {title}", ""]
+    if problems:
+        md += ["**Mixed runs** (reported with --allow-mixed): " + "; ".join(problems), ""]
+    md += [_intro(df), ""]
+    for generator in dict.fromkeys(df["generator"]):
+        md += [f"## {generator}", "", _table(table, generator, agents), ""]
+    md += ["## Leaderboard", "", "Mean rank over every generator, room and metric cell (1 the best).", "",
+           _markdown(board.assign(mean_rank=board["mean_rank"].round(2)), ["agent", "mean_rank", "cells"]), ""]
+    md += ["## Against the input", "", _paired_table(against_input), ""]
+    if against_reference is not None:
+        md += [f"## Against {reference}", "", _paired_table(against_reference), ""]
+    md += ["## Failed scenes and illegal actions", "", _failures(df), ""]
+    md += ["## Figures", ""] + [f"![{p.stem}](figures/{p.name})" for p in figures] + [""]
+    md += ["## Runs", "", _provenance(runs), "", f"Per-scene rows: [{csv.name}]({csv.name}).", ""]
+    report = out / "report.md"
+    write_text_atomic(report, "\n".join(md))
+    page = out / "report.html"
+    write_text_atomic(page, _html(title, "\n".join(md), figures, _pictures(df, agents)))
+    return [report, page, csv, *figures]
+
+
+def _intro(df: pd.DataFrame) -> str:
+    manip = ", ".join(sorted(map(str, df["manip"].dropna().unique())))
+    return (f"Mean [95% bootstrap interval] over the scenes of each cell; manipulation measured by {manip}; "
+            f"accuracy is 100 × regressor B's score. **Bold**: the best agent of a column. "
+            f"⚠: fewer than {FEW_SCENES} scenes. Significance: Wilcoxon signed-rank on per-scene "
+            f"differences, * where p < {SIGNIFICANT}.")
+
+
+def _table(table: pd.DataFrame, generator: str, agents: list[str]) -> str:
+    metrics = table_metrics()
+    mine = table[table["generator"] == generator]
+    rooms = [r for r in ROOM_TITLES if (mine["room_type"] == r).any()]
+    head = ["Agent"] + [f"{ROOM_TITLES[r]}: {m.heading}" for r in rooms for m in metrics]
+    best = {}
+    for room in rooms:
+        for m in metrics:
+            col = mine[(mine["room_type"] == room) & (mine["metric"] == m.name)].dropna(subset=["mean"])
+            if len(col):
+                best[room, m.name] = (col["mean"].max() if m.better == "higher" else col["mean"].min())
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for agent in agents:
+        row = mine[mine["agent"] == agent]
+        if row.empty:
+            continue
+        cells_ = ["Original (input)" if agent == "input" else agent]
+        for room in rooms:
+            for m in metrics:
+                hit = row[(row["room_type"] == room) & (row["metric"] == m.name)]
+                if hit.empty or hit["n"].iloc[0] == 0:
+                    cells_.append("n/a")
+                    continue
+                r = hit.iloc[0]
+                text = f"{r['mean']:.{m.digits}f} [{r['lo']:.{m.digits}f}, {r['hi']:.{m.digits}f}]"
+                if math.isclose(r["mean"], best[room, m.name]):
+                    text = f"**{text}**"
+                cells_.append(text + (" ⚠" if r["n"] < FEW_SCENES else ""))
+        lines.append("| " + " | ".join(cells_) + " |")
+    return "\n".join(lines)
+
+
+def _paired_table(pairs: pd.DataFrame) -> str:
+    if pairs.empty:
+        return "No pairs."
+    digits = {m.name: m.digits for m in table_metrics()}
+    shown = pairs.assign(value=[
+        "n/a" if not r.pairs else f"{r.difference:+.{digits[r.metric] + 1}f}"
+        + (f" (p {r.p:.2g}{'*' if r.p < SIGNIFICANT else ''})" if r.p is not None and not pd.isna(r.p) else "")
+        for r in pairs.itertuples()])
+    wide = shown.pivot_table(index=["generator", "room_type", "agent"], columns="metric", values="value",
+                             aggfunc="first", sort=False).reset_index()
+    columns = ["generator", "room_type", "agent"] + [m.name for m in table_metrics() if m.name in wide]
+    return f"{pairs['reference'].iloc[0]} subtracted; mean per-scene difference (Wilcoxon p).\n\n" + \
+        _markdown(wide, columns)
+
+
+def _failures(df: pd.DataFrame) -> str:
+    rows = df[df["agent"] != "input"]
+    counts = rows.groupby(["generator", "room_type", "agent"], sort=False).agg(
+        scenes=("scene_id", "count"), failed=("status", lambda s: int((s == "failed").sum())),
+        illegal_actions=("illegal_actions", lambda s: int(pd.to_numeric(s, errors="coerce").fillna(0).sum())))
+    return _markdown(counts.reset_index(), ["generator", "room_type", "agent", "scenes", "failed", "illegal_actions"])
+
+
+def _provenance(runs: list[Path]) -> str:
+    lines = []
+    for run in runs:
+        config = json.loads((run / "config.json").read_text(encoding="utf-8"))
+        command = " ".join(config.get("command") or []) or "(not recorded)"
+        versions = ", ".join(f"{k} {v}" for k, v in config.get("versions", {}).items() if v)
+        hashes = ", ".join(f"{Path(k).name} {str(v)[:12]}…" for k, v in (config.get("checkpoints") or {}).items())
+        lines.append(f"- `{run}`: `{command}`; {versions}" + (f"; checkpoints {hashes}" if hashes else ""))
+    return "\n".join(lines)
+
+
+def _markdown(frame: pd.DataFrame, columns: list[str]) -> str:
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for _, row in frame.iterrows():
+        lines.append("| " + " | ".join(str(row[c]) for c in columns) + " |")
+    return "\n".join(lines)
+
+
+def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path) -> list[Path]:
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder.mkdir(parents=True, exist_ok=True)
+    groups = list(dict.fromkeys(zip(table["generator"], table["room_type"])))
+    paths = []
+    for m in table_metrics():
+        fig, ax = plt.subplots(figsize=(1.6 + 1.4 * len(groups), 3.2))
+        width = 0.8 / max(1, len(agents))
+        for k, agent in enumerate(agents):
+            mine = table[(table["agent"] == agent) & (table["metric"] == m.name)].set_index(["generator", "room_type"])
+            means = np.array([mine["mean"].get(g, np.nan) for g in groups], dtype=float)
+            lo = np.array([mine["lo"].get(g, np.nan) for g in groups], dtype=float)
+            hi = np.array([mine["hi"].get(g, np.nan) for g in groups], dtype=float)
+            x = np.arange(len(groups)) + (k - (len(agents) - 1) / 2) * width
+            ax.bar(x, means, width, yerr=np.nan_to_num(np.vstack([means - lo, hi - means])), label=agent, capsize=2)
+        ax.set_xticks(np.arange(len(groups)), [f"{g}\n{ROOM_TITLES[r].lower()}" for g, r in groups], fontsize=8)
+        ax.set_title(m.heading)
+        ax.legend(fontsize=7, ncol=2)
+        fig.tight_layout()
+        path = folder / f"{m.name}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def _pictures(df: pd.DataFrame, agents: list[str]) -> list[tuple[str, str, list[tuple[str, str]]]]:
+    """(cell title, scene id, [(agent, base64 PNG of its before/after picture)]) for the
+    first scenes of every cell that every agent's run drew."""
+    out = []
+    ran = df[(df["agent"] != "input") & (df["status"] == "ok")]
+    for (generator, room), group in ran.groupby(["generator", "room_type"], sort=False):
+        for scene in list(dict.fromkeys(group["scene_id"]))[:PICTURES_PER_CELL]:
+            shots = []
+            for agent in agents[1:]:
+                hit = group[(group["agent"] == agent) & (group["scene_id"] == scene)]
+                picture = Path(hit["run"].iloc[0]) / "images" / f"{scene}.png" if len(hit) else None
+                if picture is not None and picture.is_file():
+                    shots.append((agent, _small_png(picture)))
+            if shots:
+                out.append((f"{generator} · {ROOM_TITLES[room].lower()}", scene, shots))
+    return out
+
+
+def _small_png(path: Path, width: int = 640) -> str:
+    image = cv2.imread(str(path))
+    scale = min(1.0, width / image.shape[1])
+    small = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+    return base64.b64encode(cv2.imencode(".png", small)[1].tobytes()).decode()
+
+
+def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
+    """A page that needs no other file: the report's text (Markdown shown as preformatted
+    tables), the figures and pictures inline."""
+    figs = "".join(f'<img alt="{p.stem}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
+                   for p in figures)
+    grid = "".join(
+        f"<h3>{html.escape(cell)}: {html.escape(scene)}</h3><div class='grid'>"
+        + "".join(f"<figure><img src='data:image/png;base64,{png}'><figcaption>{html.escape(agent)}</figcaption>"
+                  "</figure>" for agent, png in shots) + "</div>"
+        for cell, scene, shots in pictures)
+    style = ("body{font-family:sans-serif;max-width:1400px;margin:auto}pre{font-size:12px;overflow-x:auto}"
+             ".grid{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}img{max-width:100%}")
+    return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+            f"<style>{style}</style></head><body><pre>{html.escape(markdown)}</pre><h2>Figures</h2>{figs}"
+            f"<h2>Before and after</h2>{grid or '<p>No pictures in these runs.</p>'}</body></html>\n")

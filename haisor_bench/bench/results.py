@@ -1,0 +1,140 @@
+"""Run folders as a tidy table, and the statistics reports are made of.
+
+``load_results(RUN_DIR, ...)`` reads the rows of run folders (a suite's folder stands for
+its runs) into a ``pandas.DataFrame``: one row per scene and agent, the input scenes' rows
+once per scene. The aggregation, ranks and paired tests of ``report`` come from it.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from haisor_bench.errors import InputError
+from haisor_bench.metrics import table_metrics
+
+KEYS = ["generator", "room_type", "scene_id"]
+"""What makes two rows the same scene."""
+
+
+def run_folders(paths) -> list[Path]:
+    """The run folders of ``paths``: a run folder itself, or every run of a suite's folder."""
+    out = []
+    for path in map(Path, paths):
+        if (path / "results.jsonl").is_file():
+            out.append(path)
+        elif (path / "suite.json").is_file():
+            out += sorted(p.parent for p in path.glob("*/*/results.jsonl"))
+        else:
+            raise InputError(f"{path}: neither a run folder (results.jsonl) nor a suite folder (suite.json)")
+    return out
+
+
+def load_results(*paths) -> pd.DataFrame:
+    """One row per scene and agent of the runs in ``paths`` (run or suite folders), with the
+    run's folder (``run``) and task (``task``, ``steps``); the input rows appear once per scene.
+    Two runs whose input rows of one scene differ are not of the same task: refused."""
+    frames = []
+    for folder in run_folders(paths):
+        config = json.loads((folder / "config.json").read_text(encoding="utf-8"))
+        rows = []
+        for line in (folder / "results.jsonl").read_text(encoding="utf-8").splitlines():
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError:
+                break  # a line cut short by a killed run
+        frame = pd.DataFrame(rows)
+        frame["run"] = str(folder)
+        frame["task"] = config["task"]["name"]
+        frame["steps_budget"] = config["task"]["env"]["steps"]
+        frames.append(frame)
+    if not frames:
+        raise InputError("no runs given")
+    df = pd.concat(frames, ignore_index=True)
+    inputs = df[df["agent"] == "input"]
+    metrics = [m.name for m in table_metrics()]
+    varied = inputs.groupby(KEYS + ["manip"])[metrics].nunique(dropna=False).max(axis=1) > 1
+    if varied.any():
+        generator, room, scene, _ = varied[varied].index[0]
+        raise InputError(f"the input scene {scene} ({generator} {room}) differs between runs: not runs of one task")
+    first_inputs = inputs.drop_duplicates(KEYS + ["manip"])
+    return pd.concat([first_inputs, df[df["agent"] != "input"]], ignore_index=True)
+
+
+def bootstrap_ci(values, resamples: int = 2000, seed: int = 0) -> tuple[float, float, float, int]:
+    """(mean, 2.5th and 97.5th percentile of the resampled means, count) of the non-null
+    values; a percentile interval stays inside the range the values have."""
+    v = np.asarray(pd.Series(values).dropna(), dtype=float)
+    if not len(v):
+        return np.nan, np.nan, np.nan, 0
+    means = np.random.default_rng(seed).choice(v, (resamples, len(v))).mean(axis=1)
+    return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)), len(v)
+
+
+def cells(df: pd.DataFrame) -> pd.DataFrame:
+    """Mean, bootstrap interval and count of every table metric per generator, room and agent."""
+    out = []
+    ok = df[df["status"] == "ok"]
+    for (generator, room, agent), group in ok.groupby(["generator", "room_type", "agent"], sort=False):
+        for m in table_metrics():
+            mean, lo, hi, n = bootstrap_ci(group[m.name])
+            out.append({"generator": generator, "room_type": room, "agent": agent, "metric": m.name,
+                        "mean": mean, "lo": lo, "hi": hi, "n": n})
+    return pd.DataFrame(out)
+
+
+def leaderboard(table: pd.DataFrame) -> pd.DataFrame:
+    """Each agent's mean rank over the (generator, room, metric) cells of ``cells()``, 1 the
+    best (ties share the mean rank), and the number of cells it was ranked in."""
+    better = {m.name: m.better for m in table_metrics()}
+    ranked = []
+    for _, cell in table.dropna(subset=["mean"]).groupby(["generator", "room_type", "metric"]):
+        ascending = better[cell["metric"].iloc[0]] == "lower"
+        ranked.append(cell.assign(rank=cell["mean"].rank(ascending=ascending, method="average")))
+    if not ranked:
+        return pd.DataFrame(columns=["agent", "mean_rank", "cells"])
+    ranks = pd.concat(ranked)
+    board = ranks.groupby("agent")["rank"].agg(mean_rank="mean", cells="count").reset_index()
+    return board.sort_values(["mean_rank", "agent"]).reset_index(drop=True)
+
+
+def paired(df: pd.DataFrame, reference: str) -> pd.DataFrame:
+    """Per generator, room, agent and metric: the mean per-scene difference agent − reference
+    over the scenes both have, and the two-sided Wilcoxon signed-rank p (None when every
+    difference is 0 or there are fewer than 2 pairs: NaN in the frame)."""
+    ok = df[df["status"] == "ok"]
+    base = ok[ok["agent"] == reference].set_index(KEYS)
+    out = []
+    for (generator, room, agent), group in ok[ok["agent"] != reference].groupby(["generator", "room_type", "agent"],
+                                                                                sort=False):
+        mine = group.set_index(KEYS)
+        shared = mine.index.intersection(base.index)
+        for m in table_metrics():
+            both = pd.DataFrame({"a": mine.loc[shared, m.name], "b": base.loc[shared, m.name]}).dropna()
+            d = (both["a"] - both["b"]).to_numpy(dtype=float)
+            p = float(stats.wilcoxon(d).pvalue) if len(d) >= 2 and np.any(d != 0) else None
+            out.append({"generator": generator, "room_type": room, "agent": agent, "reference": reference,
+                        "metric": m.name, "difference": float(d.mean()) if len(d) else np.nan, "pairs": len(d),
+                        "p": p})
+    return pd.DataFrame(out)
+
+
+def mismatches(df: pd.DataFrame) -> list[str]:
+    """How the runs of one generator and room differ where they must not: the scenes they
+    cover, the step budget, the manipulation fidelity."""
+    problems = []
+    for (generator, room), group in df.groupby(["generator", "room_type"]):
+        per_agent = group[group["agent"] != "input"].groupby("agent")
+        scene_sets = {agent: frozenset(g["scene_id"]) for agent, g in per_agent}
+        if len(set(scene_sets.values())) > 1:
+            sizes = ", ".join(f"{a} {len(s)}" for a, s in scene_sets.items())
+            problems.append(f"{generator} {room}: the agents ran on different scenes ({sizes})")
+        for column, what in (("steps_budget", "step budgets"), ("manip", "manipulation fidelities")):
+            values = sorted(map(str, group[column].dropna().unique()))
+            if len(values) > 1:
+                problems.append(f"{generator} {room}: different {what} ({', '.join(values)})")
+    return problems

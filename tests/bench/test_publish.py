@@ -1,0 +1,96 @@
+"""Tidy results, their statistics, and the report of several runs."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from haisor_bench.bench import RunSpec, Task, load_results, run_benchmark
+from haisor_bench.bench.results import bootstrap_ci, leaderboard, mismatches, paired
+from haisor_bench.env import EnvConfig
+from haisor_bench.errors import InputError
+from tests.conftest import run_cli
+
+TASK = Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=3,
+            env=EnvConfig(steps=15, manip="kinematic"))
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("runs")
+    return {agent: run_benchmark(RunSpec(TASK, agent, folder / agent), show_progress=False)
+            for agent in ("random", "heuristic")}
+
+
+def test_the_tidy_table_has_a_row_per_scene_and_agent_and_the_inputs_once(runs):
+    df = load_results(runs["random"], runs["heuristic"])
+    assert isinstance(df, pd.DataFrame)
+    assert sorted(df["agent"].value_counts().items()) == [("heuristic", 3), ("input", 3), ("random", 3)]
+    assert set(df["run"]) == {str(runs["random"]), str(runs["heuristic"])} and set(df["task"]) == {"t"}
+
+
+def test_runs_whose_input_scenes_differ_are_refused(runs, tmp_path):
+    forged = tmp_path / "forged"
+    forged.mkdir()
+    (forged / "config.json").write_text((runs["random"] / "config.json").read_text())
+    rows = [json.loads(line) for line in (runs["random"] / "results.jsonl").read_text().splitlines()]
+    rows[0]["collision"] += 5
+    (forged / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    with pytest.raises(InputError, match="differs between runs"):
+        load_results(runs["heuristic"], forged)
+
+
+def test_a_bootstrap_interval_holds_the_mean_and_stays_inside_the_values():
+    values = [0.0, 0.0, 1.0, 1.0, 1.0, None]
+    mean, lo, hi, n = bootstrap_ci(values)
+    assert n == 5 and mean == pytest.approx(0.6) and 0.0 <= lo < mean < hi <= 1.0
+    assert bootstrap_ci([None])[3] == 0
+
+
+def test_the_leaderboard_ranks_each_cell_by_the_metrics_direction():
+    table = pd.DataFrame([
+        {"generator": "g", "room_type": "bedroom", "agent": a, "metric": m, "mean": v, "lo": v, "hi": v, "n": 30}
+        for a, m, v in [("a", "accuracy", 60.0), ("b", "accuracy", 50.0), ("a", "collision", 3.0),
+                        ("b", "collision", 1.0), ("a", "free_space", 0.5), ("b", "free_space", 0.4)]])
+    board = leaderboard(table)
+    assert board.to_dict("records") == [{"agent": "a", "mean_rank": pytest.approx(4 / 3), "cells": 3},
+                                        {"agent": "b", "mean_rank": pytest.approx(5 / 3), "cells": 3}]
+
+
+def test_paired_differences_use_the_wilcoxon_signed_rank_test_of_scipy():
+    rng = np.random.default_rng(0)
+    base = rng.uniform(0, 1, 12)
+    better = base + rng.uniform(0.05, 0.2, 12)
+    rows = [{"generator": "g", "room_type": "bedroom", "scene_id": f"s{k}", "agent": agent, "status": "ok",
+             "accuracy": 100 * v, "collision": 1, "free_space": v, "movable_manipulation": None}
+            for agent, values in (("ref", base), ("x", better)) for k, v in enumerate(values)]
+    result = paired(pd.DataFrame(rows), "ref").set_index("metric")
+    assert result.loc["free_space", "difference"] == pytest.approx(np.mean(better - base))
+    assert result.loc["free_space", "p"] == pytest.approx(stats.wilcoxon(better - base).pvalue)
+    assert pd.isna(result.loc["collision", "p"]) and result.loc["movable_manipulation", "pairs"] == 0
+
+
+def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(runs, tmp_path):
+    out = tmp_path / "report"
+    result = run_cli("report", runs["random"], runs["heuristic"], "--out", out, "--reference", "heuristic")
+    assert result.returncode == 0, result.stderr
+    text = (out / "report.md").read_text()
+    for heading in ("## perturbed:designer", "## Leaderboard", "## Against the input", "## Against heuristic",
+                    "## Failed scenes and illegal actions", "## Runs"):
+        assert heading in text
+    page = (out / "report.html").read_text()
+    assert page.count("data:image/png;base64,") >= 4 + 2 and "src='images" not in page and 'src="figures' not in page
+    assert len(pd.read_csv(out / "results.csv")) == 9
+    assert sorted(p.name for p in (out / "figures").iterdir()) == [
+        "accuracy.png", "collision.png", "free_space.png", "movable_manipulation.png"]
+    # Another step budget for one agent: refused, unless --allow-mixed, which says so.
+    other = run_benchmark(RunSpec(Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=3,
+                                       env=EnvConfig(steps=5, manip="kinematic")), "random", tmp_path / "short",
+                                  images=False), show_progress=False)
+    refused = run_cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed")
+    assert refused.returncode == 2 and "step budgets" in refused.stderr
+    assert mismatches(load_results(other, runs["heuristic"]))
+    mixed = run_cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed", "--allow-mixed")
+    assert mixed.returncode == 0 and "Mixed runs" in (tmp_path / "mixed" / "report.md").read_text()
