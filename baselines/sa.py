@@ -43,8 +43,8 @@ class SimulatedAnnealingAgent(PlannedAgent):
     def plan(self, env, rng: np.random.Generator) -> list[int]:
         """The moves from ``env``'s state to the best state the annealing meets.
 
-        Regressor A scores a batch of states in about the time of one, so proposals are
-        valued ahead, in batches, without changing the annealing. While most proposals are
+        Regressor A scores a batch of states in little more time than one, so proposals
+        are valued ahead, in batches, without changing the annealing. While most proposals are
         accepted they are drawn as a chain, each from the state the previous one leads to,
         and walked through until the first rejection. Otherwise they are drawn from the one
         current state, independent until one is accepted, and the first accepted one is

@@ -13,6 +13,7 @@ import base64
 import html
 import json
 import math
+import re
 from pathlib import Path
 
 import cv2
@@ -209,8 +210,8 @@ def _small_png(path: Path, width: int = 640) -> str:
 
 
 def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
-    """A page that needs no other file: the report's text (Markdown shown as preformatted
-    tables), the figures and pictures inline."""
+    """A page that needs no other file: the report's text and tables, the figures and the
+    pictures inline."""
     figs = "".join(f'<img alt="{p.stem}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
                    for p in figures)
     grid = "".join(
@@ -218,8 +219,44 @@ def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
         + "".join(f"<figure><img src='data:image/png;base64,{png}'><figcaption>{html.escape(agent)}</figcaption>"
                   "</figure>" for agent, png in shots) + "</div>"
         for cell, scene, shots in pictures)
-    style = ("body{font-family:sans-serif;max-width:1400px;margin:auto}pre{font-size:12px;overflow-x:auto}"
-             ".grid{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}img{max-width:100%}")
+    style = ("body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse;font-size:13px}"
+             "td,th{border:1px solid #ccc;padding:2px 6px}.grid{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}"
+             "img{max-width:100%}")
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{style}</style></head><body><pre>{html.escape(markdown)}</pre><h2>Figures</h2>{figs}"
+            f"<style>{style}</style></head><body>{_markdown_to_html(markdown)}<h2>Figures</h2>{figs}"
             f"<h2>Before and after</h2>{grid or '<p>No pictures in these runs.</p>'}</body></html>\n")
+
+
+def _markdown_to_html(markdown: str) -> str:
+    """The report's own Markdown (headings, paragraphs, lists, pipe tables, bold) as HTML;
+    its figure links are left out, the page carries the figures itself."""
+    out, table = [], []
+
+    def inline(text: str) -> str:
+        text = html.escape(text)
+        return re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", re.sub(r"`(.+?)`", r"<code>\1</code>", text))
+
+    def flush():
+        if table:
+            cells = [[c.strip() for c in line.strip("|").split(" | ")] for line in table if not line.startswith("|---")]
+            head = "".join(f"<th>{inline(c)}</th>" for c in cells[0])
+            body = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in row) + "</tr>" for row in cells[1:])
+            out.append(f"<table><tr>{head}</tr>{body}</table>")
+            table.clear()
+
+    for line in markdown.splitlines():
+        if line.startswith("|"):
+            table.append(line)
+            continue
+        flush()
+        if line.startswith("!["):
+            continue
+        if line.startswith("#"):
+            level = len(line) - len(line.lstrip("#"))
+            out.append(f"<h{level}>{inline(line[level:].strip())}</h{level}>")
+        elif line.startswith("- "):
+            out.append(f"<li>{inline(line[2:])}</li>")
+        elif line.strip():
+            out.append(f"<p>{inline(line)}</p>")
+    flush()
+    return "\n".join(out)
