@@ -10,7 +10,7 @@ from torch.nn import functional as F
 
 from haisor_bench.agents.target import TargetLayoutAgent
 from haisor_bench.errors import InputError
-from haisor_bench.generators.learned import encode_scene, floor_image
+from haisor_bench.generators.learned import encode_scene, floor_image, generator_checkpoint
 from haisor_bench.generators.sync2gen import Sync2GenGenerator, Sync2GenTrainConfig
 from haisor_bench.raster.channels import WINDOW_HALF_EXTENT
 
@@ -59,6 +59,10 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         self._generator = Sync2GenGenerator()
         for room in rooms:
             self._generator.network(room)
+
+    def checkpoints(self, rooms: tuple[str, ...]) -> list:
+        """The VAE checkpoints it loads, whose hashes a run records."""
+        return [generator_checkpoint("sync2gen", room) for room in rooms]
 
     def target_layout(self, env, rng: np.random.Generator) -> np.ndarray:
         if self._generator is None:
