@@ -63,10 +63,10 @@ def test_a_door_beside_a_cabinet_stops_part_way(library):
 
 
 def test_a_handle_behind_a_wall_cannot_be_reached(library):
-    # The dresser pushed through the wall: its handles are 3 cm inside the wall's box.
-    scene = make_scene(BIG, [("dresser", "dresser-01", (3.0, -0.28), 0.0, (0.8, 0.85, 0.506))])
+    # The nightstand pushed through the wall: its drawer's handle is 3 cm inside the wall's box.
+    scene = make_scene(BIG, [("nightstand", "nightstand-02", (3.0, -0.268), 0.0, (0.5, 0.6, 0.476))])
     result = trials(scene, library)
-    assert len(result) == 4
+    assert len(result) == 1
     assert all(t.stand_ok and t.p == 0.0 and t.reason == "cannot reach the handle" for t in result.values())
 
 
