@@ -127,7 +127,6 @@ class _LayoutTerms:
         bottom, top = layout.obj_pos[:, 1], layout.obj_pos[:, 1] + size[:, 1]
         meet = (bottom[:, None] < top[None, :]) & (bottom[None, :] < top[:, None])
         self.pairs = torch.from_numpy(np.argwhere(np.triu(meet, 1)))
-        self.floor = layout.floor
         self.polygon = PolygonPath(layout.floor)
         self.edges = torch.from_numpy(np.stack([layout.floor, np.roll(layout.floor, -1, axis=0)], axis=1))
         self.weights = collision_weight, wall_weight, free_space_weight
