@@ -8,10 +8,9 @@ from dataclasses import replace
 import numpy as np
 
 from haisor_bench.agents.target import PlannedAgent
-from haisor_bench.env import final_rewards
+from haisor_bench.env import N_DIRECTIONS, final_rewards
 from haisor_bench.errors import InputError
 
-N_MOVES = 4  # the moves ±x, ±z of Eq. 3; the inverse of move d is d ^ 1
 MAX_BATCH = 32  # proposals valued in one call at most
 
 
@@ -117,17 +116,16 @@ class SimulatedAnnealingAgent(PlannedAgent):
     def _proposal(self, env, rng) -> int | None:
         """A random legal move of a random object (None when no object can move)."""
         mask = env.action_mask()[: env.per_object * env.n_objects].reshape(env.n_objects, env.per_object)
-        moves = np.flatnonzero(mask[:, :N_MOVES].ravel())
+        moves = np.flatnonzero(mask[:, :N_DIRECTIONS].ravel())
         if not len(moves):
             return None
-        i, d = divmod(int(rng.choice(moves)), N_MOVES)
-        return i * env.per_object + d
+        return env.encode(*divmod(int(rng.choice(moves)), N_DIRECTIONS))
 
     @staticmethod
     def _extended(path: list[int], action: int, per_object: int) -> list[int]:
         """``path`` followed by ``action``, or without the object's last move when that was
-        its inverse. Legality of a move depends on its own object's position only, so the
-        shortened sequence stays legal."""
+        its inverse (move d's inverse is d ^ 1: +x/−x, +z/−z). Legality of a move depends on
+        its own object's position only, so the shortened sequence stays legal."""
         i, d = divmod(action, per_object)
         for k in range(len(path) - 1, -1, -1):
             j, e = divmod(path[k], per_object)

@@ -40,7 +40,7 @@ def moves_toward(env, targets: np.ndarray, budget: int | None = None) -> list[in
                 if far[i, axis] <= half:
                     continue
                 d = 2 * axis + (0 if remaining[i, axis] > 0 else 1)
-                action = int(i) * twin.per_object + int(d)
+                action = twin.encode(int(i), d)
                 if mask[action]:
                     taken = action
                     break

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from haisor_bench.bench.runner import read_rows
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
 
@@ -41,13 +42,7 @@ def load_results(*paths) -> pd.DataFrame:
     frames = []
     for folder in run_folders(paths):
         config = json.loads((folder / "config.json").read_text(encoding="utf-8"))
-        rows = []
-        for line in (folder / "results.jsonl").read_text(encoding="utf-8").splitlines():
-            try:
-                rows.append(json.loads(line))
-            except json.JSONDecodeError:
-                break  # a line cut short by a killed run
-        frame = pd.DataFrame(rows)
+        frame = pd.DataFrame(read_rows(folder))
         frame["run"] = str(folder)
         frame["task"] = config["task"]["name"]
         frame["steps_budget"] = config["task"]["env"]["steps"]
