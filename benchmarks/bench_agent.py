@@ -15,10 +15,12 @@ one of the same shape (the time does not depend on the weights).
 from __future__ import annotations
 
 import argparse
+import copy
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import torch
 
 from benchmarks.bench_geometry import twelve_object_room
@@ -42,12 +44,17 @@ def literal_eq6(conv: EdgeMeanConv, x, edge_index, edge_attr):
     return scatter(conv.out(hidden), dst, dim=0, dim_size=x.size(0), reduce="mean")
 
 
-def timed(fn, repeat: int) -> float:
-    fn()
-    t0 = time.perf_counter()
+def timed_pair(first, second, repeat: int) -> tuple[float, float]:
+    """Median seconds per call of each function, calls interleaved so that both see the
+    same load (the machine's noise is larger than the difference of two means)."""
+    first(), second()
+    times = ([], [])
     for _ in range(repeat):
-        fn()
-    return (time.perf_counter() - t0) / repeat
+        for fn, out in zip((first, second), times):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return float(np.median(times[0])), float(np.median(times[1]))
 
 
 def main() -> None:
@@ -65,17 +72,14 @@ def main() -> None:
         obs, _ = env.reset(seed=k, options={"index": k})
         states.append(observation_data(obs, env.action_mask()))
     batch = collate(states)
+    literal_net = copy.deepcopy(net)
+    for conv in (*literal_net.part_convs, *literal_net.object_convs):
+        conv.forward = lambda x, ei, pos, conv=conv: literal_eq6(conv, x, ei, pos[ei[0]] - pos[ei[1]])
     with torch.inference_mode():
-        ours = timed(lambda: net(batch), 5)
-        originals = [conv.forward for conv in (*net.part_convs, *net.object_convs)]
-        for conv in (*net.part_convs, *net.object_convs):
-            conv.forward = lambda x, ei, pos, conv=conv: literal_eq6(conv, x, ei, pos[ei[0]] - pos[ei[1]])
-        literal = timed(lambda: net(batch), 5)
-        for conv, forward in zip((*net.part_convs, *net.object_convs), originals):
-            conv.forward = forward
+        ours, literal = timed_pair(lambda: net(batch), lambda: literal_net(batch), 30)
     print(f"Q-network ({'shipped' if path.is_file() else 'untrained'}), 64 states "
           f"({batch.x_obj.shape[0]} objects, {batch.x_part.shape[0]} part nodes, one core):")
-    print(f"  {ours * 1e3:7.1f} ms   (target < 20 ms); Eq. 6 computed literally {literal * 1e3:7.1f} ms: "
+    print(f"  {ours * 1e3:7.1f} ms, median of 30 (target < 20 ms); Eq. 6 computed literally {literal * 1e3:7.1f} ms: "
           f"{literal / ours:.1f}x")
 
     room = twelve_object_room(library)

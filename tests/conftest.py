@@ -1,3 +1,6 @@
+import contextlib
+import io
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -12,6 +15,23 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run ``python -m haisor_bench`` in a fresh interpreter, as a user would."""
     return subprocess.run([sys.executable, "-m", "haisor_bench", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd or REPO)
+
+
+def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """``run_cli`` in this interpreter: the same ``main``, exit status and output, without a
+    fresh interpreter's imports (seconds a call). Tests of the process itself use ``run_cli``."""
+    from haisor_bench.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    os.chdir(cwd or REPO)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main([str(a) for a in args])
+    finally:
+        os.chdir(here)
+    return subprocess.CompletedProcess(["python", "-m", "haisor_bench", *map(str, args)], code, out.getvalue(),
+                                       err.getvalue())
 
 
 @pytest.fixture(scope="session")

@@ -2,7 +2,6 @@
 --agent-arg or a task's [agent] table, refused with the accepted keys when unknown."""
 
 import json
-import os
 import sys
 import textwrap
 from dataclasses import dataclass
@@ -13,7 +12,7 @@ import pytest
 
 from haisor_bench.agents import agent_settings, make_agent, parse_agent_args
 from haisor_bench.errors import InputError
-from tests.conftest import REPO, run_cli
+from tests.conftest import cli
 
 # An agent with a required setting: moves its object `moves` times along +x, then stops.
 PLUGIN = textwrap.dedent('''
@@ -78,40 +77,35 @@ def test_settings_are_typed_from_the_signature_and_the_config_dataclass():
 
 
 @pytest.fixture()
-def plugin(tmp_path):
+def plugin(tmp_path, monkeypatch):
+    """The Pusher agent as an importable module ``pusher_agent``."""
     (tmp_path / "pusher_agent.py").write_text(PLUGIN)
-    return {**os.environ, "PYTHONPATH": f"{tmp_path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-
-
-def _run(env, *args):
-    import subprocess
-
-    return subprocess.run([sys.executable, "-m", "haisor_bench", *map(str, args)], capture_output=True, text=True,
-                          env=env, cwd=REPO)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "pusher_agent", raising=False)
 
 
 def test_a_required_setting_from_agent_arg_and_from_a_task_table(plugin, tmp_path):
     common = ["--agent", "pusher_agent:Pusher", "--room", "bedroom", "--scenes", "1", "--no-images",
               "--manip", "kinematic"]
-    missing = _run(plugin, "run", *common, "--gen", "designer", "--out", tmp_path / "none")
+    missing = cli("run", *common, "--gen", "designer", "--out", tmp_path / "none")
     assert missing.returncode == 2 and "needs the setting 'moves' (--agent-arg moves=VALUE)" in missing.stderr
     assert missing.stderr.count("\n") == 1
-    by_arg = _run(plugin, "run", *common, "--gen", "designer", "--agent-arg", "moves=3", "--out", tmp_path / "arg")
+    by_arg = cli("run", *common, "--gen", "designer", "--agent-arg", "moves=3", "--out", tmp_path / "arg")
     assert by_arg.returncode == 0, by_arg.stderr
     task = tmp_path / "push.toml"
     task.write_text('generator = "designer"\n[agent]\nmoves = 3\n')
-    by_task = _run(plugin, "run", *common, "--task", task, "--out", tmp_path / "task")
+    by_task = cli("run", *common, "--task", task, "--out", tmp_path / "task")
     assert by_task.returncode == 0, by_task.stderr
     for out in ("arg", "task"):
         rows = [json.loads(line) for line in (tmp_path / out / "results.jsonl").read_text().splitlines()]
         pushed = next(r for r in rows if r["agent"] == "pusher")
         assert pushed["steps"] == 3 and pushed["stop_reason"] == "stop"
         assert json.loads((tmp_path / out / "config.json").read_text())["task"]["agent"] == {"moves": 3}
-    overridden = _run(plugin, "run", *common, "--task", task, "--agent-arg", "moves=1", "--out", tmp_path / "over")
+    overridden = cli("run", *common, "--task", task, "--agent-arg", "moves=1", "--out", tmp_path / "over")
     assert overridden.returncode == 0, overridden.stderr
     rows = [json.loads(line) for line in (tmp_path / "over" / "results.jsonl").read_text().splitlines()]
     assert next(r for r in rows if r["agent"] == "pusher")["steps"] == 1
-    unknown = _run(plugin, "run", *common, "--task", task, "--agent-arg", "movs=1", "--out", tmp_path / "bad")
+    unknown = cli("run", *common, "--task", task, "--agent-arg", "movs=1", "--out", tmp_path / "bad")
     assert unknown.returncode == 2
     assert "unknown setting 'movs' (accepted: moves, target, note)" in unknown.stderr
 
@@ -122,15 +116,15 @@ def test_optimize_and_agents_take_settings(plugin, tmp_path):
 
     path = tmp_path / "in.json"
     save_scene(make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1, 1, 1))]), path)
-    done = _run(plugin, "optimize", path, "--agent", "pusher_agent:Pusher", "--agent-arg", "moves=2",
-                "--out", tmp_path / "out.json")
+    done = cli("optimize", path, "--agent", "pusher_agent:Pusher", "--agent-arg", "moves=2",
+               "--out", tmp_path / "out.json")
     assert done.returncode == 0, done.stderr
     assert "pusher made 2 moves" in done.stdout
-    listing = _run(plugin, "agents", "pusher_agent:Pusher")
+    listing = cli("agents", "pusher_agent:Pusher")
     assert listing.returncode == 0
     assert "moves (int): required" in listing.stdout and "target (int): default 0" in listing.stdout
 
 
 def test_the_baselines_take_no_settings():
-    done = run_cli("run", "--agent", "random", "--gen", "designer", "--agent-arg", "x=1", "--scenes", "1")
+    done = cli("run", "--agent", "random", "--gen", "designer", "--agent-arg", "x=1", "--scenes", "1")
     assert done.returncode == 2 and "unknown setting 'x' (accepted: none)" in done.stderr

@@ -11,7 +11,7 @@ from haisor_bench.bench import RunSpec, Task, load_results, run_benchmark
 from haisor_bench.bench.results import bootstrap_ci, leaderboard, mismatches, paired
 from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 TASK = Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=3,
             env=EnvConfig(steps=15, manip="kinematic"))
@@ -74,7 +74,7 @@ def test_paired_differences_use_the_wilcoxon_signed_rank_test_of_scipy():
 
 def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(runs, tmp_path):
     out = tmp_path / "report"
-    result = run_cli("report", runs["random"], runs["heuristic"], "--out", out, "--reference", "heuristic")
+    result = cli("report", runs["random"], runs["heuristic"], "--out", out, "--reference", "heuristic")
     assert result.returncode == 0, result.stderr
     text = (out / "report.md").read_text()
     for heading in ("## perturbed:designer", "## Leaderboard", "## Against the input", "## Against heuristic",
@@ -89,8 +89,8 @@ def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(
     other = run_benchmark(RunSpec(Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=3,
                                        env=EnvConfig(steps=5, manip="kinematic")), "random", tmp_path / "short",
                                   images=False), show_progress=False)
-    refused = run_cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed")
+    refused = cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed")
     assert refused.returncode == 2 and "step budgets" in refused.stderr
     assert mismatches(load_results(other, runs["heuristic"]))
-    mixed = run_cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed", "--allow-mixed")
+    mixed = cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed", "--allow-mixed")
     assert mixed.returncode == 0 and "Mixed runs" in (tmp_path / "mixed" / "report.md").read_text()

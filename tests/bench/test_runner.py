@@ -7,7 +7,7 @@ from haisor_bench.bench import (
 )
 from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 TASK = Task(name="t", generator="perturbed:designer", scenes=2, env=EnvConfig(steps=20, manip="kinematic"))
 
@@ -21,7 +21,7 @@ def rows_of(out):
 
 def test_run_directory(tmp_path):
     out = tmp_path / "run"
-    result = run_cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
+    result = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
                      "--steps", "20", "--out", out)
     assert result.returncode == 0, result.stderr
     rows = rows_of(out)
@@ -36,7 +36,7 @@ def test_run_directory(tmp_path):
     assert len(list((out / "images").glob("*.png"))) == 4
     assert len(list((out / "scenes").glob("*.json"))) == 4
     assert len(list((out / "actions").glob("*.json"))) == 4
-    again = run_cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
+    again = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
                     "--steps", "20", "--out", out)
     assert again.returncode == 2 and "--resume" in again.stderr
 
@@ -82,7 +82,7 @@ def test_task_files(tmp_path):
         task_from_dict({"env": {"steps": "80"}})
     with pytest.raises(InputError, match="unknown task key 'steps'.*tables: \\[env\\]"):
         task_from_dict({"steps": 80})
-    result = run_cli("run", "--agent", "random", "--task", "no-such-task")
+    result = cli("run", "--agent", "random", "--task", "no-such-task")
     assert result.returncode == 2 and "unknown task" in result.stderr
 
 
@@ -118,7 +118,7 @@ def test_optimize_command(tmp_path):
     path = tmp_path / "in.json"
     save_scene(make_scene(RECT, [("cabinet", None, (1.5, 1.5), 0.0, (1, 1, 1)),
                                  ("cabinet", None, (1.8, 1.5), 0.0, (1, 1, 1))]), path)
-    result = run_cli("optimize", path, "--agent", "heuristic", "--out", tmp_path / "out.json")
+    result = cli("optimize", path, "--agent", "heuristic", "--out", tmp_path / "out.json")
     assert result.returncode == 0, result.stderr
     assert "collision 1 → 0" in result.stdout  # the input's collision, then the result's
     log = json.loads((tmp_path / "out.actions.json").read_text())
@@ -135,14 +135,14 @@ def test_optimize_command(tmp_path):
 def test_report_merges_runs(tmp_path):
     a = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "a", images=False), show_progress=False)
     b = run_benchmark(RunSpec(TASK, "random", tmp_path / "b", images=False), show_progress=False)
-    result = run_cli("report", a, b, "--out", tmp_path / "r")
+    result = cli("report", a, b, "--out", tmp_path / "r")
     assert result.returncode == 0, result.stderr
     text = (tmp_path / "r" / "report.md").read_text()
     table = text[text.index("## perturbed:designer"):text.index("## Leaderboard")]
     lines = [line for line in table.splitlines() if line.startswith("| ")]
     assert [line.split(" | ")[0] for line in lines[1:]] == ["| Original (input)", "| heuristic", "| random"]
     assert "⚠" in table  # 2 scenes a cell
-    assert run_cli("report", tmp_path / "nope").returncode == 2
+    assert cli("report", tmp_path / "nope").returncode == 2
 
 
 def test_default_run_directories_are_plain_names():
@@ -159,6 +159,6 @@ def test_a_scene_too_large_for_the_action_space_is_bad_input(tmp_path):
     crowd = make_scene([(0, 0), (10, 0), (10, 10), (0, 10)],
                        [("stool", None, (0.5 + k % 5 * 2, 0.5 + k // 5 * 2), 0.0, (0.4, 0.4, 0.4)) for k in range(25)])
     save_scene(crowd, tmp_path / "crowd.json")
-    result = run_cli("optimize", tmp_path / "crowd.json", "--agent", "random", "--out", tmp_path / "out.json")
+    result = cli("optimize", tmp_path / "crowd.json", "--agent", "random", "--out", tmp_path / "out.json")
     assert result.returncode == 2 and result.stderr.count("\n") == 1
     assert "25 objects, the action space has room for 24" in result.stderr

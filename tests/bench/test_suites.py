@@ -8,7 +8,7 @@ from haisor_bench.agents import load_agent
 from haisor_bench.bench.suites import available_suites, is_suite, load_suite, run_suite
 from haisor_bench.bench.tasks import available_tasks
 from haisor_bench.errors import InputError
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 TASK = """# a tiny task
 generator = "perturbed:designer"
@@ -103,10 +103,10 @@ def test_the_run_command_runs_a_suite_and_refuses_an_agent_beside_it(tmp_path):
     path = write_suite(tmp_path)
     assert is_suite(path) and not is_suite(tmp_path / "tiny.toml")
     out = tmp_path / "run"
-    result = run_cli("run", "--task", path, "--scenes", "1", "--out", out, "--no-images")
+    result = cli("run", "--task", path, "--scenes", "1", "--out", out, "--no-images")
     assert result.returncode == 0, result.stderr
     assert len(rows_of(out / "tiny" / "random")) == 2 and "## tiny" in result.stdout
-    refused = run_cli("run", "--task", path, "--agent", "random", "--out", tmp_path / "other")
+    refused = cli("run", "--task", path, "--agent", "random", "--out", tmp_path / "other")
     assert refused.returncode == 2 and "drop --agent" in refused.stderr
-    again = run_cli("run", "--task", path, "--scenes", "1", "--out", out, "--resume", "--no-images")
+    again = cli("run", "--task", path, "--scenes", "1", "--out", out, "--resume", "--no-images")
     assert again.returncode == 0 and len(rows_of(out / "tiny" / "random")) == 2

@@ -5,7 +5,7 @@ import pytest
 
 from haisor_bench.metrics import compute_metrics
 from haisor_bench.scene import save_scene
-from tests.conftest import L_SHAPE, make_scene, run_cli
+from tests.conftest import L_SHAPE, cli, make_scene
 
 SCENE = make_scene(L_SHAPE, [
     ("dresser", "dresser-01", (1.0, 0.4), 0.0, (0.8, 0.85, 0.506)),
@@ -46,14 +46,14 @@ def test_manipulation_levels_and_seeds(library):
 def test_cli(tmp_path, library):
     path = tmp_path / "s.json"
     save_scene(SCENE, path)
-    result = run_cli("metrics", path, "--json", "--free-space-sampling", "center", "--manip", "kinematic")
+    result = cli("metrics", path, "--json", "--free-space-sampling", "center", "--manip", "kinematic")
     assert result.returncode == 0, result.stderr
     doc = json.loads(result.stdout)
     expected = compute_metrics(SCENE, free_space_sampling="center", library=library)
     assert doc["collision"] == expected["collision"]
     assert doc["free_space"] == pytest.approx(expected["free_space"], abs=1e-6)
-    table = run_cli("metrics", path)
+    table = cli("metrics", path)
     assert table.returncode == 0 and "collision" in table.stdout and "wardrobe_1" in table.stdout
-    physics = run_cli("metrics", path, "--json")  # physics is the default
+    physics = cli("metrics", path, "--json")  # physics is the default
     assert physics.returncode == 0, physics.stderr
     assert json.loads(physics.stdout)["parts"][0]["reason"]

@@ -3,7 +3,7 @@ from PIL import Image
 
 from haisor_bench.raster import render_scenes
 from haisor_bench.scene import save_scene
-from tests.conftest import RECT, make_scene, run_cli
+from tests.conftest import RECT, cli, make_scene
 
 SCENE = make_scene(RECT, [("wardrobe", "wardrobe-02", (2.0, 0.4), 0.0, (1.5, 2.1, 0.66)),
                           ("dresser", "dresser-01", (3.5, 1.5), -1.5707963, (0.8, 0.85, 0.5)),
@@ -20,11 +20,11 @@ def test_render_a_before_and_after_pair(tmp_path, library):
 def test_render_cli(tmp_path):
     path = tmp_path / "s.json"
     save_scene(SCENE, path)
-    result = run_cli("render", path, "--out", tmp_path / "one.png")
+    result = cli("render", path, "--out", tmp_path / "one.png")
     assert result.returncode == 0, result.stderr
     assert Image.open(tmp_path / "one.png").size[0] > 400
-    sheet = run_cli("render", path, "--channels", "--out", tmp_path / "channels.png")
+    sheet = cli("render", path, "--channels", "--out", tmp_path / "channels.png")
     assert sheet.returncode == 0, sheet.stderr
     assert np.asarray(Image.open(tmp_path / "channels.png")).max() == 255
-    bad = run_cli("render", path, "--out", tmp_path / "x.jpg")
+    bad = cli("render", path, "--out", tmp_path / "x.jpg")
     assert bad.returncode == 2

@@ -10,7 +10,7 @@ from haisor_bench.metrics.rationality import RationalityRegressor, RegressorConf
 from haisor_bench.metrics.rationality_train import PerturbedRooms, TrainConfig, evaluate, train_regressor
 from haisor_bench.raster import rasterize, rasterize_layout
 from haisor_bench.scene.perturb import D_MAX, perturb
-from tests.conftest import make_scene, run_cli
+from tests.conftest import cli, make_scene
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +113,7 @@ def test_train_command_end_to_end(tmp_path):
     out = tmp_path / "ckpt"
     args = ["train", "rationality", "--room", "bedroom", "--half", "B", "--scenes", "16", "--epochs", "2",
             "--width", "8", "--copies", "2", "--held-out", "6", "--out", out]
-    done = run_cli(*args)
+    done = cli(*args)
     assert done.returncode == 0, done.stderr
     assert "held-out bedrooms: Spearman" in done.stdout
     path = out / "rationality-bedroom-B.pt"
@@ -127,17 +127,17 @@ def test_train_command_end_to_end(tmp_path):
     assert RationalityRegressor.load(path).config.width == 8
     # The same command gives the same checkpoint, byte for byte.
     first = path.read_bytes()
-    assert run_cli(*args).returncode == 0
+    assert cli(*args).returncode == 0
     assert path.read_bytes() == first
     # Training the other half measures how far the two agree.
     args[5] = "A"
-    assert run_cli(*args).returncode == 0
+    assert cli(*args).returncode == 0
     entry = json.loads((out / "manifest.json").read_text())["rationality-bedroom-A.pt"]
     assert set(entry["metrics"]["agreement_with_other_half"]) == {"spearman", "mean_abs_difference"}
 
 
 def test_train_command_rejects_bad_input():
-    done = run_cli("train", "rationality", "--room", "kitchen", "--half", "A")
+    done = cli("train", "rationality", "--room", "kitchen", "--half", "A")
     assert done.returncode == 2 and "kitchen" in done.stderr
-    done = run_cli("train", "rationality", "--room", "bedroom", "--half", "A", "--scenes", "3")
+    done = cli("train", "rationality", "--room", "bedroom", "--half", "A", "--scenes", "3")
     assert done.returncode == 2 and "--scenes" in done.stderr
