@@ -25,11 +25,11 @@ class Sync2GenOptAgent(TargetLayoutAgent):
     encoder's mean,
 
     .. math::
-        E(t, z) = \\underbrace{w_e\\,\\mathrm{BCE}(e, \\hat e(z)) + w_a \\sum_s e_s \\lVert a_s(t) - \\hat a_s(z)\\rVert^2
+        E(t, z) = w_p\\,\\underbrace{w_e\\,\\mathrm{BCE}(e, \\hat e(z)) + w_a \\sum_s e_s \\lVert a_s(t) - \\hat a_s(z)\\rVert^2
         + \\tfrac12 \\lVert z\\rVert^2}_{-\\log p(t \\mid z)\\,p(z)\\ \\text{(the shipped Sync2Gen VAE)}}
         + w_c \\sum_{i<j} A_{ij}(t) + w_w \\sum_{i, k} o_{ik}(t)^2 + w_f \\sum_{i<j} g_{ij}(t)\\,(c - g_{ij}(t))_+
 
-    with the VAE's own weights w_e, w_a (its training objective) on the slot vector of the
+    with the VAE's own weights w_e, w_a (its training objective), scaled by w_p, on the slot vector of the
     scene (e existence, a attributes), A_ij the overlap of the footprints of two objects at
     heights that meet, o_ik how far corner k of object i's footprint lies outside the floor,
     and g_ij the gap between two footprints, penalised where it is narrower than a person's
@@ -38,6 +38,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
     follow.
 
     Args:
+        prior_weight: w_p, the prior's share against the added terms.
         collision_weight: w_c, per m² of overlap.
         wall_weight: w_w, per m² of squared distance outside the floor.
         free_space_weight: w_f, per m² of the narrow-gap term.
@@ -46,10 +47,11 @@ class Sync2GenOptAgent(TargetLayoutAgent):
 
     name = "sync2gen-opt"
 
-    def __init__(self, collision_weight: float = 100.0, wall_weight: float = 100.0, free_space_weight: float = 10.0,
-                 iterations: int = 100):
-        if min(collision_weight, wall_weight, free_space_weight) < 0 or iterations < 1:
+    def __init__(self, prior_weight: float = 1.0, collision_weight: float = 100.0, wall_weight: float = 100.0,
+                 free_space_weight: float = 10.0, iterations: int = 100):
+        if min(prior_weight, collision_weight, wall_weight, free_space_weight) < 0 or iterations < 1:
             raise InputError("agent 'sync2gen-opt': the weights must be ≥ 0 and iterations ≥ 1")
+        self.prior_weight = prior_weight
         self.weights = (collision_weight, wall_weight, free_space_weight)
         self.iterations = iterations
         self._generator: Sync2GenGenerator | None = None
@@ -94,7 +96,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
             prior = vae.existence_weight * F.binary_cross_entropy_with_logits(decoded[:, 0], exists, reduction="sum") \
                 + vae.attribute_weight * ((decoded[:, 1:] - current[:, 1:]) ** 2).sum(-1).mul(exists).sum() \
                 + 0.5 * (z ** 2).sum()
-            energy = prior.double() + terms(t)
+            energy = self.prior_weight * prior.double() + terms(t)
             energy.backward()
             return energy
 

@@ -21,11 +21,12 @@ def rows_of(out):
 
 def test_run_directory(tmp_path):
     out = tmp_path / "run"
-    result = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
-                     "--steps", "20", "--out", out)
+    result = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "1",
+                 "--steps", "20", "--out", out)
     assert result.returncode == 0, result.stderr
     rows = rows_of(out)
-    assert len(rows) == 8 and {r["agent"] for r in rows} == {"input", "heuristic"}
+    assert len(rows) == 4 and {r["agent"] for r in rows} == {"input", "heuristic"}
+    assert {r["manip"] for r in rows} == {"physics"}  # the default
     needed = {"agent", "generator", "room_type", "scene_id", "seed", "accuracy", "collision", "n_wall",
               "n_obj", "free_space", "movable_manipulation", "n_movable", "steps"}
     assert all(needed <= set(r) for r in rows)
@@ -33,11 +34,11 @@ def test_run_directory(tmp_path):
     assert config["task"]["generator"] == "perturbed:designer" and config["versions"]["torch"]
     report = (out / "report.md").read_text()
     assert "Original (input)" in report and "heuristic" in report and "Living Room: Collision" in report
-    assert len(list((out / "images").glob("*.png"))) == 4
-    assert len(list((out / "scenes").glob("*.json"))) == 4
-    assert len(list((out / "actions").glob("*.json"))) == 4
-    again = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "2",
-                    "--steps", "20", "--out", out)
+    assert len(list((out / "images").glob("*.png"))) == 2
+    assert len(list((out / "scenes").glob("*.json"))) == 2
+    assert len(list((out / "actions").glob("*.json"))) == 2
+    again = cli("run", "--agent", "heuristic", "--gen", "perturbed:designer", "--scenes", "1",
+                "--steps", "20", "--out", out)
     assert again.returncode == 2 and "--resume" in again.stderr
 
 

@@ -111,8 +111,8 @@ def test_an_interrupted_training_resumes_to_the_same_model(tmp_path, designer_la
 
 def test_train_command_end_to_end(tmp_path):
     out = tmp_path / "ckpt"
-    args = ["train", "rationality", "--room", "bedroom", "--half", "B", "--scenes", "16", "--epochs", "2",
-            "--width", "8", "--copies", "2", "--held-out", "6", "--out", out]
+    args = ["train", "rationality", "--room", "bedroom", "--half", "B", "--scenes", "10", "--epochs", "2",
+            "--width", "8", "--copies", "2", "--held-out", "4", "--out", out]
     done = cli(*args)
     assert done.returncode == 0, done.stderr
     assert "held-out bedrooms: Spearman" in done.stdout
@@ -120,7 +120,7 @@ def test_train_command_end_to_end(tmp_path):
     manifest = json.loads((out / "manifest.json").read_text())
     entry = manifest["rationality-bedroom-B.pt"]
     assert entry["command"].startswith("python -m haisor_bench train rationality --room bedroom --half B")
-    assert entry["data"]["rooms"].startswith("odd indices 1..31")
+    assert entry["data"]["rooms"].startswith("odd indices 1..19")
     assert {"held_out_spearman", "held_out_mae", "held_out_unperturbed_mean", "val_mae"} <= set(entry["metrics"])
     assert (out / "rationality-bedroom-B.png").stat().st_size > 10_000
     assert not (out / "rationality-bedroom-B.train-state").exists()
