@@ -55,6 +55,9 @@ class RunSpec:
     assets: str | None = None
     images: bool = True
     checkpoints: str | None = None  # folder of the rationality checkpoints (default: shipped)
+    inputs: Path | None = None
+    """A run directory of the same task whose input rows this run copies rather than
+    evaluating the same input scenes again (a suite's agents after the first)."""
 
 
 def episode_seed(task_seed: int, room: str, index: int) -> int:
@@ -83,6 +86,9 @@ class RunContext:
             self.accuracy.regressor(room)
             if spec.task.reward.rationality:
                 self.reward_rationality.regressor(room)
+        shared = spec.inputs is not None and (spec.inputs / "results.jsonl").exists()
+        self.known_inputs = {(r["room_type"], r["scene_index"]): r for r in (read_rows(spec.inputs) if shared else [])
+                             if r["agent"] == "input" and r["status"] == "ok"}
 
     def checkpoints(self) -> dict[str, str]:
         """SHA-256 of every checkpoint the run uses (the regressors' and the agent's), by file name."""
@@ -112,11 +118,16 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
     except Exception as exc:  # noqa: BLE001 - a scene fails alone
         return [_failed(common, agent, "generator", exc, out) for agent in ("input", ctx.agent_name)]
     common["scene_id"] = scene.id
-    try:
-        before = ctx.evaluate(scene, seed)
-        input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0, "wall_time_s": 0.0}
-    except Exception as exc:  # noqa: BLE001
-        before, input_row = None, _failed(common, "input", "evaluation", exc, out)
+    known = ctx.known_inputs.get((room, index))
+    if known is not None and known["scene_id"] == scene.id and known["seed"] == seed:
+        before, input_row = known, dict(known)
+    else:
+        try:
+            before = ctx.evaluate(scene, seed)
+            input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0,
+                         "wall_time_s": 0.0}
+        except Exception as exc:  # noqa: BLE001
+            before, input_row = None, _failed(common, "input", "evaluation", exc, out)
     try:
         env = SceneOptEnv(scene=scene, library=ctx.library, config=ctx.env_config, reward=task.reward,
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
@@ -225,6 +236,7 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),
         "checkpoints": ctx.checkpoints(),
+        **({"inputs_from": str(spec.inputs)} if spec.inputs is not None else {}),
     }
 
 

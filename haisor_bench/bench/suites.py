@@ -3,7 +3,8 @@
 A suite file is TOML in ``tasks/`` with a ``[suite]`` table: ``tasks`` (task files or
 names in ``tasks/``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``,
 which override every task's; ``[agents.NAME]`` tables hold an agent's settings. Every agent
-sees the same scenes and episode seeds of a task. The run directory holds ``suite.json``,
+sees the same scenes and episode seeds of a task; the input scenes are evaluated once, by
+the task's first agent's run, whose input rows the other agents' runs copy. The run directory holds ``suite.json``,
 one run directory per task and agent (``TASK/AGENT/``, as ``run`` writes them) and
 ``report.md``, one table per task.
 """
@@ -102,8 +103,11 @@ def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume:
             raise InputError(f"{started[0]}: holds results that are not of a suite run; choose another --out")
     out.mkdir(parents=True, exist_ok=True)
     write_text_atomic(saved, json.dumps(config, indent=2) + "\n")
+    first: dict[str, Path] = {}  # the run of each task whose input rows the task's other agents copy
     for task, agent, run_dir in runs:
-        run_benchmark(RunSpec(task=task, agent=agent, out=run_dir, **spec_options), executor,
+        inputs = first.setdefault(task.name, run_dir)
+        run_benchmark(RunSpec(task=task, agent=agent, out=run_dir, inputs=None if inputs == run_dir else inputs,
+                              **spec_options), executor,
                       resume=(run_dir / "results.jsonl").exists(), show_progress=show_progress, command=command)
     write_suite_report(suite, out)
     return out

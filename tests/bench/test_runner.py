@@ -61,6 +61,24 @@ def test_resume_finishes_only_what_is_missing(tmp_path):
         run_benchmark(RunSpec(TASK, "random", cut, images=False), resume=True, show_progress=False)
 
 
+def test_a_run_copies_the_input_rows_of_the_run_it_is_given(tmp_path):
+    source = run_benchmark(RunSpec(TASK, "random", tmp_path / "source", images=False), show_progress=False)
+    rows = [json.loads(line) for line in (source / "results.jsonl").read_text().splitlines()]
+    marked = [{**r, "free_space": 0.125} if r["agent"] == "input" and r["scene_index"] == 0 else r for r in rows]
+    (source / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in marked))
+    out = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "copy", images=False, inputs=source),
+                        show_progress=False)
+    inputs = {(r["room_type"], r["scene_index"]): r for r in rows_of(out) if r["agent"] == "input"}
+    evaluated = {(r["room_type"], r["scene_index"]): r for r in rows_of(source) if r["agent"] == "input"}
+    assert {k for k, r in inputs.items() if r["free_space"] == 0.125} == {("bedroom", 0), ("livingroom", 0)}
+    assert inputs[("bedroom", 1)] == evaluated[("bedroom", 1)]  # copied or evaluated, the same row
+    assert json.loads((out / "config.json").read_text())["inputs_from"] == str(source)
+    original = sorted(({k: v for k, v in r.items() if k != "wall_time_s"} for r in rows if r["agent"] == "input"),
+                      key=lambda r: (r["room_type"], r["scene_index"]))
+    alone = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "alone", images=False), show_progress=False)
+    assert [r for r in rows_of(alone) if r["agent"] == "input"] == original  # copying gives what evaluating gives
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
