@@ -38,7 +38,11 @@ class Sync2GenOptAgent(TargetLayoutAgent):
     follow.
 
     Args:
-        prior_weight: w_p, the prior's share against the added terms.
+        prior_weight: w_p, the prior's share against the added terms. Tuned on rooms of seed
+            4242 (6 per generator and room type, kinematic manipulation) over w_p 0, 0.1, 0.3, 1
+            and w_f 0, 10: accuracy falls as w_p grows (ATISS bedrooms 38.6, 31.6, 23.2, 20.8
+            at w_f 0); 0.1 is the best weight that keeps the prior, and w_f 10 ranks with
+            w_f 0 within the noise of 6 rooms, so the free-space term stays.
         collision_weight: w_c, per m² of overlap.
         wall_weight: w_w, per m² of squared distance outside the floor.
         free_space_weight: w_f, per m² of the narrow-gap term.
@@ -47,7 +51,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
 
     name = "sync2gen-opt"
 
-    def __init__(self, prior_weight: float = 1.0, collision_weight: float = 100.0, wall_weight: float = 100.0,
+    def __init__(self, prior_weight: float = 0.1, collision_weight: float = 100.0, wall_weight: float = 100.0,
                  free_space_weight: float = 10.0, iterations: int = 100):
         if min(prior_weight, collision_weight, wall_weight, free_space_weight) < 0 or iterations < 1:
             raise InputError("agent 'sync2gen-opt': the weights must be ≥ 0 and iterations ≥ 1")
