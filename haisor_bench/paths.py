@@ -3,7 +3,15 @@ clone works wherever it is checked out; every command takes an option to look el
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
+
+from haisor_bench.errors import InputError
+
+NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}")
+"""What a scene id, an object id or another name from data may be: letters, digits, ``_``,
+``.`` and ``-``, at most 128, not starting with ``.`` or ``-``. Such a name never leaves
+the folder it is joined to."""
 
 
 def repo_root() -> Path:
@@ -24,3 +32,22 @@ def library_model_ids(library_dir: Path) -> frozenset[str]:
     if not library_dir.is_dir():
         return frozenset()
     return frozenset(p.name for p in library_dir.iterdir() if (p / "mobility.urdf").is_file())
+
+
+def inside(folder: Path, name: str, suffix: str = "") -> Path:
+    """``folder / (name + suffix)`` for a ``name`` taken from data (a scene id): refused
+    unless the name is a ``NAME`` and the path resolves to a file directly in ``folder``."""
+    path = folder / f"{name}{suffix}"
+    if not NAME.fullmatch(name) or path.resolve().parent != folder.resolve():
+        raise InputError(f"{name!r} cannot name a file in {folder} (a name is letters, digits, '_', '.' and '-', "
+                         f"at most 128, not starting with '.' or '-')")
+    return path
+
+
+def within(folder: Path, relative: str) -> Path:
+    """``folder / relative`` for a path a data file gives (a URDF's mesh), refused unless it
+    resolves inside ``folder``."""
+    path = (folder / relative).resolve()
+    if not path.is_relative_to(folder.resolve()):
+        raise InputError(f"{relative!r} points outside {folder}")
+    return path

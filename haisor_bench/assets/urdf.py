@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from haisor_bench.errors import AssetError
+from haisor_bench.errors import AssetError, InputError
+from haisor_bench.paths import within
 from haisor_bench.spatial import rpy_matrix
 
 
@@ -85,8 +86,15 @@ def parse_urdf(path: Path) -> Urdf:
             if mesh is None:
                 continue
             scale = np.array([float(s) for s in mesh.get("scale", "1 1 1").split()])
-            items.append(UrdfVisual(_origin(vis.find("origin")), path.parent / mesh.get("filename"),
-                                    scale))
+            filename = mesh.get("filename")
+            if not filename:
+                raise AssetError(f"{path}: link {link.get('name')!r}: a mesh without a filename")
+            try:
+                mesh_path = within(path.parent, filename)
+            except InputError:
+                raise AssetError(f"{path}: link {link.get('name')!r}: mesh {filename!r} is outside the model's "
+                                 "folder") from None
+            items.append(UrdfVisual(_origin(vis.find("origin")), mesh_path, scale))
         links[link.get("name")] = items
     joints: dict[str, UrdfJoint] = {}
     for joint in root.findall("joint"):

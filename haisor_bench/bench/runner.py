@@ -41,6 +41,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
 from haisor_bench.metrics import METRICS, Rationality, compute_metrics, native_bfloat16
+from haisor_bench.paths import inside
 from haisor_bench.raster import render_scenes
 from haisor_bench.scene import save_scene
 from haisor_bench.scene.io import write_text_atomic
@@ -115,6 +116,7 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
               "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip}
     try:
         scene = ctx.source.scene(room, task.seed, index)
+        inside(out / "scenes", scene.id, ".json")  # its files stay in the run directory
     except Exception as exc:  # noqa: BLE001 - a scene fails alone
         return [_failed(common, agent, "generator", exc, out) for agent in ("input", ctx.agent_name)]
     common["scene_id"] = scene.id
@@ -135,14 +137,14 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
         after_scene = env.scene
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "episode", exc, out)]
-    save_scene(after_scene, out / "scenes" / f"{scene.id}.json")
-    write_text_atomic(out / "actions" / f"{scene.id}.json", json.dumps(episode.log()) + "\n")
+    save_scene(after_scene, inside(out / "scenes", scene.id, ".json"))
+    write_text_atomic(inside(out / "actions", scene.id, ".json"), json.dumps(episode.log()) + "\n")
     try:
         after = ctx.evaluate(after_scene, seed)
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, out)]
     if ctx.spec.images:
-        render_scenes([scene, after_scene], ctx.library.parts, out / "images" / f"{scene.id}.png",
+        render_scenes([scene, after_scene], ctx.library.parts, inside(out / "images", scene.id, ".png"),
                       titles=[f"input · collision {before['collision'] if before else '?'}",
                               f"{ctx.agent_name} · collision {after['collision']}"])
     agent_row = {**common, "agent": ctx.agent_name, "status": "ok", **_metrics(after), "steps": episode.moves,
@@ -159,7 +161,7 @@ def _failed(common: dict, agent: str, stage: str, exc: Exception, out: Path) -> 
     """The row of a scene that failed at ``stage``; the traceback goes to ``errors/``."""
     error = traceback.format_exception_only(exc)[-1].strip()
     text = "".join(traceback.format_exception(exc))
-    write_text_atomic(out / "errors" / f"{common['scene_id']}.{agent}.txt", f"{stage}: {text}")
+    write_text_atomic(inside(out / "errors", slug(f"{common['scene_id']}.{agent}")[:128], ".txt"), f"{stage}: {text}")
     return {**common, "agent": agent, "status": "failed", "stage": stage, "error": error,
             **{m.name: None for m in METRICS.entries()}}
 
@@ -209,7 +211,7 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
 
 def slug(text: str) -> str:
     """A directory name from agent and task names, which may hold ``module:Class`` or a path."""
-    return re.sub(r"[^A-Za-z0-9._-]+", ".", text).strip(".")
+    return re.sub(r"[^A-Za-z0-9._-]+", ".", text).strip(".").lstrip("-")
 
 
 def read_rows(out: Path) -> list[dict]:

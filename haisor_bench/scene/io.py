@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from haisor_bench.errors import SceneFormatError
-from haisor_bench.paths import bundled_library_dir, library_model_ids
+from haisor_bench.paths import NAME, bundled_library_dir, library_model_ids
 from haisor_bench.scene.categories import CATEGORY_INDEX, ROOM_TYPES
 from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, signed_area
 
@@ -111,7 +111,7 @@ def scene_from_dict(
     v.check_keys(data, SCENE_KEYS, None)
     if data["format"] != FORMAT:
         v.fail(None, "format", f"expected {FORMAT!r}, got {data['format']!r}")
-    scene_id = v.string(data["id"], None, "id")
+    scene_id = v.name(data["id"], None, "id")
     room_type = v.string(data["room_type"], None, "room_type")
     if room_type not in ROOM_TYPES:
         v.fail(None, "room_type", f"unknown room type {room_type!r} (known: {', '.join(ROOM_TYPES)})")
@@ -129,7 +129,7 @@ def scene_from_dict(
         if not isinstance(raw, dict):
             v.fail(label, None, f"must be a JSON object, got {_type_name(raw)}")
         v.check_keys(raw, OBJECT_KEYS, label)
-        oid = v.string(raw["id"], label, "id")
+        oid = v.name(raw["id"], label, "id")
         if oid in seen:
             v.fail(label, "id", "duplicate object id")
         seen.add(oid)
@@ -175,6 +175,14 @@ class _Validator:
             self.fail(object_id, field, f"must be a string, got {_type_name(value)}")
         if not value:
             self.fail(object_id, field, "must not be empty")
+        return value
+
+    def name(self, value: Any, object_id: str | None, field: str) -> str:
+        """An id: it names files (a run's pictures and scenes), so it is a ``paths.NAME``."""
+        value = self.string(value, object_id, field)
+        if not NAME.fullmatch(value):
+            self.fail(object_id, field, f"{_short(value)} is not an id (letters, digits, '_', '.' and '-', at most "
+                                        "128, not starting with '.' or '-')")
         return value
 
     def number(self, value: Any, object_id: str | None, field: str) -> float:

@@ -121,6 +121,21 @@ def test_broken_models_raise_asset_errors(tmp_path, fixtures):
     assert result.returncode == 2 and "original-3.obj" in result.stderr
 
 
+def test_a_mesh_outside_its_model_folder_is_refused(tmp_path, fixtures):
+    dst = tmp_path / "lib" / "m"
+    shutil.copytree(fixtures / "partnet_mobility" / "92001", dst)
+    (tmp_path / "secret.obj").write_text((dst / "textured_objs" / "original-3.obj").read_text())
+    urdf = dst / "mobility.urdf"
+    text = urdf.read_text()
+    urdf.write_text(text.replace('filename="textured_objs/original-3.obj"', 'filename="../../secret.obj"', 1))
+    assert urdf.read_text() != text
+    with pytest.raises(AssetError, match="mesh '../../secret.obj' is outside the model's folder"):
+        load_partnet_model(dst)
+    urdf.write_text(text.replace('filename="textured_objs/original-3.obj"', f'filename="{tmp_path / "secret.obj"}"', 1))
+    with pytest.raises(AssetError, match="is outside the model's folder"):
+        load_partnet_model(dst)
+
+
 def test_inspect_json_document(fixtures):
     result = run_cli("assets", "inspect", fixtures / "partnet_mobility" / "8101", "--json")
     assert result.returncode == 0, result.stderr

@@ -79,6 +79,21 @@ def test_a_run_copies_the_input_rows_of_the_run_it_is_given(tmp_path):
     assert [r for r in rows_of(alone) if r["agent"] == "input"] == original  # copying gives what evaluating gives
 
 
+def test_a_scene_id_never_writes_outside_the_run(tmp_path):
+    from haisor_bench.scene.io import scene_to_dict
+    from tests.conftest import RECT, make_scene
+
+    scenes = tmp_path / "a" / "b" / "scenes"
+    scenes.mkdir(parents=True)
+    doc = scene_to_dict(make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1, 1, 1))]))
+    (scenes / "bad.json").write_text(json.dumps({**doc, "id": "../../../x"}))
+    task = Task(name="t", generator=f"file:{scenes}", rooms=("bedroom",), scenes=1, env=EnvConfig(manip="none"))
+    out = run_benchmark(RunSpec(task, "random", tmp_path / "a" / "b" / "run"), show_progress=False)
+    rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    assert [r["status"] for r in rows] == ["failed", "failed"] and "is not an id" in rows[0]["error"]
+    assert not list(tmp_path.rglob("x.*"))
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
