@@ -1,12 +1,14 @@
 """The command line: ``python -m haisor_bench SUBCOMMAND ...``.
 
 Exit status 0 on success, 2 on bad input (one line on stderr, no traceback), 3 when a run
-finished but some scenes failed, 1 on an internal failure, 130 on interrupt.
+finished but some scenes failed, 1 on an internal failure, 130 on interrupt, 141 (quietly,
+as a command stopped by SIGPIPE) when the reader of its output has gone, as ``| head`` does.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import traceback
 
@@ -63,7 +65,9 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
-        return args.run(args)
+        status = args.run(args)
+        sys.stdout.flush()  # a reader that has gone shows here, not in the interpreter's exit
+        return status
     except InputError as exc:
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
@@ -73,6 +77,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # Nobody reads stdout any more: point it at /dev/null so the exit's flush is quiet too.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except Exception:  # noqa: BLE001 - the CLI edge turns any other failure into status 1
         traceback.print_exc()
         print("error: internal failure (see the traceback above)", file=sys.stderr)

@@ -149,6 +149,21 @@ def test_invalid_scene_is_never_half_written(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.json", "out.json"]
 
 
+def test_written_files_are_readable_by_others_as_the_umask_allows(tmp_path):
+    import os
+    import stat
+
+    target = tmp_path / "out.json"
+    save_scene(load_scene_from(tmp_path, GOOD), target)
+    assert stat.S_IMODE(target.stat().st_mode) == stat.S_IMODE((tmp_path / "in.json").stat().st_mode)
+    mask = os.umask(0o077)
+    try:
+        save_scene(load_scene(target), tmp_path / "private.json")
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE((tmp_path / "private.json").stat().st_mode) == 0o600
+
+
 def load_scene_from(tmp_path, doc):
     path = tmp_path / "in.json"
     path.write_text(json.dumps(doc))
