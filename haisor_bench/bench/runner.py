@@ -191,20 +191,32 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
         # Keep complete scenes only: a kill may have cut the last line or a scene's rows.
         kept = [r for r in rows if (r["room_type"], r["scene_index"]) in done]
         write_text_atomic(results, "".join(json.dumps(r) + "\n" for r in kept))
+    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     if not done:
         write_text_atomic(out / "config.json", json.dumps(config, indent=2) + "\n")
     jobs = [(room, i) for room in spec.task.rooms for i in range(spec.task.scenes) if (room, i) not in done]
     bar = tqdm(total=len(jobs), unit="scene", desc=f"{spec.agent} on {spec.task.name}",
                disable=not show_progress, file=sys.stderr, dynamic_ncols=True)
-    with open(results, "a", encoding="utf-8") as fh:
-        for rows in executor.map(run_scene, jobs, setup=RunContext, setup_arg=spec, ordered=False):
-            for row in rows:
-                fh.write(json.dumps(row) + "\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-            bar.update(1)
-    bar.close()
+    written = 0
+    try:
+        with open(results, "a", encoding="utf-8") as fh:
+            for rows in executor.map(run_scene, jobs, setup=RunContext, setup_arg=spec, ordered=False):
+                for row in rows:
+                    fh.write(json.dumps(row) + "\n")
+                fh.flush()
+                os.fsync(fh.fileno())
+                written += 1
+                bar.update(1)
+    except BaseException:
+        if not done and not written:  # failed before its first scene: leave no run behind
+            for path in (results, out / "config.json"):
+                path.unlink(missing_ok=True)
+            if created and not any(out.iterdir()):
+                out.rmdir()
+        raise
+    finally:
+        bar.close()  # ends the bar's line, so that an error message starts its own
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
     return out
 

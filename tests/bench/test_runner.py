@@ -94,6 +94,24 @@ def test_a_scene_id_never_writes_outside_the_run(tmp_path):
     assert not list(tmp_path.rglob("x.*"))
 
 
+def test_a_run_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path):
+    class Broken:
+        """An executor whose workers cannot start."""
+
+        def map(self, fn, jobs, setup, setup_arg, ordered):
+            raise KeyboardInterrupt
+            yield
+
+    out = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        run_benchmark(RunSpec(TASK, "random", out, images=False), Broken(), show_progress=False)
+    assert not out.exists()
+    run_benchmark(RunSpec(TASK, "random", out, images=False), show_progress=False)
+    with pytest.raises(KeyboardInterrupt):  # a resumed run keeps what it had
+        run_benchmark(RunSpec(TASK, "random", out, images=False), Broken(), resume=True, show_progress=False)
+    assert len(rows_of(out)) == 8 and (out / "config.json").exists()
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
