@@ -1,4 +1,4 @@
-"""``gen --gen NAME --room ROOM -n N``: write a scene source's scenes as files."""
+"""``gen --gen NAME --room ROOM --scenes N``: write a scene source's scenes as files."""
 
 from __future__ import annotations
 
@@ -6,7 +6,9 @@ from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_assets_option, progress
+from haisor_bench.errors import InputError
 from haisor_bench.generators import GENERATORS, make_source
+from haisor_bench.paths import inside
 from haisor_bench.scene import ROOM_TYPES, save_scene
 
 
@@ -14,18 +16,27 @@ def configure(parser) -> None:
     parser.add_argument("--gen", required=True, metavar="NAME",
                         help=f"scene source: {', '.join(GENERATORS)} (NAME:ARG for sources that read files)")
     parser.add_argument("--room", required=True, choices=ROOM_TYPES)
-    parser.add_argument("-n", type=int, required=True, metavar="N", help="number of scenes")
+    parser.add_argument("--scenes", "-n", type=int, required=True, metavar="N", help="number of scenes")
     parser.add_argument("--seed", type=int, default=0, help="seed of the run (default: 0)")
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="folder the scene files go to")
+    parser.add_argument("--force", action="store_true", help="overwrite scene files that are there already")
     add_assets_option(parser)
 
 
 def run(args) -> int:
+    if args.scenes < 1:
+        raise InputError(f"gen: --scenes must be at least 1, not {args.scenes}")
     library = AssetLibrary(args.assets)
     source = make_source(args.gen, library)
-    args.out.mkdir(parents=True, exist_ok=True)
-    for index in progress(range(args.n), f"{args.gen} {args.room}", min_items=2):
-        scene = source.scene(args.room, args.seed, index)
-        save_scene(scene, args.out / f"{scene.id}.json")
-    print(f"wrote {args.n} {args.room} scenes to {args.out}")
+    scenes = [source.scene(args.room, args.seed, index)
+              for index in progress(range(args.scenes), f"{args.gen} {args.room}", min_items=2)]
+    paths = [inside(args.out, scene.id, ".json") for scene in scenes]
+    there = [p for p in paths if p.exists()]
+    if there and not args.force:
+        raise InputError(f"gen: {len(there)} of the {len(paths)} scene files are in {args.out} already "
+                         f"(first {there[0].name}); --force overwrites them")
+    for scene, path in zip(scenes, paths):
+        save_scene(scene, path)
+    replaced = f", {len(there)} of them replacing files that were there" if there else ""
+    print(f"wrote {len(paths)} {args.room} scenes to {args.out}{replaced}")
     return 0

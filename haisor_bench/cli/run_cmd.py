@@ -22,7 +22,7 @@ def configure(parser) -> None:
     parser.add_argument("--gen", default=None, metavar="NAME", help=f"scene source (default: {DEFAULTS.generator})")
     parser.add_argument("--room", choices=ROOM_TYPES, default=None,
                         help="one room type (default: both)")
-    parser.add_argument("--scenes", type=int, default=None,
+    parser.add_argument("--scenes", "-n", type=int, default=None, metavar="N",
                         help=f"scenes per room type (default: {DEFAULTS.scenes})")
     parser.add_argument("--seed", type=int, default=None,
                         help=f"seed of scenes and episodes (default: {DEFAULTS.seed})")

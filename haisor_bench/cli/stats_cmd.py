@@ -23,7 +23,8 @@ def configure(parser) -> None:
                         help=f"scene source to measure: {', '.join(GENERATORS)}")
     parser.add_argument("--ref", default="designer", metavar="NAME", help="reference source (default: designer)")
     parser.add_argument("--room", required=True, choices=ROOM_TYPES)
-    parser.add_argument("-n", type=int, default=40, metavar="N", help="rooms of each source (default: 40)")
+    parser.add_argument("--scenes", "-n", type=int, default=40, metavar="N",
+                        help="rooms of each source (default: 40)")
     parser.add_argument("--seed", type=int, default=HELD_OUT_SEED,
                         help=f"seed of both sources' rooms (default: {HELD_OUT_SEED}, the held-out rooms)")
     parser.add_argument("--json", action="store_true", help="print JSON")
@@ -31,17 +32,17 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
-    if args.n < 1:
-        raise InputError("gen-stats: -n must be at least 1")
+    if args.scenes < 1:
+        raise InputError(f"gen-stats: --scenes must be at least 1, not {args.scenes}")
     library = AssetLibrary(args.assets)
     sources = {name: make_source(name, library) for name in (args.gen, args.ref)}
-    rooms = {name: [source.scene(args.room, args.seed, i) for i in progress(range(args.n), f"{name} {args.room}s")]
+    rooms = {name: [source.scene(args.room, args.seed, i) for i in progress(range(args.scenes), f"{name} {args.room}s")]
              for name, source in sources.items()}
     result = compare(rooms[args.gen], rooms[args.ref], library)
     if args.json:
         print_json(result)
         return 0
-    print(f"{args.gen} against {args.ref}: {args.n} {args.room}s each, seed {args.seed}")
+    print(f"{args.gen} against {args.ref}: {args.scenes} {args.room}s each, seed {args.seed}")
     print(f"  category-frequency KL({args.ref} ‖ {args.gen})   {result['kl_category']:.3f}")
     width = max(len(label) for label, _, _ in ROWS)
     print(f"  {'':{width}s}  {args.gen:>12s}  {args.ref:>12s}")

@@ -73,13 +73,13 @@ def test_file_sources_read_folders_of_boxes_and_scenes(tmp_path, library):
 
 def test_bad_box_files_are_bad_input(tmp_path):
     np.savez(tmp_path / "partial.npz", class_labels=np.eye(3), translations=np.zeros((3, 3)))
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'partial.npz'}", "--room", "bedroom", "-n", "1",
+    done = run_cli("gen", "--gen", f"file:{tmp_path / 'partial.npz'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "no sizes, angles, floor_plan_vertices, floor_plan_faces" in done.stderr
     write_boxes(tmp_path / "nameless.npz", ["desk"])
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nameless.npz'}", "--room", "bedroom", "-n", "1",
+    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nameless.npz'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "dataset_stats.txt" in done.stderr
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nowhere'}", "--room", "bedroom", "-n", "1",
+    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nowhere'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "no such file or folder" in done.stderr

@@ -74,16 +74,16 @@ def test_train_tiny_and_generate(kind, tmp_path):
     history = (out / f"{kind}-bedroom.csv").read_text().splitlines()
     assert history[0].startswith("epoch,train_") and len(history) == 2  # one validation, at the last epoch
     scenes = tmp_path / "scenes"
-    done = run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "-n", "3", "--out", scenes)
+    done = run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--out", scenes)
     assert done.returncode == 0, done.stderr
     again = tmp_path / "again"
-    assert run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "-n", "2", "--out", again).returncode == 0
+    assert run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "2", "--out", again).returncode == 0
     for f in sorted(again.iterdir()):  # scene i depends only on (generator, room, seed, i)
         assert f.read_text() == (scenes / f.name).read_text()
 
 
 def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
-    done = run_cli("gen", "--gen", f"atiss:{tmp_path / 'atiss-bedroom.pt'}", "--room", "bedroom", "-n", "1",
+    done = run_cli("gen", "--gen", f"atiss:{tmp_path / 'atiss-bedroom.pt'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "x")
     assert done.returncode == 2
     assert "python -m haisor_bench train atiss --room bedroom" in done.stderr
