@@ -17,23 +17,37 @@ from haisor_bench.cli import (
     agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
     trace_cmd, train_cmd, validate_cmd,
 )
+from haisor_bench.cli.common import examples
 from haisor_bench.errors import HaisorError, InputError
 
-# (name, one-line description, module with configure(parser) and run(args) -> int)
+# (name, one-line description, module with configure(parser) and run(args) -> int, examples)
 COMMANDS = [
-    ("run", "run an agent on a benchmark task and write results and a report", run_cmd),
-    ("optimize", "let an agent optimise one scene file", optimize_cmd),
-    ("report", "one table from the results of several runs", report_cmd),
-    ("agents", "list the agents that can be named", agents_cmd),
-    ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd),
-    ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd),
-    ("gen-stats", "a scene source's rooms against designer rooms: categories, diversity, flaws", stats_cmd),
-    ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd),
-    ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd),
-    ("manip-trace", "one physical drawer or door trial drawn from above", trace_cmd),
-    ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd),
-    ("train", "train a model the benchmark ships (rationality regressors, generators)", train_cmd),
-    ("validate", "check scene files against the haisor-scene/1 format", validate_cmd),
+    ("run", "run an agent on a benchmark task and write results and a report", run_cmd,
+     ["run --agent haisor --gen atiss", "run --task table1 --out runs/table1 --resume"]),
+    ("optimize", "let an agent optimise one scene file", optimize_cmd,
+     ["optimize scene.json --agent heuristic --out optimized.json"]),
+    ("report", "one table from the results of several runs", report_cmd,
+     ["report runs/table1 --suite table1 --out reports/table1", "report runs/a runs/b --reference heuristic"]),
+    ("agents", "list the agents that can be named", agents_cmd, ["agents", "agents haisor"]),
+    ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd,
+     ["assets list --assets /data/partnet-mobility", "assets inspect wardrobe-02 --json"]),
+    ("gen", "write scenes of a scene source (designer, generators, imports)", gen_cmd,
+     ["gen --gen atiss --room bedroom --scenes 50 --out scenes/"]),
+    ("gen-stats", "a scene source's rooms against designer rooms: categories, diversity, flaws", stats_cmd,
+     ["gen-stats --gen atiss --room bedroom --scenes 40"]),
+    ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd,
+     [("import-3dfront 3D-FRONT/ --future-dir 3D-FUTURE-model --model-info 3D-FUTURE-model/model_info.json "
+       "--out front/")]),
+    ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd,
+     ["metrics scene.json", "metrics scene.json --json --manip kinematic"]),
+    ("manip-trace", "one physical drawer or door trial drawn from above", trace_cmd,
+     ["manip-trace scene.json --part dresser_0/link_1 --out trace.png"]),
+    ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd,
+     ["render scene.json --out scene.png", "render scene.json --channels --out raster.png"]),
+    ("train", "train a model the benchmark ships (rationality regressors, generators)", train_cmd,
+     ["train", "train haisor --room bedroom --out assets/checkpoints"]),
+    ("validate", "check scene files against the haisor-scene/1 format", validate_cmd,
+     ["validate scenes/*.json"]),
 ]
 
 
@@ -49,8 +63,9 @@ def build_parser() -> argparse.ArgumentParser:
                      description="haisor-bench: human-aware indoor scene optimization benchmark")
     parser.add_argument("--version", action="version", version=f"haisor-bench {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name, description, module in COMMANDS:
-        cmd = sub.add_parser(name, help=description, description=description)
+    for name, description, module, lines in COMMANDS:
+        cmd = sub.add_parser(name, help=description, description=description, epilog=examples(lines),
+                             formatter_class=argparse.RawDescriptionHelpFormatter)
         module.configure(cmd)
         cmd.set_defaults(run=module.run)
     return parser

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from argparse import RawDescriptionHelpFormatter
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary, build_library, load_partnet_model, read_model_info
-from haisor_bench.cli.common import add_assets_option, print_json, progress
+from haisor_bench.cli.common import add_assets_option, examples, print_json, progress
 from haisor_bench.errors import InputError
 from haisor_bench.paths import bundled_library_dir
 
@@ -13,14 +14,18 @@ from haisor_bench.paths import bundled_library_dir
 def configure(parser) -> None:
     sub = parser.add_subparsers(dest="action", metavar="ACTION", required=True,
                                 parser_class=type(parser))
-    ls = sub.add_parser("list", help="list the library's models")
+    ls = sub.add_parser("list", help="list the library's models", formatter_class=RawDescriptionHelpFormatter,
+                        epilog=examples(["assets list", "assets list --json --assets /data/partnet-mobility"]))
     ls.add_argument("--json", action="store_true", help="print JSON")
     add_assets_option(ls)
-    inspect = sub.add_parser("inspect", help="show the parts of one model")
+    inspect = sub.add_parser("inspect", help="show the parts of one model", formatter_class=RawDescriptionHelpFormatter,
+                             epilog=examples(["assets inspect wardrobe-02", "assets inspect /data/pm/45189 --json"]))
     inspect.add_argument("path", metavar="PATH", help="a model folder, or a model id of the library")
     inspect.add_argument("--json", action="store_true", help="print JSON")
     add_assets_option(inspect)
-    build = sub.add_parser("build", help="write the bundled furniture library from its catalog")
+    build = sub.add_parser("build", help="write the bundled furniture library from its catalog",
+                           formatter_class=RawDescriptionHelpFormatter,
+                           epilog=examples(["assets build", "assets build --out /tmp/library"]))
     build.add_argument("--out", type=Path, default=None, metavar="DIR",
                        help=f"output folder (default: {bundled_library_dir()})")
 

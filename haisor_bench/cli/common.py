@@ -17,7 +17,7 @@ def add_agent_options(parser, required: bool = True) -> None:
                         help="a registered agent (see `agents`) or package.module:ClassName"
                         + ("" if required else " (a suite names its own)"))
     parser.add_argument("--agent-arg", action="append", default=[], metavar="KEY=VALUE",
-                        help="a setting of the agent, repeatable (`agents NAME` lists them)")
+                        help="a setting of the agent, repeatable (`agents NAME` lists them; default: none)")
 
 
 def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
@@ -78,3 +78,8 @@ def _rounded(value, digits: int = 6):
     if isinstance(value, (list, tuple)):
         return [_rounded(v, digits) for v in value]
     return value
+
+
+def examples(lines) -> str:
+    """A parser's epilog: its example command lines."""
+    return "examples:\n" + "\n".join(f"  python -m haisor_bench {line}" for line in lines)

@@ -15,7 +15,7 @@ from haisor_bench.scene import ROOM_TYPES, save_scene
 def configure(parser) -> None:
     parser.add_argument("--gen", required=True, metavar="NAME",
                         help=f"scene source: {', '.join(GENERATORS)} (NAME:ARG for sources that read files)")
-    parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+    parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="room type of the scenes")
     parser.add_argument("--scenes", "-n", type=int, required=True, metavar="N", help="number of scenes")
     parser.add_argument("--seed", type=int, default=0, help="seed of the run (default: 0)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="folder the scene files go to")

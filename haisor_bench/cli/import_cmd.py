@@ -19,7 +19,8 @@ def configure(parser) -> None:
                         help="the 3D-FUTURE-model folder (<jid>/raw_model.obj)")
     parser.add_argument("--model-info", type=Path, required=True, metavar="FILE",
                         help="3D-FUTURE's model_info.json")
-    parser.add_argument("--out", type=Path, required=True, metavar="DIR")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR",
+                        help="folder the rooms go to, one haisor-scene/1 file each")
     parser.add_argument("--seed", type=int, default=0, help="seed of the furniture retrieval (default: 0)")
     parser.add_argument("--boxes", action="store_true",
                         help="keep plain boxes instead of furnishing them with library models")

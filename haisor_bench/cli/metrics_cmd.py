@@ -11,7 +11,7 @@ from haisor_bench.scene import load_scene
 
 
 def configure(parser) -> None:
-    parser.add_argument("scene", type=Path, metavar="SCENE.json")
+    parser.add_argument("scene", type=Path, metavar="SCENE.json", help="a haisor-scene/1 file")
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_env_options(parser, steps=False)
     parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")

@@ -17,7 +17,7 @@ from haisor_bench.scene.io import write_text_atomic
 
 
 def configure(parser) -> None:
-    parser.add_argument("scene", type=Path, metavar="SCENE.json")
+    parser.add_argument("scene", type=Path, metavar="SCENE.json", help="the haisor-scene/1 file to optimise")
     add_agent_options(parser)
     parser.add_argument("--out", type=Path, required=True, metavar="OUT.json",
                         help="the optimised scene; the action log goes to OUT.actions.json")

@@ -17,7 +17,7 @@ from haisor_bench.scene import CATEGORIES, load_scene
 def configure(parser) -> None:
     parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json",
                         help="one scene, or several drawn side by side (before and after)")
-    parser.add_argument("--out", type=Path, required=True, metavar="FILE.png")
+    parser.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the picture to write")
     parser.add_argument("--no-paths", action="store_true", help="leave out the drawer and door paths")
     parser.add_argument("--channels", action="store_true",
                         help="draw the 22-channel raster of one scene instead, one tile per channel")

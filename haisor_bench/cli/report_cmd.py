@@ -25,7 +25,7 @@ def configure(parser) -> None:
                              "agent, or haisor in a suite)")
     parser.add_argument("--allow-mixed", action="store_true",
                         help="report runs that differ in scenes, step budget or manipulation fidelity, saying so")
-    parser.add_argument("--title", default=None)
+    parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
 
 
 def run(args) -> int:

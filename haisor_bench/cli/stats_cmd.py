@@ -22,7 +22,7 @@ def configure(parser) -> None:
     parser.add_argument("--gen", required=True, metavar="NAME",
                         help=f"scene source to measure: {', '.join(GENERATORS)}")
     parser.add_argument("--ref", default="designer", metavar="NAME", help="reference source (default: designer)")
-    parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+    parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="room type of the rooms compared")
     parser.add_argument("--scenes", "-n", type=int, default=40, metavar="N",
                         help="rooms of each source (default: 40)")
     parser.add_argument("--seed", type=int, default=HELD_OUT_SEED,

@@ -14,11 +14,11 @@ from haisor_bench.sim import trial_of
 
 
 def configure(parser) -> None:
-    parser.add_argument("scene", type=Path, metavar="SCENE.json")
+    parser.add_argument("scene", type=Path, metavar="SCENE.json", help="a haisor-scene/1 file")
     parser.add_argument("--part", required=True, metavar="OBJECT/LINK",
                         help="the drawer or door, as the object's id and the part's link, e.g. dresser_0/link_1 "
                              "(`metrics SCENE.json` lists them)")
-    parser.add_argument("--out", type=Path, required=True, metavar="FILE.png")
+    parser.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the picture to write")
     add_assets_option(parser)
 
 

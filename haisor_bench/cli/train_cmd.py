@@ -18,7 +18,7 @@ from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import BACKENDS, make_executor
-from haisor_bench.cli.common import add_assets_option, print_names
+from haisor_bench.cli.common import add_assets_option, examples, print_names
 from haisor_bench.generators.batch import make_scenes
 from haisor_bench.manifest import checkpoints_dir
 from haisor_bench.training import TRAIN_SEED, TrainContext, available_trainers, load_trainer
@@ -36,7 +36,9 @@ def configure(parser) -> None:
 
 def model_parser(name: str, trainer, parser_class=argparse.ArgumentParser) -> argparse.ArgumentParser:
     """The options of ``train NAME``: the trainer's own and the ones every training takes."""
-    parser = parser_class(prog=f"python -m haisor_bench train {name}", description=trainer.description)
+    parser = parser_class(prog=f"python -m haisor_bench train {name}", description=trainer.description,
+                          epilog=examples(trainer.examples or (f"train {name}",)),
+                          formatter_class=argparse.RawDescriptionHelpFormatter)
     trainer.add_arguments(parser)
     parser.add_argument("--seed", type=int, default=TRAIN_SEED,
                         help=f"seed of the training rooms and of training (default: {TRAIN_SEED})")

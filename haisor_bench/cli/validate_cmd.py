@@ -10,7 +10,7 @@ from haisor_bench.scene import load_scene
 
 
 def configure(parser) -> None:
-    parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json")
+    parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json", help="haisor-scene/1 files to check")
     add_assets_option(parser)
 
 

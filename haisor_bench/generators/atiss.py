@@ -257,6 +257,7 @@ def save_atiss(net: AtissNetwork, room_type: str, path: Path) -> None:
 @register_trainer("atiss")
 class AtissTrainer(LearnedGeneratorTrainer):
     description = "the ATISS-style autoregressive transformer (--gen atiss)"
+    examples = ("train atiss --room bedroom", "train atiss --room livingroom --out assets/checkpoints")
     generator = AtissGenerator
     train_config = AtissTrainConfig
     train = staticmethod(train_atiss)

@@ -288,9 +288,10 @@ class LearnedGeneratorTrainer(Trainer):
 
     def add_arguments(self, parser) -> None:
         parser.description = f"Train {self.description} of one room type on designer rooms."
-        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the generator learns")
         parser.add_argument("--scenes", type=int, default=4000, help="designer rooms to learn from (default: 4000)")
-        parser.add_argument("--epochs", type=int, default=self.train_config.epochs, help="(default: %(default)s)")
+        parser.add_argument("--epochs", type=int, default=self.train_config.epochs,
+                            help="passes over the rooms (default: %(default)s)")
 
     def run(self, args, ctx: TrainContext) -> Path:
         kind = self.generator.name

@@ -241,6 +241,7 @@ def save_sync2gen(net: Sync2GenVAE, room_type: str, path: Path) -> None:
 @register_trainer("sync2gen")
 class Sync2GenTrainer(LearnedGeneratorTrainer):
     description = "the Sync2Gen-style slot VAE (--gen sync2gen)"
+    examples = ("train sync2gen --room bedroom", "train sync2gen --room livingroom --out assets/checkpoints")
     generator = Sync2GenGenerator
     train_config = Sync2GenTrainConfig
     train = staticmethod(train_sync2gen)

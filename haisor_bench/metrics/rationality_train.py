@@ -188,11 +188,13 @@ class RationalityTrainer(Trainer):
     Accuracy metric."""
 
     description = "a rationality regressor (ResNet-18 on the top-down raster)"
+    examples = ("train rationality --room bedroom --half A", "train rationality --room livingroom --half B "
+                "--out assets/checkpoints")
 
     def add_arguments(self, parser) -> None:
         parser.description = ("Train rationality regressor A (the reward) or B (the Accuracy metric) of one room "
                               "type on its half of the designer rooms.")
-        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the regressor scores")
         parser.add_argument("--half", required=True, choices=HALVES,
                             help="A: even-numbered source rooms (the reward); B: odd-numbered (the metric)")
         parser.add_argument("--scenes", type=int, default=1000, help="source rooms of the half (default: 1000)")

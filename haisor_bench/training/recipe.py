@@ -67,6 +67,8 @@ class Trainer:
     measures, saves and records, and returns the checkpoint's path."""
 
     description: ClassVar[str] = ""
+    examples: ClassVar[tuple[str, ...]] = ()
+    """Command lines after ``python -m haisor_bench``, shown by ``train NAME --help``."""
 
     def add_arguments(self, parser) -> None:
         pass

@@ -282,11 +282,13 @@ class HaisorTrainer(Trainer):
     """The HAISOR Q-network of one room type (or of an ablation's variant)."""
 
     description = "the HAISOR Q-network (GCN dueling double DQN, --agent haisor)"
+    examples = ("train haisor --room bedroom --out assets/checkpoints",
+                "train haisor --room livingroom --variant no-il --out assets/checkpoints")
 
     def add_arguments(self, parser) -> None:
         parser.description = ("Train the HAISOR Q-network of one room type on ATISS, Sync2Gen and perturbed designer "
                               "rooms, with prioritized replay and imitation of the heuristic.")
-        parser.add_argument("--room", required=True, choices=ROOM_TYPES)
+        parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the network acts in (one network per room type)")
         variants = sorted(v.variant.removeprefix("haisor-") for v in VARIANTS if v.variant != "haisor")
         parser.add_argument("--variant", default=None, choices=variants,
                             help="an ablation of Table 3 that trains differently (default: haisor itself)")
@@ -300,7 +302,7 @@ class HaisorTrainer(Trainer):
                             help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
                                  f"{' '.join(HEURISTIC_DEMONSTRATION)}, its state-determined choice)")
         parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                            help="any other field of the training config (HaisorTrainConfig), repeatable")
+                            help="any other field of the training config (HaisorTrainConfig), repeatable (default: none)")
 
     def run(self, args, ctx: TrainContext) -> Path:
         refuse_held_out(args.seed, "train haisor")
