@@ -12,6 +12,8 @@ import os
 import sys
 import traceback
 
+from tqdm import tqdm
+
 from haisor_bench import __version__
 from haisor_bench.cli import (
     agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
@@ -84,12 +86,15 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()  # a reader that has gone shows here, not in the interpreter's exit
         return status
     except InputError as exc:
+        _end_progress_bars()
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
     except HaisorError as exc:
+        _end_progress_bars()
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 1
     except KeyboardInterrupt:
+        _end_progress_bars()
         print("interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:
@@ -97,6 +102,13 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except Exception:  # noqa: BLE001 - the CLI edge turns any other failure into status 1
+        _end_progress_bars()
         traceback.print_exc()
         print("error: internal failure (see the traceback above)", file=sys.stderr)
         return 1
+
+
+def _end_progress_bars() -> None:
+    """Close the bars a failure left open, so that the message starts a line of its own."""
+    for bar in list(getattr(tqdm, "_instances", ())):
+        bar.close()

@@ -39,3 +39,13 @@ def test_gen_says_what_it_wrote_and_overwrites_only_with_force(tmp_path):
     forced = cli(*args, "--force")
     assert forced.returncode == 0 and "2 of them replacing files that were there" in forced.stdout
     assert {p.name: p.read_text() for p in tmp_path.iterdir()} == before
+
+
+def test_an_error_in_the_middle_of_a_progress_bar_starts_its_own_line(tmp_path):
+    made = tmp_path / "made"
+    assert cli("gen", "--gen", "designer", "--room", "bedroom", "--scenes", "2", "--out", made).returncode == 0
+    short = cli("gen", "--gen", f"file:{made}", "--room", "bedroom", "--scenes", "5", "--out", tmp_path / "out")
+    assert short.returncode == 2 and "has 2 bedroom scenes, scene 2 was asked for" in short.stderr
+    assert "\rfile:" in short.stderr or "file:" in short.stderr.splitlines()[0]  # the bar ran
+    assert short.stderr.splitlines()[-1].startswith("error: ")
+    assert not (tmp_path / "out").exists()  # nothing written: the scenes are made before any file
