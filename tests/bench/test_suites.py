@@ -110,3 +110,16 @@ def test_the_run_command_runs_a_suite_and_refuses_an_agent_beside_it(tmp_path):
     assert refused.returncode == 2 and "drop --agent" in refused.stderr
     again = cli("run", "--task", path, "--scenes", "1", "--out", out, "--resume", "--no-images")
     assert again.returncode == 0 and len(rows_of(out / "tiny" / "random")) == 2
+
+
+def test_a_suite_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path, monkeypatch):
+    import haisor_bench.bench.suites as suites
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(suites, "run_benchmark", interrupted)
+    out = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        run_suite(load_suite(write_suite(tmp_path)), out, show_progress=False, images=False)
+    assert not out.exists()
