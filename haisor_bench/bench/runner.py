@@ -179,13 +179,19 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     ctx = RunContext(spec)  # fails here, with one message, on a bad agent, generator or library
     config = _config(spec, ctx, command)
     done: set[tuple[str, int]] = set()
+    if resume and not (out / "config.json").exists():
+        raise InputError(f"{out}: no run to resume there (no config.json); leave out --resume to start one")
     if results.exists() and results.stat().st_size:
         if not resume:
             raise InputError(f"{out}: holds results of a run already; --resume continues it, "
                              "or choose another --out")
-        previous = json.loads((out / "config.json").read_text(encoding="utf-8"))
+        previous = _previous_config(out)
         if previous.get("task") != config["task"] or previous.get("agent") != config["agent"]:
             raise InputError(f"{out}: --resume with another task or agent than the run there")
+        changed = sorted(set(previous.get("checkpoints", {}).items()) ^ set(config["checkpoints"].items()))
+        if changed:
+            raise InputError(f"{out}: --resume with other checkpoints than the run there ({changed[0][0]} differs); "
+                             "its rows would be scored by two models")
         rows = read_rows(out)
         done = {(r["room_type"], r["scene_index"]) for r in rows if r["agent"] != "input"}
         # Keep complete scenes only: a kill may have cut the last line or a scene's rows.
@@ -236,6 +242,19 @@ def read_rows(out: Path) -> list[dict]:
             except json.JSONDecodeError:
                 break  # a line cut short by a killed run
     return rows
+
+
+def _previous_config(out: Path) -> dict:
+    """The ``config.json`` of the run being resumed; an unreadable one is one line of bad input."""
+    path = out / "config.json"
+    try:
+        config = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputError(f"{path}: cannot read the run's configuration ({type(exc).__name__}); "
+                         "the run cannot be resumed") from None
+    if not isinstance(config, dict):
+        raise InputError(f"{path}: the run's configuration is not a JSON object; the run cannot be resumed")
+    return config
 
 
 def _config(spec: RunSpec, ctx: RunContext, command) -> dict:

@@ -112,6 +112,24 @@ def test_a_run_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path)
     assert len(rows_of(out)) == 8 and (out / "config.json").exists()
 
 
+def test_resume_refuses_a_folder_without_a_run_other_checkpoints_and_an_unreadable_config(tmp_path, monkeypatch):
+    from haisor_bench.bench.runner import RunContext
+
+    out = tmp_path / "run"
+    with pytest.raises(InputError, match="no run to resume there"):
+        run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
+    run_benchmark(RunSpec(TASK, "random", out, images=False), show_progress=False)
+    hashes = RunContext.checkpoints
+    monkeypatch.setattr(RunContext, "checkpoints",
+                        lambda self: {**hashes(self), "rationality-bedroom-B.pt": "0" * 64})
+    with pytest.raises(InputError, match="other checkpoints than the run there \\(rationality-bedroom-B.pt differs"):
+        run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
+    monkeypatch.undo()
+    (out / "config.json").write_bytes(b"\xff{")
+    with pytest.raises(InputError, match="cannot read the run's configuration \\(UnicodeDecodeError\\)"):
+        run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
