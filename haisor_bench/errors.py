@@ -11,7 +11,12 @@ class InputError(HaisorError):
 
 
 class SceneFormatError(InputError):
-    """A scene file that does not follow ``haisor-scene/1``."""
+    """A scene file that does not follow ``haisor-scene/1``: ``problems`` holds one line per
+    problem found (the message joins them)."""
+
+    def __init__(self, *problems: str):
+        super().__init__("; ".join(problems))
+        self.problems = problems
 
 
 class AssetError(InputError):

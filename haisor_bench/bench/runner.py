@@ -135,10 +135,10 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
         episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene
+        save_scene(after_scene, inside(out / "scenes", scene.id, ".json"))  # validates what the agent made
+        write_text_atomic(inside(out / "actions", scene.id, ".json"), json.dumps(episode.log()) + "\n")
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "episode", exc, out)]
-    save_scene(after_scene, inside(out / "scenes", scene.id, ".json"))
-    write_text_atomic(inside(out / "actions", scene.id, ".json"), json.dumps(episode.log()) + "\n")
     try:
         after = ctx.evaluate(after_scene, seed)
     except Exception as exc:  # noqa: BLE001

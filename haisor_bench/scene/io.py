@@ -10,6 +10,7 @@ import json
 import math
 import os
 import tempfile
+from contextlib import contextmanager
 from collections.abc import Collection
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, sig
 
 FORMAT = "haisor-scene/1"
 MAX_ABS = 1000.0  # metres (and radians for yaw): anything larger is a unit or data error
+MAX_FILE_CHARS = 10_000_000  # a scene of the format's largest legal size is far smaller
 SCENE_KEYS = ("format", "id", "room_type", "floor", "objects")
 OBJECT_KEYS = ("id", "category", "asset", "position", "yaw", "size")
 
@@ -41,12 +43,20 @@ def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise SceneFormatError(f"{path}: cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise SceneFormatError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+    if len(text) > MAX_FILE_CHARS:
+        raise SceneFormatError(f"{path}: {len(text):,} characters, more than a scene file has ({MAX_FILE_CHARS:,})")
     try:
         data = json.loads(text, object_pairs_hook=_reject_duplicate_keys)
     except _DuplicateKey as exc:
-        raise SceneFormatError(f"{path}: invalid JSON: duplicate key {exc.args[0]!r}") from None
+        raise SceneFormatError(f"{path}: invalid JSON: duplicate key {_short(exc.args[0])}") from None
     except json.JSONDecodeError as exc:
         raise SceneFormatError(f"{path}: invalid JSON: {exc.msg} (line {exc.lineno})") from None
+    except RecursionError:
+        raise SceneFormatError(f"{path}: invalid JSON: nested too deeply") from None
+    except ValueError as exc:  # an integer literal of thousands of digits
+        raise SceneFormatError(f"{path}: invalid JSON: {exc}") from None
     return scene_from_dict(data, source=str(path), asset_ids=asset_ids)
 
 
@@ -118,71 +128,103 @@ def scene_from_dict(
     asset_ids: Collection[str] | None = None,
     check_assets: bool = True,
 ) -> Scene:
-    """Validate a decoded ``haisor-scene/1`` document and build the Scene."""
+    """Validate a decoded ``haisor-scene/1`` document and build the Scene.
+
+    Raises:
+        SceneFormatError: naming every problem (``problems``, one line each), not only the first.
+    """
     v = _Validator(source)
     if not isinstance(data, dict):
-        v.fail(None, None, f"top level must be a JSON object, got {_type_name(data)}")
+        v.note(None, None, f"top level must be a JSON object, got {_type_name(data)}")
+        v.done()
     v.check_keys(data, SCENE_KEYS, None)
-    if data["format"] != FORMAT:
-        v.fail(None, "format", f"expected {FORMAT!r}, got {data['format']!r}")
-    scene_id = v.name(data["id"], None, "id")
-    room_type = v.string(data["room_type"], None, "room_type")
-    if room_type not in ROOM_TYPES:
-        v.fail(None, "room_type", f"unknown room type {room_type!r} (known: {', '.join(ROOM_TYPES)})")
-    floor = v.floor(data["floor"])
-    if not isinstance(data["objects"], list):
-        v.fail(None, "objects", f"must be a list, got {_type_name(data['objects'])}")
+    with v.checking():
+        if data["format"] != FORMAT:
+            v.fail(None, "format", f"expected {FORMAT!r}, got {_short(data['format'])}")
+    scene_id = v.read(lambda: v.name(data["id"], None, "id"))
+    room_type = v.read(lambda: v.room_type(data["room_type"]))
+    floor = v.read(lambda: v.floor(data["floor"]))
+    raw_objects = v.read(lambda: v.objects(data["objects"]), [])
     if check_assets and asset_ids is None:
         asset_ids = library_model_ids(bundled_library_dir())
     objects: list[Object] = []
     seen: set[str] = set()
-    for index, raw in enumerate(data["objects"]):
+    for index, raw in enumerate(raw_objects):
         label = f"#{index}"
         if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"]:
             label = raw["id"]
         if not isinstance(raw, dict):
-            v.fail(label, None, f"must be a JSON object, got {_type_name(raw)}")
+            v.note(label, None, f"must be a JSON object, got {_type_name(raw)}")
+            continue
         v.check_keys(raw, OBJECT_KEYS, label)
-        oid = v.name(raw["id"], label, "id")
-        if oid in seen:
-            v.fail(label, "id", "duplicate object id")
+        oid = v.read(lambda: v.name(raw["id"], label, "id"))
+        if oid is not None and oid in seen:
+            v.note(label, "id", "duplicate object id")
         seen.add(oid)
-        category = v.string(raw["category"], label, "category")
-        if category not in CATEGORY_INDEX:
-            v.fail(label, "category", f"unknown category {category!r}")
-        asset = raw["asset"]
-        if asset is not None:
-            asset = v.string(asset, label, "asset")
-            if check_assets and asset not in asset_ids:
-                v.fail(label, "asset", f"unknown asset {asset!r} (not in the asset library)")
-        position = v.vector(raw["position"], 3, label, "position")
-        yaw = v.number(raw["yaw"], label, "yaw")
-        size = v.vector(raw["size"], 3, label, "size")
-        if min(size) <= 0:
-            v.fail(label, "size", f"sizes must be positive, got {list(size)}")
-        objects.append(Object(oid, category, position, yaw, size, asset))
+        category = v.read(lambda: v.category(raw["category"], label))
+        asset = v.read(lambda: v.asset(raw["asset"], label, asset_ids if check_assets else None), _NO_VALUE)
+        position = v.read(lambda: v.position(raw["position"], label))
+        yaw = v.read(lambda: v.yaw(raw["yaw"], label))
+        size = v.read(lambda: v.size(raw["size"], label))
+        if asset is not _NO_VALUE and not any(x is None for x in (oid, category, position, yaw, size)):
+            objects.append(Object(oid, category, position, yaw, size, asset))
+    v.done()
     return Scene(id=scene_id, room_type=room_type, room=Room(floor), objects=tuple(objects))
 
 
+MAX_VERTICES = 256  # a floor's; rooms have tens, and the simple-polygon check is quadratic
+MIN_SIZE = 0.005  # m: anything thinner is a unit error, and divides into NaN downstream
+BELOW_FLOOR = 0.01  # m an object's bottom may sit below the floor (rounding)
+_NO_VALUE = object()  # a field whose check failed (``None`` is a valid asset)
+
+
+class _Skip(Exception):
+    """Raised by ``_Validator.fail``: the rest of the field's checks depend on the failed one."""
+
+
 class _Validator:
+    """Collects every problem of a document; ``done`` raises them together."""
+
     def __init__(self, source: str):
         self.source = source
+        self.problems: list[str] = []
 
-    def fail(self, object_id: str | None, field: str | None, message: str):
+    def note(self, object_id: str | None, field: str | None, message: str) -> None:
         where = [self.source]
         if object_id is not None:
             where.append(f"object {json.dumps(object_id)}")
         if field is not None:
             where.append(f"field {json.dumps(field)}")
-        raise SceneFormatError(": ".join(where + [message]))
+        self.problems.append(": ".join(where + [message]))
+
+    def fail(self, object_id: str | None, field: str | None, message: str):
+        self.note(object_id, field, message)
+        raise _Skip
+
+    @contextmanager
+    def checking(self):
+        try:
+            yield
+        except (_Skip, KeyError):  # a missing key is a problem check_keys has noted
+            pass
+
+    def read(self, check, failed=None):
+        """``check()``'s value, or ``failed`` when it noted a problem."""
+        with self.checking():
+            return check()
+        return failed
+
+    def done(self) -> None:
+        if self.problems:
+            raise SceneFormatError(*self.problems)
 
     def check_keys(self, data: dict, expected: tuple[str, ...], object_id: str | None):
         for key in data:
             if key not in expected:
-                self.fail(object_id, key, f"unknown key (expected {', '.join(expected)})")
+                self.note(object_id, key, f"unknown key (expected {', '.join(expected)})")
         for key in expected:
             if key not in data:
-                self.fail(object_id, key, "missing")
+                self.note(object_id, key, "missing")
 
     def string(self, value: Any, object_id: str | None, field: str) -> str:
         if not isinstance(value, str):
@@ -199,14 +241,63 @@ class _Validator:
                                         "128, not starting with '.' or '-')")
         return value
 
+    def room_type(self, value: Any) -> str:
+        value = self.string(value, None, "room_type")
+        if value not in ROOM_TYPES:
+            self.fail(None, "room_type", f"unknown room type {_short(value)} (known: {', '.join(ROOM_TYPES)})")
+        return value
+
+    def objects(self, value: Any) -> list:
+        if not isinstance(value, list):
+            self.fail(None, "objects", f"must be a list, got {_type_name(value)}")
+        return value
+
+    def category(self, value: Any, label: str) -> str:
+        value = self.string(value, label, "category")
+        if value not in CATEGORY_INDEX:
+            self.fail(label, "category", f"unknown category {_short(value)}")
+        return value
+
+    def asset(self, value: Any, label: str, known: Collection[str] | None) -> str | None:
+        if value is None:
+            return None
+        value = self.string(value, label, "asset")
+        if known is not None and value not in known:
+            self.fail(label, "asset", f"unknown asset {_short(value)} (not in the asset library)")
+        return value
+
+    def position(self, value: Any, label: str) -> tuple[float, ...]:
+        position = self.vector(value, 3, label, "position")
+        if position[1] < -BELOW_FLOOR:
+            self.fail(label, "position", f"the object's bottom is {-position[1]:g} m below the floor")
+        return position
+
+    def yaw(self, value: Any, label: str) -> float:
+        yaw = self.number(value, label, "yaw")
+        if abs(yaw) > 2 * math.pi:
+            self.fail(label, "yaw", f"{yaw:g} is outside [-2π, 2π]: yaw is in radians, not degrees")
+        return yaw
+
+    def size(self, value: Any, label: str) -> tuple[float, ...]:
+        size = self.vector(value, 3, label, "size")
+        if min(size) <= 0:
+            self.fail(label, "size", f"sizes must be positive, got {list(size)}")
+        if min(size) < MIN_SIZE:
+            self.fail(label, "size", f"sizes must be at least {MIN_SIZE} m, got {list(size)}")
+        return size
+
     def number(self, value: Any, object_id: str | None, field: str) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.fail(object_id, field, f"must be a number, got {_type_name(value)}")
-        if not math.isfinite(value):
-            self.fail(object_id, field, f"must be finite, got {value}")
-        if abs(value) > MAX_ABS:
-            self.fail(object_id, field, f"absurd value {value} (|value| > {MAX_ABS:g})")
-        return float(value)
+        try:
+            number = float(value)
+        except OverflowError:  # an integer of hundreds of digits
+            self.fail(object_id, field, f"absurd value {_short(value)} (|value| > {MAX_ABS:g})")
+        if not math.isfinite(number):
+            self.fail(object_id, field, f"must be finite, got {number}")
+        if abs(number) > MAX_ABS:
+            self.fail(object_id, field, f"absurd value {_short(value)} (|value| > {MAX_ABS:g})")
+        return number
 
     def vector(self, value: Any, n: int, object_id: str | None, field: str) -> tuple[float, ...]:
         if not isinstance(value, list) or len(value) != n:
@@ -218,6 +309,8 @@ class _Validator:
             self.fail(None, "floor", f"must be a list of [x, z] vertices, got {_type_name(value)}")
         if len(value) < 3:
             self.fail(None, "floor", f"needs at least 3 vertices, got {len(value)}")
+        if len(value) > MAX_VERTICES:
+            self.fail(None, "floor", f"has {len(value)} vertices, more than {MAX_VERTICES}")
         floor = tuple(self.vector(p, 2, None, "floor") for p in value)
         vertices = np.asarray(floor)
         if not polygon_is_simple(vertices):
@@ -247,5 +340,8 @@ def _type_name(value: Any) -> str:
 
 
 def _short(value: Any) -> str:
-    text = json.dumps(value) if not isinstance(value, float) else repr(value)
+    try:
+        text = json.dumps(value) if not isinstance(value, float) else repr(value)
+    except (ValueError, RecursionError):  # integers past Python's digit limit, deep nesting
+        text = f"<{_type_name(value)}>"
     return text if len(text) <= 40 else text[:37] + "..."

@@ -98,17 +98,31 @@ BAD = [
     ("duplicate id", _with(obj_id="double_bed_0"), "double_bed_0", "id"),
     ("unknown category", _with(obj_category="spaceship"), "nightstand_0", "category"),
     ("unknown asset", _with(obj_asset="no-such-model"), "nightstand_0", "asset"),
+    ("yaw in degrees", _with(obj_yaw=90.0), "nightstand_0", "yaw"),
+    ("size too small to be real", _with(obj_size=[0.45, 1e-300, 0.4]), "nightstand_0", "size"),
+    ("object below the floor", _with(obj_position=[0.8, -0.5, 0.3]), "nightstand_0", "position"),
+    ("floor of thousands of vertices", _with(floor=[[4 + 2 * math.cos(a), 4 + 2 * math.sin(a)] for a in
+                                                    (2 * math.pi * k / 5000 for k in range(5000))]), None, "floor"),
+    ("integer of hundreds of digits", _with(obj_yaw=10 ** 400), "nightstand_0", "yaw"),
+    ("integer past the parser's digit limit", '{"format": ' + "9" * 5000 + "}", None, None),
+    ("not UTF-8", b'{"format": "haisor-scene/1", "id": "\xff\xfe"}', None, None),
+    ("binary", bytes(range(256)) * 4, None, None),
+    ("nested a thousand deep", "[" * 100_000 + "]" * 100_000, None, None),
 ]
 
 
 @pytest.mark.parametrize("case, doc, object_id, field", BAD, ids=[b[0] for b in BAD])
 def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case, doc, object_id, field):
     path = tmp_path / "bad.json"
-    path.write_text(doc if isinstance(doc, str) else json.dumps(doc))
+    if isinstance(doc, bytes):
+        path.write_bytes(doc)
+    else:
+        path.write_text(doc if isinstance(doc, str) else json.dumps(doc))
     assert main(["validate", str(path)]) == 2
-    out = capsys.readouterr()
-    line = out.err.strip()
-    assert "\n" not in line and "Traceback" not in line
+    *problems, summary = capsys.readouterr().err.strip().splitlines()
+    assert summary == "1 of 1 files invalid" and len(problems) == 1, problems
+    line = problems[0]
+    assert line.startswith("error: ") and "Traceback" not in line
     assert str(path) in line
     if object_id is not None:
         assert f'object "{object_id}"' in line
@@ -121,9 +135,29 @@ def test_bad_input_through_a_real_process(tmp_path):
     path.write_text(json.dumps(_with(obj_size=[0.45, -1.0, 0.4])))
     result = run_cli("validate", path)
     assert result.returncode == 2
-    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert result.stderr.count("\n") == 2 and "Traceback" not in result.stderr
     assert 'object "nightstand_0": field "size"' in result.stderr
     assert run_cli("validate", tmp_path / "missing.json").returncode == 2
+
+
+def test_validate_reports_every_problem_of_every_file(tmp_path, capsys):
+    good, bad, worse = tmp_path / "good.json", tmp_path / "bad.json", tmp_path / "worse.json"
+    good.write_text(json.dumps(GOOD))
+    bad.write_text(json.dumps(_with(obj_yaw=90.0)))
+    doc = _with(id="../x", room_type="garage", obj_size=[0.4, 0.0, 0.4], obj_colour="red")
+    doc["objects"][0]["category"] = "spaceship"
+    worse.write_text(json.dumps(doc))
+    assert main(["validate", str(bad), str(good), str(worse)]) == 2
+    out = capsys.readouterr()
+    assert out.out.strip() == f"{good}: ok (bedroom, 2 objects)"
+    *problems, summary = out.err.strip().splitlines()
+    assert summary == "2 of 3 files invalid"
+    assert [p for p in problems if str(bad) in p] == [p for p in problems if 'field "yaw"' in p]
+    fields = sorted(p.split("field ")[1].split(":")[0] for p in problems if str(worse) in p)
+    assert fields == ['"category"', '"colour"', '"id"', '"room_type"', '"size"']
+    with pytest.raises(SceneFormatError) as caught:
+        load_scene(worse)
+    assert len(caught.value.problems) == 5 and str(caught.value).count(str(worse)) == 5
 
 
 def test_duplicate_json_key_is_rejected(tmp_path):
