@@ -10,7 +10,6 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from haisor_bench.errors import InputError
-
 from haisor_bench.paths import assets_dir
 
 MANIFEST = "manifest.json"
@@ -34,22 +33,47 @@ def write_checkpoint(path: Path, payload: dict) -> None:
     tmp.replace(path)
 
 
-def read_checkpoint(path: Path, fmt: str, what: str, remedy: str, build: Callable[[dict], T]) -> T:
-    """``build(contents)`` of a checkpoint of format ``fmt``. A missing file, another
-    format, a truncated file or weights that do not fit are bad input naming the file, what
-    it should be and ``remedy`` (the command that makes it)."""
+def read_checkpoint(path: Path, fmt: str, what: str, remedy: str, build: Callable[[dict], T],
+                    expect: dict[str, Any] | None = None) -> T:
+    """``build(contents)`` of a checkpoint of format ``fmt``. Bad input, naming the file, what
+    it should be and ``remedy`` (the command that makes it): a missing file, a file whose
+    SHA-256 is not the one its folder's manifest records, another format, contents whose
+    fields differ from ``expect`` (a bedroom file under a living-room name), weights that
+    are not finite, a truncated file or weights that do not fit."""
     import torch
 
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{path}: no {what}{remedy}")
+    recorded = read_manifest(path.parent).get(path.name, {}).get("sha256")
+    if recorded and recorded != file_sha256(path):
+        raise InputError(f"{path}: not the {what} its manifest records (SHA-256 {recorded[:12]}…): the file was "
+                         f"changed or replaced{remedy}")
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
-        if data.get("format") != fmt:
-            raise ValueError(f"format is {data.get('format')!r}, not {fmt}")
+        if not isinstance(data, dict) or data.get("format") != fmt:
+            raise ValueError(f"format is {data.get('format') if isinstance(data, dict) else None!r}, not {fmt}")
+        for key, value in (expect or {}).items():
+            if data.get(key) != value:
+                raise ValueError(f"it holds {key} {data.get(key)!r}, not {value!r}")
+        if not all(torch.isfinite(t).all() for t in _tensors(data) if t.is_floating_point()):
+            raise ValueError("weights that are not finite")
         return build(data)
     except Exception as exc:  # noqa: BLE001 - whatever the file holds, it is not the checkpoint
         raise InputError(f"{path}: not a usable {what} ({exc}){remedy}") from None
+
+
+def _tensors(value):
+    import torch
+
+    if isinstance(value, torch.Tensor):
+        yield value
+    elif isinstance(value, dict):
+        for item in value.values():
+            yield from _tensors(item)
+    elif isinstance(value, (list, tuple)):
+        for item in value:
+            yield from _tensors(item)
 
 
 def file_sha256(path: Path) -> str:
@@ -60,7 +84,13 @@ def read_manifest(folder: Path | None = None) -> dict[str, Any]:
     path = (folder or checkpoints_dir()) / MANIFEST
     if not path.is_file():
         return {}
-    return json.loads(path.read_text(encoding="utf-8"))
+    try:
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise InputError(f"{path}: not a readable manifest ({type(exc).__name__})") from None
+    if not isinstance(manifest, dict) or not all(isinstance(v, dict) for v in manifest.values()):
+        raise InputError(f"{path}: not a manifest (an object of checkpoint entries)")
+    return manifest
 
 
 def record(name: str, entry: dict[str, Any], folder: Path | None = None) -> Path:

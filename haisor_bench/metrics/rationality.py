@@ -80,7 +80,8 @@ class RationalityRegressor:
             model.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
             return cls(model, config, data["room_type"], data["half"], bfloat16)
 
-        return read_checkpoint(path, CHECKPOINT_FORMAT, "rationality checkpoint", remedy, build)
+        expect = {"room_type": room, "half": half} if room else None
+        return read_checkpoint(path, CHECKPOINT_FORMAT, "rationality checkpoint", remedy, build, expect)
 
     @torch.inference_mode()
     def score_rasters(self, rasters: np.ndarray) -> np.ndarray:

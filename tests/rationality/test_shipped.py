@@ -81,6 +81,38 @@ def test_a_missing_checkpoint_is_bad_input_with_the_remedy(tmp_path):
     assert not (tmp_path / "run" / "results.jsonl").exists()
 
 
+def test_a_checkpoint_is_checked_against_its_manifest_its_name_and_its_weights(tmp_path):
+    import shutil
+
+    import torch
+
+    from haisor_bench.errors import InputError
+
+    folder = tmp_path / "ckpt"
+    folder.mkdir()
+    shipped = checkpoints_dir() / "rationality-bedroom-A.pt"
+    shutil.copy(checkpoints_dir() / "manifest.json", folder)
+    # A as B: a file of the other half under B's name.
+    shutil.copy(shipped, folder / "rationality-bedroom-B.pt")
+    with pytest.raises(InputError, match="not the rationality checkpoint its manifest records"):
+        RationalityRegressor.load(folder / "rationality-bedroom-B.pt")
+    (folder / "manifest.json").unlink()  # no manifest: the contents still say what the file is
+    with pytest.raises(InputError, match="it holds half 'A', not 'B'.*train rationality --room bedroom --half B"):
+        RationalityRegressor.load(folder / "rationality-bedroom-B.pt")
+    shutil.copy(checkpoints_dir() / "rationality-livingroom-A.pt", folder / "rationality-bedroom-A.pt")
+    with pytest.raises(InputError, match="it holds room_type 'livingroom', not 'bedroom'"):
+        RationalityRegressor.load(folder / "rationality-bedroom-A.pt")
+    data = torch.load(shipped, weights_only=True)
+    first = next(k for k, v in data["state_dict"].items() if v.is_floating_point())
+    data["state_dict"][first] = data["state_dict"][first].clone().fill_(float("nan"))
+    torch.save(data, folder / "rationality-bedroom-A.pt")
+    with pytest.raises(InputError, match="weights that are not finite"):
+        RationalityRegressor.load(folder / "rationality-bedroom-A.pt")
+    (folder / "manifest.json").write_text("{not json")
+    with pytest.raises(InputError, match="not a readable manifest"):
+        RationalityRegressor.load(folder / "rationality-bedroom-A.pt")
+
+
 def test_runs_record_the_checkpoints_they_used(tmp_path):
     done = run_cli("run", "--agent", "random", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
                    "--steps", "3", "--manip", "none", "--no-images", "--out", tmp_path / "run")

@@ -92,6 +92,9 @@ class HaisorAgent:
             net, data = load_qnet(path, f" (train it with: {train_command(self.variant, room)})")
             if data["room_type"] != room:
                 raise InputError(f"{path} was trained on {data['room_type']}s, not {room}s")
+            if data.get("variant") != self.variant:
+                raise InputError(f"{path} is the network of {data.get('variant')!r}, not of {self.variant!r} "
+                                 f"(train it with: {train_command(self.variant, room)})")
             self._networks[room] = QEvaluator(net)
         return self._networks[room]
 
