@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.errors import InputError
+from haisor_bench.errors import HaisorError, InputError
 from haisor_bench.geometry import Layout, PartTrial, openable
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig, TrialConfig
@@ -25,7 +25,13 @@ def physics_trials(scene: Scene, library: AssetLibrary, physics: PhysicsConfig =
     parts = [k for k, part in enumerate(layout.parts) if openable(part)]
     if not parts:
         return []
-    run = _trial_runner(scene, library, layout, physics, trial)
+    try:
+        run = _trial_runner(scene, library, layout, physics, trial)
+    except HaisorError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a world that cannot be built fails its parts, not the caller
+        reason = f"simulation failed: the scene's world could not be built: {type(exc).__name__}: {exc}"
+        return [PartTrial(int(layout.part_owner[k]), k, False, 0.0, reason) for k in parts]
     out = []
     for k in parts:
         result = run(k)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sapien
 
+from haisor_bench.errors import HaisorError
 from haisor_bench.geometry import Layout, body_plan, footprint_clear, grasp_stances, standing_pose
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame, stand_facing
 from haisor_bench.sim.config import TrialConfig
@@ -67,11 +68,16 @@ def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: i
     """One part's trial in a world whose parts are closed; leaves them closed again. A
     simulation that fails or diverges fails the part, with the reason recorded."""
     try:
-        return _trial(world, humanoid, layout, part_index, config)
-    except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
-        return TrialResult(0.0, False, f"simulation failed: {exc}")
+        result = _trial(world, humanoid, layout, part_index, config)
+    except HaisorError:
+        raise  # bad input is the caller's to report
+    except Exception as exc:  # noqa: BLE001 - whatever breaks in one part's simulation fails that part alone
+        return TrialResult(0.0, False, f"simulation failed: {type(exc).__name__}: {exc}")
     finally:
         world.close_all()
+    if not math.isfinite(result.p):
+        return TrialResult(0.0, False, "simulation failed: the part's travel is not finite", result.trace)
+    return result
 
 
 def _trial(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int, cfg: TrialConfig) -> TrialResult:

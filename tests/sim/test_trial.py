@@ -85,9 +85,27 @@ def test_a_failing_simulation_fails_the_part_not_the_run(library, monkeypatch):
     world = build_world(scene, library)
     humanoid = Humanoid(world.scene)
     layout = Layout(scene, library.parts)
-    monkeypatch.setattr(world.scene, "step", lambda: (_ for _ in ()).throw(RuntimeError("PhysX error")))
+    for error in (RuntimeError("PhysX error"), IndexError("index 7 is out of bounds"), ZeroDivisionError("zero")):
+        monkeypatch.setattr(world.scene, "step", lambda error=error: (_ for _ in ()).throw(error))
+        result = run_trial(world, humanoid, layout, 0)
+        assert result.p == 0.0 and f"simulation failed: {type(error).__name__}" in result.reason
+    import haisor_bench.sim.trial as trial
+
+    monkeypatch.setattr(trial, "_trial", lambda *args: trial.TrialResult(float("nan"), True, "opened"))
     result = run_trial(world, humanoid, layout, 0)
-    assert result.p == 0.0 and "simulation failed" in result.reason
+    assert result.p == 0.0 and "not finite" in result.reason
+
+
+def test_a_world_that_cannot_be_built_fails_its_parts_not_the_caller(library, monkeypatch):
+    import haisor_bench.sim.world as world
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(world, "build_world", broken)
+    results = physics_trials(make_scene(BIG, [DRESSER]), library)
+    assert len(results) == 4 and all(t.p == 0.0 and not t.stand_ok for t in results)
+    assert all("world could not be built: ZeroDivisionError" in t.reason for t in results)
 
 
 def test_physics_and_the_kinematic_proxy_agree_on_a_designer_room(library):
