@@ -220,6 +220,8 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
                 path.unlink(missing_ok=True)
             if created and not any(out.iterdir()):
                 out.rmdir()
+        else:  # the report of what is done
+            write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)")
         raise
     finally:
         bar.close()  # ends the bar's line, so that an error message starts its own

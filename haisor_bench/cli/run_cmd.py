@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shlex
 import sys
 from pathlib import Path
 
@@ -59,7 +60,10 @@ def run(args) -> int:
                    checkpoints=str(args.checkpoints) if args.checkpoints else None,
                    images=not args.no_images)
     executor = make_executor(args.backend, args.workers, args.address)
-    run_benchmark(spec, executor, resume=args.resume, command=args.command_line)
+    try:
+        run_benchmark(spec, executor, resume=args.resume, command=args.command_line)
+    except KeyboardInterrupt:
+        return _interrupted(args, out, [out], len(task.rooms) * task.scenes)
     print((out / "report.md").read_text(encoding="utf-8"))
     print(f"results in {out}")
     return _failures([out])
@@ -74,12 +78,31 @@ def _run_suite(args) -> int:
                                              free_space_sampling=args.free_space_sampling)
     out = args.out or Path("runs") / slug(f"{suite.name}-seed{suite.tasks[0].seed}")
     executor = make_executor(args.backend, args.workers, args.address)
-    run_suite(suite, out, executor, resume=args.resume, command=args.command_line,
-              assets=str(args.assets) if args.assets else None,
-              checkpoints=str(args.checkpoints) if args.checkpoints else None, images=not args.no_images)
+    try:
+        run_suite(suite, out, executor, resume=args.resume, command=args.command_line,
+                  assets=str(args.assets) if args.assets else None,
+                  checkpoints=str(args.checkpoints) if args.checkpoints else None, images=not args.no_images)
+    except KeyboardInterrupt:
+        runs = suite.runs(out)
+        return _interrupted(args, out, [d for _, _, d in runs], sum(len(t.rooms) * t.scenes for t, _, _ in runs))
     print((out / "report.md").read_text(encoding="utf-8"))
     print(f"results in {out}")
     return _failures([run_dir for _, _, run_dir in suite.runs(out)])
+
+
+def _interrupted(args, out: Path, run_dirs: list[Path], scenes: int) -> int:
+    """What an interrupted run says: what is done, where its report is, how to go on (exit 130)."""
+    done = sum(len({(r["room_type"], r["scene_index"]) for r in read_rows(d) if r["agent"] != "input"})
+               for d in run_dirs if (d / "results.jsonl").exists())
+    command = list(args.command_line)
+    if args.out is None:
+        command += ["--out", str(out)]
+    if not args.resume:
+        command.append("--resume")
+    reports = [d / "report.md" for d in run_dirs if (d / "report.md").exists()]
+    where = f"; the report of what is done is in {reports[-1]}" if reports else ""
+    print(f"interrupted after {done} of {scenes} scenes{where}; resume with: {shlex.join(command)}", file=sys.stderr)
+    return 130
 
 
 def _failures(run_dirs: list[Path]) -> int:

@@ -232,3 +232,30 @@ def test_a_scene_too_large_for_the_action_space_is_bad_input(tmp_path):
     result = cli("optimize", tmp_path / "crowd.json", "--agent", "random", "--out", tmp_path / "out.json")
     assert result.returncode == 2 and result.stderr.count("\n") == 1
     assert "25 objects, the action space has room for 24" in result.stderr
+
+
+def test_sigint_writes_the_report_of_what_is_done_and_says_how_to_resume(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.conftest import REPO
+
+    out = tmp_path / "run"
+    command = [sys.executable, "-m", "haisor_bench", "run", "--agent", "random", "--gen", "designer", "--scenes",
+               "40", "--steps", "5", "--manip", "none", "--no-images", "--out", str(out)]
+    process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    results = out / "results.jsonl"
+    deadline = time.monotonic() + 300
+    while not (results.exists() and results.read_text().count("\n") >= 2) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    line = err.strip().splitlines()[-1]
+    assert line.startswith("interrupted after ") and " of 80 scenes" in line
+    assert line.endswith(f"--out {out} --resume") and f"{out / 'report.md'}" in line
+    assert "(unfinished)" in (out / "report.md").read_text()
+    done = {(r["room_type"], r["scene_index"]) for r in map(json.loads, results.read_text().splitlines())}
+    assert 1 <= len(done) < 80
