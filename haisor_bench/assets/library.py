@@ -46,14 +46,28 @@ class AssetLibrary:
         return _bundled()
 
     @cached_property
-    def infos(self) -> dict[str, ModelInfo]:
-        """Every model with a floor-furniture category, by id."""
-        infos = {}
+    def _scan(self) -> tuple[dict[str, ModelInfo], dict[str, str]]:
+        infos, broken = {}, {}
         for model_id in sorted(library_model_ids(self.directory)):
-            info = read_model_info(self.directory / model_id)
+            try:
+                info = read_model_info(self.directory / model_id)
+            except AssetError as exc:
+                broken[model_id] = str(exc)
+                continue
             if info.category is not None:
                 infos[model_id] = info
-        return infos
+        return infos, broken
+
+    @property
+    def infos(self) -> dict[str, ModelInfo]:
+        """Every model with a floor-furniture category, by id (models whose files cannot be
+        read are left out: ``broken``)."""
+        return self._scan[0]
+
+    @property
+    def broken(self) -> dict[str, str]:
+        """Model folders left out of the library, with the reason (one line each)."""
+        return self._scan[1]
 
     @property
     def ids(self) -> frozenset[str]:
@@ -65,6 +79,8 @@ class AssetLibrary:
     def model(self, model_id: str) -> AssetModel:
         if model_id not in self._models:
             if model_id not in self.infos:
+                if model_id in self.broken:
+                    raise AssetError(self.broken[model_id])
                 raise AssetError(f"{self.directory}: no furniture model {model_id!r}")
             info = self.infos[model_id]
             self._models[model_id] = load_partnet_model(self.directory / model_id, info.category)
@@ -105,8 +121,11 @@ def read_model_info(model_dir: Path) -> ModelInfo:
         raise AssetError(f"{model_dir / 'meta.json'}: unknown haisor_category {category!r}")
     if category is None:
         box = read_json(model_dir / "bounding_box.json", default={})
-        if "min" in box and "max" in box:
-            size = [hi - lo for lo, hi in zip(box["min"], box["max"])]
+        if isinstance(box, dict) and "min" in box and "max" in box:
+            try:
+                size = [float(hi) - float(lo) for lo, hi in zip(box["min"], box["max"], strict=True)]
+            except (TypeError, ValueError):
+                raise AssetError(f"{model_dir / 'bounding_box.json'}: min and max must be three numbers each") from None
             category = partnet_category(model_cat, size, hinges, sliders)
     return ModelInfo(model_dir.name, category, model_cat, hinges, sliders)
 

@@ -189,21 +189,25 @@ def canonical_mesh(model: AssetModel) -> Mesh:
 
 
 def read_json(path: Path, default=None):
+    """A model's JSON file; ``default`` when it is absent. A file that is not JSON, or not of
+    ``default``'s type (an object, a list), is an ``AssetError`` naming it."""
     if not path.is_file():
         if default is not None:
             return default
         raise AssetError(f"{path}: missing")
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise AssetError(f"{path}: cannot read JSON: {exc}") from None
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise AssetError(f"{path}: cannot read JSON: {type(exc).__name__}: {exc}") from None
+    if default is not None and not isinstance(data, type(default)):
+        kind = "a JSON object" if isinstance(default, dict) else "a JSON list"
+        raise AssetError(f"{path}: expected {kind}, not {type(data).__name__}")
+    return data
 
 
 def _read_annotations(path: Path) -> dict[str, dict]:
     """mobility_v2.json entries keyed by link name."""
     entries = read_json(path, default=[])
-    if not isinstance(entries, list):
-        raise AssetError(f"{path}: expected a list of joint entries")
     return {f"link_{e['id']}": e for e in entries if isinstance(e, dict) and "id" in e}
 
 
@@ -228,14 +232,22 @@ def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path) -> 
         raise AssetError(f"{urdf_path}: joint {ujoint.name!r} has a zero axis")
     direction = direction / norm
     origin = frame.translation
-    limit_data = (entry.get("jointData") or {}).get("limit") or {}
+    limit_data = entry.get("jointData") or {}
+    limit_data = limit_data.get("limit") if isinstance(limit_data, dict) else None
+    limit_data = limit_data if isinstance(limit_data, dict) else {}
     continuous = ujoint.type == "continuous" or bool(limit_data.get("noLimit", False))
     if kind == "hinge" and continuous:
         lo, hi = 0.0, 2 * math.pi
     elif ujoint.lower is not None and ujoint.upper is not None:
         lo, hi = ujoint.lower, ujoint.upper
     elif "a" in limit_data and "b" in limit_data:
-        a, b = float(limit_data["a"]), float(limit_data["b"])
+        try:
+            a, b = float(limit_data["a"]), float(limit_data["b"])
+        except (TypeError, ValueError):
+            raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r}: limit "
+                             f"{limit_data['a']!r}..{limit_data['b']!r} is not two numbers") from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r}: limit is not finite")
         lo, hi = (math.radians(a), math.radians(b)) if kind == "hinge" else (a, b)
     else:
         raise AssetError(f"{urdf_path}: joint {ujoint.name!r} has no limits")

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import sys
 from argparse import RawDescriptionHelpFormatter
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary, build_library, load_partnet_model, read_model_info
 from haisor_bench.cli.common import add_assets_option, examples, print_json, progress
-from haisor_bench.errors import InputError
+from haisor_bench.errors import AssetError, InputError
 from haisor_bench.paths import bundled_library_dir
 
 
@@ -37,19 +38,28 @@ def run(args) -> int:
 def _list(args) -> int:
     library = AssetLibrary(args.assets)
     ids = sorted(library.ids)
-    rows = []
+    rows, broken = [], list(library.broken.values())
     for model_id in progress(ids, "loading models", min_items=200):
-        model = library.model(model_id)
+        try:
+            model = library.model(model_id)
+        except AssetError as exc:
+            broken.append(str(exc))
+            continue
         rows.append({"id": model_id, "category": model.category, "size": list(model.size),
                      "n_movable": model.n_movable})
     if args.json:
         print_json(rows)
-        return 0
-    print(f"{'id':24s} {'category':16s} {'size (x y z) m':22s} movable")
-    for r in rows:
-        size = " ".join(f"{v:.2f}" for v in r["size"])
-        print(f"{r['id']:24s} {r['category']:16s} {size:22s} {r['n_movable']}")
-    print(f"{len(rows)} models in {library.directory}")
+    else:
+        print(f"{'id':24s} {'category':16s} {'size (x y z) m':22s} movable")
+        for r in rows:
+            size = " ".join(f"{v:.2f}" for v in r["size"])
+            print(f"{r['id']:24s} {r['category']:16s} {size:22s} {r['n_movable']}")
+        print(f"{len(rows)} models in {library.directory}")
+    for problem in broken:
+        print(f"error: {problem}", file=sys.stderr)
+    if broken:
+        print(f"{len(broken)} model folders cannot be read and were skipped", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -143,10 +143,10 @@ def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticul
                 comp.joint.type = kind
                 comp.joint.pose_in_parent = sapien.Pose(rel, align)
                 comp.joint.pose_in_child = sapien.Pose([0, 0, 0], align)
-                if joint.type == "continuous" or joint.lower is None:
+                if joint.type == "continuous" or joint.lower is None or joint.upper is None:
                     limit = [-np.inf, np.inf]
-                else:
-                    limit = [joint.lower * factor, joint.upper * factor]
+                else:  # sorted, as the kinematic side reads them: some files give them reversed
+                    limit = sorted([joint.lower * factor, joint.upper * factor])
                 comp.joint.limit = np.array([limit])
                 comp.joint.set_friction(config.joint_friction)
                 comp.joint.set_drive_property(0.0, config.joint_damping)
