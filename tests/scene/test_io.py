@@ -108,6 +108,7 @@ BAD = [
     ("not UTF-8", b'{"format": "haisor-scene/1", "id": "\xff\xfe"}', None, None),
     ("binary", bytes(range(256)) * 4, None, None),
     ("nested a thousand deep", "[" * 100_000 + "]" * 100_000, None, None),
+    ("larger than any scene", " " * 10_000_001, None, None),
 ]
 
 
