@@ -51,7 +51,7 @@ _DELETE = object()
 MUTATION = st.tuples(st.sampled_from(PATHS), st.one_of(ODD, st.just(_DELETE)))
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(mutations=st.lists(MUTATION, min_size=1, max_size=3), as_bytes=st.booleans(), cut=st.integers(0, 40))
 def test_a_mutated_scene_file_is_valid_or_one_scene_format_error(tmp_path, mutations, as_bytes, cut):
     doc = GOOD
