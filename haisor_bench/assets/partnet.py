@@ -214,8 +214,9 @@ def _read_annotations(path: Path) -> dict[str, dict]:
 def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path) -> Joint | None:
     """The link's joint in the mesh frame, or None when the link does not move.
 
-    A link moves when its URDF joint is revolute / continuous / prismatic and the
-    annotation (when present) calls it a hinge or slider. Limits come from the URDF
+    A link moves when its URDF joint is revolute / continuous / prismatic; an annotation
+    that calls it something else than that joint's hinge or slider is an ``AssetError``
+    (the part is not made static behind the user's back). Limits come from the URDF
     (radians / metres); the annotation's degrees are used only where the URDF has none.
     """
     ujoint = urdf.joints.get(link)
@@ -224,7 +225,8 @@ def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path) -> 
     kind = URDF_MOVABLE[ujoint.type]
     annotated = entry.get("joint")
     if annotated is not None and MOVABLE_ANNOTATIONS.get(annotated) != kind:
-        return None
+        raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r} is annotated {annotated!r}, but "
+                         f"its URDF joint {ujoint.name!r} is {ujoint.type}")
     frame = frames[link]
     direction = frame.rotation @ ujoint.axis
     norm = np.linalg.norm(direction)

@@ -37,6 +37,9 @@ BROKEN = [
     ("non-UTF-8 JSON", "meta.json", lambda text: "\udcff", "cannot read JSON"),
     ("a list for an object", *_json("meta.json", lambda meta: [meta]), "expected a JSON object"),
     ("a list for joint data", *_json("mobility_v2.json", _jointdata_list), None),
+    ("an annotation that contradicts the URDF",
+     *_json("mobility_v2.json", lambda entries: [dict(e, joint="hinge") if e.get("joint") == "slider" else e
+                                                 for e in entries]), "is annotated 'hinge', but its URDF joint"),
     ("text for a bounding box", *_json("bounding_box.json", lambda box: {"min": ["a", 0, 0], "max": [1, 1, 1]}),
      None),
 ]
