@@ -123,3 +123,37 @@ def test_a_suite_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_pat
     with pytest.raises(KeyboardInterrupt):
         run_suite(load_suite(write_suite(tmp_path)), out, show_progress=False, images=False)
     assert not out.exists()
+
+
+@pytest.mark.slow
+def test_a_suite_killed_at_random_moments_resumes_to_the_uninterrupted_rows(tmp_path):
+    import random
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.conftest import REPO
+
+    path = write_suite(tmp_path)
+    (tmp_path / "tiny.toml").write_text(TASK.replace("scenes = 2", "scenes = 6"))
+    whole = tmp_path / "whole"
+    run_suite(load_suite(path), whole, show_progress=False, images=False)
+    out = tmp_path / "cut"
+    command = [sys.executable, "-m", "haisor_bench", "run", "--task", str(path), "--out", str(out), "--no-images"]
+    rng = random.Random(0)
+    for attempt in range(5):
+        resume = ["--resume"] if (out / "suite.json").exists() else []
+        process = subprocess.Popen(command + resume, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(rng.uniform(6, 20))  # the interpreter's start is part of the window
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+    done = subprocess.run(command + ["--resume"] * (out / "suite.json").exists(), cwd=REPO, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    for agent in ("random", "heuristic"):
+        rows = rows_of(out / "tiny" / agent)
+        assert len(rows) == len({(r["agent"], r["scene_index"]) for r in rows}) == 12  # no duplicates
+        assert timeless(rows) == timeless(rows_of(whole / "tiny" / agent))
+    other = subprocess.run(command[:-1] + ["--scenes", "3", "--resume"], cwd=REPO, capture_output=True, text=True)
+    assert other.returncode == 2 and "another suite" in other.stderr
