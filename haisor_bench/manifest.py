@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -50,7 +51,13 @@ def read_checkpoint(path: Path, fmt: str, what: str, remedy: str, build: Callabl
         raise InputError(f"{path}: not the {what} its manifest records (SHA-256 {recorded[:12]}…): the file was "
                          f"changed or replaced{remedy}")
     try:
-        data = torch.load(path, map_location="cpu", weights_only=True)
+        with warnings.catch_warnings():  # a damaged file's pickle-protocol warnings would precede the error
+            warnings.simplefilter("ignore")
+            data = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # noqa: BLE001 - torch's own message is pages of advice about pickles
+        raise InputError(f"{path}: not a usable {what} (damaged, or not a checkpoint: {type(exc).__name__})"
+                         f"{remedy}") from None
+    try:
         if not isinstance(data, dict) or data.get("format") != fmt:
             raise ValueError(f"format is {data.get('format') if isinstance(data, dict) else None!r}, not {fmt}")
         for key, value in (expect or {}).items():
@@ -60,7 +67,8 @@ def read_checkpoint(path: Path, fmt: str, what: str, remedy: str, build: Callabl
             raise ValueError("weights that are not finite")
         return build(data)
     except Exception as exc:  # noqa: BLE001 - whatever the file holds, it is not the checkpoint
-        raise InputError(f"{path}: not a usable {what} ({exc}){remedy}") from None
+        reason = (str(exc).splitlines() or [type(exc).__name__])[0]
+        raise InputError(f"{path}: not a usable {what} ({reason}){remedy}") from None
 
 
 def _tensors(value):
