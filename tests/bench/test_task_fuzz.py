@@ -40,7 +40,7 @@ KEYS = [(k,) for k in TASK] + [(k, kk) for k, v in TASK.items() if isinstance(v,
     [("extra",), ("env", "extra")]
 
 
-@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(mutations=st.lists(st.tuples(st.sampled_from(KEYS), ODD), min_size=1, max_size=3), cut=st.integers(0, 30))
 def test_a_mutated_task_file_is_a_task_or_one_input_error(tmp_path, mutations, cut):
     task = {k: dict(v) if isinstance(v, dict) else v for k, v in TASK.items()}

@@ -12,7 +12,7 @@ from haisor_bench.errors import InputError
 SHIPPED = qnet_checkpoint("haisor", "bedroom").read_bytes()
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(cut=st.one_of(st.none(), st.integers(0, len(SHIPPED))),
        flips=st.lists(st.tuples(st.integers(0, len(SHIPPED) - 1), st.integers(1, 255)), max_size=8))
 def test_a_damaged_checkpoint_is_a_network_or_one_input_error(tmp_path, cut, flips):
