@@ -130,6 +130,23 @@ def test_resume_refuses_a_folder_without_a_run_other_checkpoints_and_an_unreadab
         run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
 
 
+def test_a_scene_with_more_objects_than_the_action_space_fails_alone(tmp_path):
+    from haisor_bench.scene import save_scene
+    from tests.conftest import make_scene
+
+    scenes = tmp_path / "scenes"
+    big = [(0, 0), (12, 0), (12, 12), (0, 12)]
+    crowd = [("cabinet", None, (1.0 + 2 * (k % 5), 1.0 + 2 * (k // 5)), 0.0, (0.5, 0.5, 0.5)) for k in range(30)]
+    save_scene(make_scene(big, crowd, scene_id="crowd"), scenes / "crowd.json")
+    save_scene(make_scene(big, crowd[:3], scene_id="few"), scenes / "few.json")
+    task = Task(name="t", generator=f"file:{scenes}", rooms=("bedroom",), scenes=2, env=EnvConfig(manip="none"))
+    out = run_benchmark(RunSpec(task, "random", tmp_path / "run", images=False), show_progress=False)
+    rows = {(r["scene_id"], r["agent"]): r for r in map(json.loads, (out / "results.jsonl").read_text().splitlines())}
+    failed = rows[("crowd", "random")]
+    assert failed["status"] == "failed" and failed["stage"] == "episode" and "30 objects" in failed["error"]
+    assert rows[("crowd", "input")]["status"] == rows[("few", "random")]["status"] == "ok"
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
