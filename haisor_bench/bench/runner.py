@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import platform
 import re
@@ -99,10 +100,17 @@ class RunContext:
         return {path.name: file_sha256(path) for path in paths}
 
     def evaluate(self, scene, seed: int) -> dict:
+        """The scene's metrics; one that is not a finite number (a diverged trial, a broken
+        checkpoint) fails the evaluation rather than writing NaN into the results."""
         task = self.spec.task
-        return compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
-                               seed=seed, library=self.library, rationality=self.accuracy, physics=task.physics,
-                               trial=task.trial)
+        values = compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
+                                 seed=seed, library=self.library, rationality=self.accuracy, physics=task.physics,
+                                 trial=task.trial)
+        bad = [name for name, value in _metrics(values).items()
+               if isinstance(value, float) and not math.isfinite(value)]
+        if bad:
+            raise ValueError(f"metric {bad[0]} is {values[bad[0]]}, not a finite number")
+        return values
 
 
 def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:

@@ -147,6 +147,25 @@ def test_a_scene_with_more_objects_than_the_action_space_fails_alone(tmp_path):
     assert rows[("crowd", "input")]["status"] == rows[("few", "random")]["status"] == "ok"
 
 
+def test_a_metric_that_is_not_finite_fails_the_evaluation_not_the_results(tmp_path, monkeypatch):
+    import haisor_bench.bench.runner as runner
+
+    real = runner.compute_metrics
+
+    def diverged(scene, **kwargs):
+        values = real(scene, **kwargs)
+        return {**values, "free_space": float("nan")} if "-00001" in scene.id else values
+
+    monkeypatch.setattr(runner, "compute_metrics", diverged)
+    out = run_benchmark(RunSpec(TASK, "random", tmp_path / "run", images=False), show_progress=False)
+    text = (out / "results.jsonl").read_text()
+    assert "NaN" not in text
+    rows = [json.loads(line) for line in text.splitlines()]
+    failed = [r for r in rows if r["status"] == "failed"]
+    assert {r["scene_index"] for r in failed} == {1} and all(r["stage"] == "evaluation" for r in failed)
+    assert all("metric free_space is nan" in r["error"] for r in failed)
+
+
 def test_task_files(tmp_path):
     task = load_task("designer-bedroom")
     assert task.rooms == ("bedroom",) and task.generator == "designer" and task.scenes == 20
