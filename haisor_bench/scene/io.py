@@ -10,7 +10,6 @@ import json
 import math
 import os
 import tempfile
-from contextlib import contextmanager
 from collections.abc import Collection
 from pathlib import Path
 from typing import Any
@@ -138,13 +137,12 @@ def scene_from_dict(
         v.note(None, None, f"top level must be a JSON object, got {_type_name(data)}")
         v.done()
     v.check_keys(data, SCENE_KEYS, None)
-    with v.checking():
-        if data["format"] != FORMAT:
-            v.fail(None, "format", f"expected {FORMAT!r}, got {_short(data['format'])}")
-    scene_id = v.read(lambda: v.name(data["id"], None, "id"))
-    room_type = v.read(lambda: v.room_type(data["room_type"]))
-    floor = v.read(lambda: v.floor(data["floor"]))
-    raw_objects = v.read(lambda: v.objects(data["objects"]), [])
+    if "format" in data and data["format"] != FORMAT:
+        v.note(None, "format", f"expected {FORMAT!r}, got {_short(data['format'])}")
+    scene_id = v.read(data, "id", v.name, None, "id")
+    room_type = v.read(data, "room_type", v.room_type)
+    floor = v.read(data, "floor", v.floor)
+    raw_objects = v.read(data, "objects", v.objects, failed=[])
     if check_assets and asset_ids is None:
         asset_ids = library_model_ids(bundled_library_dir())
     objects: list[Object] = []
@@ -157,15 +155,15 @@ def scene_from_dict(
             v.note(label, None, f"must be a JSON object, got {_type_name(raw)}")
             continue
         v.check_keys(raw, OBJECT_KEYS, label)
-        oid = v.read(lambda: v.name(raw["id"], label, "id"))
+        oid = v.read(raw, "id", v.name, label, "id")
         if oid is not None and oid in seen:
             v.note(label, "id", "duplicate object id")
         seen.add(oid)
-        category = v.read(lambda: v.category(raw["category"], label))
-        asset = v.read(lambda: v.asset(raw["asset"], label, asset_ids if check_assets else None), _NO_VALUE)
-        position = v.read(lambda: v.position(raw["position"], label))
-        yaw = v.read(lambda: v.yaw(raw["yaw"], label))
-        size = v.read(lambda: v.size(raw["size"], label))
+        category = v.read(raw, "category", v.category, label)
+        asset = v.read(raw, "asset", v.asset, label, asset_ids if check_assets else None, failed=_NO_VALUE)
+        position = v.read(raw, "position", v.position, label)
+        yaw = v.read(raw, "yaw", v.yaw, label)
+        size = v.read(raw, "size", v.size, label)
         if asset is not _NO_VALUE and not any(x is None for x in (oid, category, position, yaw, size)):
             objects.append(Object(oid, category, position, yaw, size, asset))
     v.done()
@@ -201,17 +199,14 @@ class _Validator:
         self.note(object_id, field, message)
         raise _Skip
 
-    @contextmanager
-    def checking(self):
-        try:
-            yield
-        except (_Skip, KeyError):  # a missing key is a problem check_keys has noted
-            pass
-
-    def read(self, check, failed=None):
-        """``check()``'s value, or ``failed`` when it noted a problem."""
-        with self.checking():
-            return check()
+    def read(self, data: dict, key: str, check, *args, failed=None):
+        """``check(data[key], *args)``, or ``failed`` when the key is missing (``check_keys``
+        has noted it) or the check noted a problem."""
+        if key in data:
+            try:
+                return check(data[key], *args)
+            except _Skip:
+                pass
         return failed
 
     def done(self) -> None:
