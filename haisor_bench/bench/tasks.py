@@ -52,8 +52,10 @@ class Task:
         bad = [r for r in self.rooms if r not in ROOM_TYPES]
         if bad:
             raise InputError(f"task {self.name}: unknown room type {bad[0]!r} (known: {', '.join(ROOM_TYPES)})")
-        if self.scenes < 1 or self.env.steps < 1:
-            raise InputError(f"task {self.name}: scenes and steps must be positive")
+        if self.scenes < 1:
+            raise InputError(f"task {self.name}: scenes must be positive (got {self.scenes})")
+        if self.env.steps < 1:
+            raise InputError(f"task {self.name}: [env] steps must be positive (got {self.env.steps})")
 
     def to_dict(self) -> dict:
         return to_plain(self)
@@ -79,7 +81,10 @@ def task_from_dict(data: dict, source: str = "<task>") -> Task:
             tables = ", ".join(f"[{t}]" for t in (*TABLES, "agent"))
             raise InputError(f"{source}: unknown task key {key!r} (known: {', '.join(known)}; tables: {tables})")
         values[key] = coerce(value, hints[key], f"{source}: {key}")
-    return Task(**values)
+    try:
+        return Task(**values)
+    except InputError as exc:  # checks across fields name the file too
+        raise InputError(f"{source}: {exc}") from None
 
 
 def tasks_dir() -> Path:
