@@ -5,6 +5,11 @@ An executor maps ``fn(state, job)`` over jobs. ``state`` is what a worker builds
 keeps for all its jobs. ``setup``, ``fn`` and their arguments must be importable
 module-level objects (they travel to other processes by reference).
 
+For work that must return to the same worker (environments that step in lockstep, as a
+vectorized environment's), ``actors(n, setup, setup_arg)`` gives ``n`` addressed workers:
+``group.call(fn, args)`` runs ``fn(state_i, args[i])`` on every worker ``i`` at once and
+returns the results in worker order.
+
 - ``serial``: in this process, in order.
 - ``process``: ``workers`` fresh interpreters on this machine (spawned: no state or threads
   shared with the parent).
@@ -29,6 +34,17 @@ Setup = Callable[[Any], Any]
 Job = Callable[[Any, Any], Any]
 
 
+class ActorGroup(Protocol):
+    size: int
+
+    def call(self, fn: Job, args: list) -> list:
+        """``fn(state_i, args[i])`` on every worker ``i``, all at once; results in worker order."""
+        ...
+
+    def close(self) -> None:
+        ...
+
+
 class Executor(Protocol):
     workers: int
 
@@ -37,6 +53,24 @@ class Executor(Protocol):
         """``fn(state, job)`` for every job, ``state = setup(setup_arg)`` once per worker;
         results in job order, or as they finish when ``ordered`` is false."""
         ...
+
+    def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
+        """``n`` long-lived workers, each with its own ``setup(setup_arg)``."""
+        ...
+
+
+class _LocalActors:
+    """Actors as objects of this process (the serial executor's)."""
+
+    def __init__(self, n: int, setup: Setup, setup_arg: Any):
+        self.states = [setup(setup_arg) for _ in range(n)]
+        self.size = n
+
+    def call(self, fn: Job, args: list) -> list:
+        return [fn(state, arg) for state, arg in zip(self.states, args)]
+
+    def close(self) -> None:
+        self.states = []
 
 
 class SerialExecutor:
@@ -53,6 +87,9 @@ class SerialExecutor:
         for job in jobs:
             yield fn(state, job)
 
+    def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
+        return _LocalActors(n, setup, setup_arg)
+
 
 _STATE: dict[str, Any] = {}  # the worker state of a process executor's worker process
 
@@ -64,6 +101,67 @@ def _init_process(setup: Setup, setup_arg: Any) -> None:
 def _run_in_process(call: tuple[Job, Any]) -> Any:
     fn, job = call
     return fn(_STATE["state"], job)
+
+
+def _actor_process(connection, setup: Setup, setup_arg: Any) -> None:
+    """A process actor's loop: build the state, then answer ``(fn, arg)`` calls until
+    ``None``. An exception travels back and is raised in the caller."""
+    try:
+        state = setup(setup_arg)
+        connection.send(("ok", None))
+    except BaseException as exc:  # noqa: BLE001 - reported to the caller
+        connection.send(("error", exc))
+        return
+    while (message := connection.recv()) is not None:
+        fn, arg = message
+        try:
+            connection.send(("ok", fn(state, arg)))
+        except BaseException as exc:  # noqa: BLE001
+            connection.send(("error", exc))
+
+
+class _ProcessActors:
+    """Actors as spawned processes, one pipe each."""
+
+    def __init__(self, n: int, setup: Setup, setup_arg: Any):
+        context = multiprocessing.get_context("spawn")
+        self.size, self.connections, self.processes = n, [], []
+        for _ in range(n):
+            parent, child = context.Pipe()
+            process = context.Process(target=_actor_process, args=(child, setup, setup_arg), daemon=True)
+            process.start()
+            child.close()
+            self.connections.append(parent)
+            self.processes.append(process)
+        try:
+            self._gather()
+        except BaseException:
+            self.close()
+            raise
+
+    def call(self, fn: Job, args: list) -> list:
+        for connection, arg in zip(self.connections, args):
+            connection.send((fn, arg))
+        return self._gather()
+
+    def _gather(self) -> list:
+        replies = [connection.recv() for connection in self.connections]  # all, so no reply is left behind
+        for status, value in replies:
+            if status == "error":
+                raise value
+        return [value for _, value in replies]
+
+    def close(self) -> None:
+        for connection in self.connections:
+            try:
+                connection.send(None)
+            except OSError:
+                pass  # the process has gone already
+        for process in self.processes:
+            process.join(timeout=10)
+            if process.is_alive():
+                process.terminate()
+        self.connections, self.processes = [], []
 
 
 class ProcessExecutor:
@@ -83,6 +181,9 @@ class ProcessExecutor:
             pool.terminate()
             pool.join()
 
+    def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
+        return _ProcessActors(n, setup, setup_arg)
+
 
 class RayExecutor:
     """One actor per worker on a Ray cluster; a local Ray instance when ``address`` is
@@ -97,27 +198,66 @@ class RayExecutor:
         self.workers = workers
         self.address = address
 
-    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
+    def _start(self, n: int, setup: Setup, setup_arg: Any) -> list:
         ray = self._ray
         if not ray.is_initialized():
-            ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
+            try:
+                ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
+            except ConnectionError as exc:
+                raise InputError(f"--address {self.address}: no Ray cluster there ({exc})") from None
         worker = ray.remote(num_cpus=1)(_RayWorker)
-        actors = [worker.remote(setup, setup_arg) for _ in range(self.workers)]
-        pool = ray.util.ActorPool(actors)
+        actors = [worker.remote(setup, setup_arg) for _ in range(n)]
+        try:
+            ray.get([actor.ready.remote() for actor in actors])  # a failing setup raises here, once
+        except ray.exceptions.RayTaskError as exc:
+            self._stop(actors)
+            raise exc.as_instanceof_cause() from None
+        return actors
+
+    def _stop(self, actors: list) -> None:
+        for actor in actors:
+            self._ray.kill(actor)
+
+    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
+        actors = self._start(self.workers, setup, setup_arg)
+        pool = self._ray.util.ActorPool(actors)
         submit = (lambda actor, job: actor.run.remote(fn, job))
         try:
             yield from (pool.map if ordered else pool.map_unordered)(submit, list(jobs))
+        except self._ray.exceptions.RayTaskError as exc:
+            raise exc.as_instanceof_cause() from None
         finally:
-            for actor in actors:
-                ray.kill(actor)
+            self._stop(actors)
+
+    def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
+        return _RayActors(self, self._start(n, setup, setup_arg))
 
 
 class _RayWorker:
     def __init__(self, setup: Setup, setup_arg: Any):
         self.state = setup(setup_arg)
 
+    def ready(self) -> bool:
+        return True
+
     def run(self, fn: Job, job: Any) -> Any:
         return fn(self.state, job)
+
+
+class _RayActors:
+    def __init__(self, executor: RayExecutor, actors: list):
+        self.executor, self.handles, self.size = executor, actors, len(actors)
+
+    def call(self, fn: Job, args: list) -> list:
+        ray = self.executor._ray
+        try:
+            return ray.get([actor.run.remote(fn, arg) for actor, arg in zip(self.handles, args)])
+        except ray.exceptions.RayTaskError as exc:
+            raise exc.as_instanceof_cause() from None
+
+    def close(self) -> None:
+        self.executor._stop(self.handles)
+        self.handles = []
 
 
 EXECUTORS: Registry[type] = Registry("executor")

@@ -6,6 +6,10 @@ each scene finishes), ``report.md`` (the paper's Table 1 layout), ``images/`` (b
 after pictures), ``scenes/`` (the optimised scenes), ``actions/`` (every step taken) and,
 for scenes that failed, ``errors/`` (the traceback).
 
+Workers hand their files back with their rows and only the driver writes into the run
+directory, so a worker on another machine of a cluster needs no access to it; a scene's
+files are written before its rows, so every row names files that exist.
+
 A scene fails alone: an exception in its generator, its evaluation (a physics trial) or
 its episode (the agent's ``reset`` or ``act``, the environment's reward) becomes a row
 with ``status: "failed"``, the stage and the error's last line, and the run goes on.
@@ -43,9 +47,9 @@ from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
 from haisor_bench.metrics import METRICS, Rationality, compute_metrics, native_bfloat16
 from haisor_bench.paths import inside
-from haisor_bench.raster import render_scenes
-from haisor_bench.scene import save_scene
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.raster import scenes_png
+from haisor_bench.scene import scene_text
+from haisor_bench.scene.io import write_bytes_atomic, write_text_atomic
 
 
 @dataclass(frozen=True)
@@ -62,6 +66,16 @@ class RunSpec:
     evaluating the same input scenes again (a suite's agents after the first)."""
 
 
+@dataclass
+class SceneOutput:
+    """What a worker returns for one scene: its result rows and the files that go with them."""
+
+    rows: list[dict]
+    files: list[tuple[str, str, bytes]]
+    """``(folder, name, contents)``: the file ``folder/name`` of the run directory; ``name``
+    comes from data (the scene id) and is checked again where it is written."""
+
+
 def episode_seed(task_seed: int, room: str, index: int) -> int:
     """The seed of one scene's episode, the same whichever worker runs it."""
     return zlib.crc32(f"{task_seed}/{room}/{index}".encode())
@@ -72,7 +86,7 @@ class RunContext:
     regressors. Building it checks the run's inputs (agent, settings, generator, library,
     checkpoints), so a bad one stops the run before any scene."""
 
-    def __init__(self, spec: RunSpec):
+    def __init__(self, spec: RunSpec, known_inputs: dict | None = None):
         self.spec = spec
         self.library = AssetLibrary(spec.assets) if spec.assets else AssetLibrary.bundled()
         self.source = make_source(spec.task.generator, self.library)
@@ -88,9 +102,13 @@ class RunContext:
             self.accuracy.regressor(room)
             if spec.task.reward.rationality:
                 self.reward_rationality.regressor(room)
-        shared = spec.inputs is not None and (spec.inputs / "results.jsonl").exists()
-        self.known_inputs = {(r["room_type"], r["scene_index"]): r for r in (read_rows(spec.inputs) if shared else [])
-                             if r["agent"] == "input" and r["status"] == "ok"}
+        self.known_inputs = known_inputs or {}
+        """Input rows evaluated already (``spec.inputs``), by (room, index); the driver reads
+        them, so that a worker elsewhere need not."""
+
+    @staticmethod
+    def for_worker(arg: tuple[RunSpec, dict]) -> RunContext:
+        return RunContext(*arg)
 
     def checkpoints(self) -> dict[str, str]:
         """SHA-256 of every checkpoint the run uses (the regressors' and the agent's), by file name."""
@@ -113,20 +131,33 @@ class RunContext:
         return values
 
 
-def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
-    """Evaluate one scene, let the agent optimise it, evaluate the result; write the
-    pictures, the optimised scene and the action log; return the input's row and the
-    agent's."""
+def known_inputs(spec: RunSpec) -> dict:
+    """The ok input rows of ``spec.inputs`` by (room, index); empty without one."""
+    if spec.inputs is None or not (spec.inputs / "results.jsonl").exists():
+        return {}
+    return {(r["room_type"], r["scene_index"]): r for r in read_rows(spec.inputs)
+            if r["agent"] == "input" and r["status"] == "ok"}
+
+
+def run_scene(ctx: RunContext, job: tuple[str, int]) -> SceneOutput:
+    """Evaluate one scene, let the agent optimise it, evaluate the result; return the
+    input's row and the agent's with the pictures, the optimised scene and the action log."""
+    files: list[tuple[str, str, bytes]] = []
+    rows = _scene_rows(ctx, job, files)
+    return SceneOutput(rows, files)
+
+
+def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict]:
     room, index = job
-    task, out = ctx.spec.task, ctx.spec.out
+    task = ctx.spec.task
     seed = episode_seed(task.seed, room, index)
     common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
               "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip}
     try:
         scene = ctx.source.scene(room, task.seed, index)
-        inside(out / "scenes", scene.id, ".json")  # its files stay in the run directory
+        inside(ctx.spec.out / "scenes", scene.id, ".json")  # its files stay in the run directory
     except Exception as exc:  # noqa: BLE001 - a scene fails alone
-        return [_failed(common, agent, "generator", exc, out) for agent in ("input", ctx.agent_name)]
+        return [_failed(common, agent, "generator", exc, files) for agent in ("input", ctx.agent_name)]
     common["scene_id"] = scene.id
     known = ctx.known_inputs.get((room, index))
     if known is not None and known["scene_id"] == scene.id and known["seed"] == seed:
@@ -137,24 +168,26 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> list[dict]:
             input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0,
                          "wall_time_s": 0.0}
         except Exception as exc:  # noqa: BLE001
-            before, input_row = None, _failed(common, "input", "evaluation", exc, out)
+            before, input_row = None, _failed(common, "input", "evaluation", exc, files)
     try:
         env = SceneOptEnv(scene=scene, library=ctx.library, config=ctx.env_config, reward=task.reward,
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
         episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene
-        save_scene(after_scene, inside(out / "scenes", scene.id, ".json"))  # validates what the agent made
-        write_text_atomic(inside(out / "actions", scene.id, ".json"), json.dumps(episode.log()) + "\n")
+        outcome = [("scenes", f"{scene.id}.json", scene_text(after_scene, f"scenes/{scene.id}.json").encode()),
+                   ("actions", f"{scene.id}.json", (json.dumps(episode.log()) + "\n").encode())]
     except Exception as exc:  # noqa: BLE001
-        return [input_row, _failed(common, ctx.agent_name, "episode", exc, out)]
+        return [input_row, _failed(common, ctx.agent_name, "episode", exc, files)]
     try:
         after = ctx.evaluate(after_scene, seed)
     except Exception as exc:  # noqa: BLE001
-        return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, out)]
+        return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, files)]
+    files.extend(outcome)
     if ctx.spec.images:
-        render_scenes([scene, after_scene], ctx.library.parts, inside(out / "images", scene.id, ".png"),
-                      titles=[f"input · collision {before['collision'] if before else '?'}",
-                              f"{ctx.agent_name} · collision {after['collision']}"])
+        picture = scenes_png([scene, after_scene], ctx.library.parts,
+                             titles=[f"input · collision {before['collision'] if before else '?'}",
+                                     f"{ctx.agent_name} · collision {after['collision']}"])
+        files.append(("images", f"{scene.id}.png", picture))
     agent_row = {**common, "agent": ctx.agent_name, "status": "ok", **_metrics(after), "steps": episode.moves,
                  "illegal_actions": episode.illegal, "return": episode.total_return,
                  "stop_reason": episode.stop_reason, "wall_time_s": episode.wall_time_s}
@@ -165,11 +198,11 @@ def _metrics(values: dict) -> dict:
     return {m.name: values[m.name] for m in METRICS.entries()}
 
 
-def _failed(common: dict, agent: str, stage: str, exc: Exception, out: Path) -> dict:
+def _failed(common: dict, agent: str, stage: str, exc: Exception, files: list) -> dict:
     """The row of a scene that failed at ``stage``; the traceback goes to ``errors/``."""
     error = traceback.format_exception_only(exc)[-1].strip()
     text = "".join(traceback.format_exception(exc))
-    write_text_atomic(inside(out / "errors", slug(f"{common['scene_id']}.{agent}")[:128], ".txt"), f"{stage}: {text}")
+    files.append(("errors", slug(f"{common['scene_id']}.{agent}")[:128] + ".txt", f"{stage}: {text}".encode()))
     return {**common, "agent": agent, "status": "failed", "stage": stage, "error": error,
             **{m.name: None for m in METRICS.entries()}}
 
@@ -215,8 +248,10 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     written = 0
     try:
         with open(results, "a", encoding="utf-8") as fh:
-            for rows in executor.map(run_scene, jobs, setup=RunContext, setup_arg=spec, ordered=False):
-                for row in rows:
+            for output in executor.map(run_scene, jobs, setup=RunContext.for_worker,
+                                       setup_arg=(spec, known_inputs(spec)), ordered=False):
+                _write_files(out, output.files)
+                for row in output.rows:
                     fh.write(json.dumps(row) + "\n")
                 fh.flush()
                 os.fsync(fh.fileno())
@@ -235,6 +270,12 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
         bar.close()  # ends the bar's line, so that an error message starts its own
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
     return out
+
+
+def _write_files(out: Path, files: list[tuple[str, str, bytes]]) -> None:
+    for folder, name, contents in files:
+        stem, dot, suffix = name.rpartition(".")
+        write_bytes_atomic(inside(out / folder, stem, dot + suffix), contents)
 
 
 def slug(text: str) -> str:

@@ -3,6 +3,7 @@ colour, the path of every drawer and door coloured by how far it opens, and a le
 
 from __future__ import annotations
 
+import io
 import math
 from pathlib import Path
 
@@ -121,6 +122,13 @@ def render_scenes(scenes: list[Scene], parts_of, out: str | Path, titles: list[s
                   show_paths: bool = True) -> Path:
     """Scenes side by side (e.g. before and after) in one PNG with a shared legend."""
     out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_bytes(scenes_png(scenes, parts_of, titles, show_paths))
+    return out
+
+
+def scenes_png(scenes: list[Scene], parts_of, titles: list[str] | None = None, show_paths: bool = True) -> bytes:
+    """The PNG bytes of :func:`render_scenes` (for a worker that hands its pictures back)."""
     n = len(scenes)
     width = 5.2 * n + 1.8
     fig, axes = plt.subplots(1, n, figsize=(width, 5.4), squeeze=False)
@@ -130,10 +138,10 @@ def render_scenes(scenes: list[Scene], parts_of, out: str | Path, titles: list[s
     handles = _legend_handles(scenes)
     fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1 - 1.7 / width, 0.5),
                fontsize=7, frameon=False)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=130)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=130)
     plt.close(fig)
-    return out
+    return buffer.getvalue()
 
 
 TRACE_COLORS = {"stand": "#7f7f7f", "stance": "#1f77b4", "base": "#1f77b4", "hand": "#9467bd",

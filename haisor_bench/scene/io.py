@@ -62,9 +62,14 @@ def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None
 def save_scene(scene: Scene, path: str | os.PathLike) -> None:
     """Validate and write a scene atomically (a failed write leaves no partial file)."""
     path = Path(path)
+    write_text_atomic(path, scene_text(scene, str(path)))
+
+
+def scene_text(scene: Scene, source: str = "<scene>") -> str:
+    """The validated file text of a scene (``source`` names it in a validation error)."""
     data = scene_to_dict(scene)
-    scene_from_dict(data, source=str(path), asset_ids=None, check_assets=False)
-    write_text_atomic(path, format_scene_json(data))
+    scene_from_dict(data, source=source, asset_ids=None, check_assets=False)
+    return format_scene_json(data)
 
 
 def scene_to_dict(scene: Scene) -> dict[str, Any]:
@@ -96,12 +101,17 @@ def format_scene_json(data: dict[str, Any]) -> str:
 
 
 def write_text_atomic(path: Path, text: str) -> None:
+    write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_bytes_atomic(path: Path, data: bytes) -> None:
+    """Write through a temporary file and a rename: a reader never sees a partial file."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         os.fchmod(fd, 0o666 & ~_umask())  # mkstemp's 0600 would hide results from everyone else
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

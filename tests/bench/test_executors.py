@@ -15,6 +15,42 @@ def add_offset(state, job):
     return job + state["offset"]
 
 
+def counter(start):
+    return {"count": start}
+
+
+def bump(state, by):
+    state["count"] += by
+    return state["count"]
+
+
+def refuse(state, job):
+    raise InputError(f"job {job} is bad")
+
+
+def cannot_start(arg):
+    raise InputError("no library here")
+
+
+@pytest.mark.parametrize("engine", [SerialExecutor, ProcessExecutor])
+def test_actors_keep_their_own_state_and_answer_in_worker_order(engine):
+    group = engine().actors(2, counter, 10)
+    try:
+        assert group.size == 2
+        assert group.call(bump, [1, 5]) == [11, 15]
+        assert group.call(bump, [1, 1]) == [12, 16]  # the same workers, their state kept
+        with pytest.raises(InputError, match="job 0 is bad"):
+            group.call(refuse, [0, 1])
+        assert group.call(bump, [0, 0]) == [12, 16]  # a failed call leaves the workers serving
+    finally:
+        group.close()
+
+
+def test_process_actors_that_cannot_start_raise_the_setup_error():
+    with pytest.raises(InputError, match="no library here"):
+        ProcessExecutor(2).actors(2, cannot_start)
+
+
 def test_serial_and_process_give_the_same_results_in_order_or_as_they_finish():
     jobs = list(range(12))
     serial = list(SerialExecutor().map(add_offset, jobs, setup=offset_setup, setup_arg=100))
@@ -49,5 +85,14 @@ def test_the_core_never_imports_ray():
 def test_ray_actors_give_the_same_results():
     pytest.importorskip("ray")
     jobs = list(range(8))
-    ray_results = list(make_executor("ray", 2).map(add_offset, jobs, setup=offset_setup, setup_arg=7))
-    assert ray_results == [j + 7 for j in jobs]
+    ray = make_executor("ray", 2)
+    assert list(ray.map(add_offset, jobs, setup=offset_setup, setup_arg=7)) == [j + 7 for j in jobs]
+    group = ray.actors(2, counter, 10)
+    try:
+        assert group.call(bump, [1, 5]) == [11, 15] and group.call(bump, [1, 1]) == [12, 16]
+        with pytest.raises(InputError, match="job 0 is bad"):
+            group.call(refuse, [0, 1])
+    finally:
+        group.close()
+    with pytest.raises(InputError, match="no library here"):
+        ray.actors(1, cannot_start)

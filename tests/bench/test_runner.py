@@ -49,6 +49,31 @@ def test_workers_give_the_same_results(tmp_path):
     assert rows_of(one) == rows_of(two)
 
 
+def test_a_worker_hands_its_files_back_and_writes_nothing(tmp_path):
+    from haisor_bench.bench.runner import RunContext, run_scene
+
+    out = tmp_path / "run"
+    output = run_scene(RunContext(RunSpec(TASK, "heuristic", out)), ("bedroom", 0))
+    assert not out.exists()  # a worker on another machine needs no access to the run directory
+    assert [r["agent"] for r in output.rows] == ["input", "heuristic"]
+    scene_id = output.rows[0]["scene_id"]
+    assert {(folder, name) for folder, name, _ in output.files} == \
+        {("scenes", f"{scene_id}.json"), ("actions", f"{scene_id}.json"), ("images", f"{scene_id}.png")}
+    picture = next(data for folder, _, data in output.files if folder == "images")
+    assert picture.startswith(b"\x89PNG")
+
+
+@pytest.mark.slow
+def test_ray_rows_equal_the_local_rows(tmp_path):
+    pytest.importorskip("ray")
+    local = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "local"), make_executor("local", 2),
+                          show_progress=False)
+    ray = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "ray"), make_executor("ray", 2), show_progress=False)
+    assert rows_of(ray) == rows_of(local)
+    for folder in ("scenes", "actions", "images"):
+        assert sorted(p.name for p in (ray / folder).iterdir()) == sorted(p.name for p in (local / folder).iterdir())
+
+
 def test_resume_finishes_only_what_is_missing(tmp_path):
     full = run_benchmark(RunSpec(TASK, "heuristic", tmp_path / "full", images=False), show_progress=False)
     cut = tmp_path / "cut"
