@@ -85,6 +85,9 @@ class Learner:
     def load_extra_state(self, state: dict[str, Any]) -> None:
         pass
 
+    def end(self) -> None:
+        """After the training, finished or interrupted: release what the hooks hold (workers)."""
+
 
 @dataclass
 class TrainFiles:
@@ -166,46 +169,49 @@ def fit(make_learner: Callable[[], Learner], *, seed: int, settings: dict, threa
         t0 = time.perf_counter() - elapsed
         bar = tqdm(total=(learner.epochs - start) * learner.steps_per_epoch, unit="step", file=sys.stderr,
                    desc=learner.title or "training", disable=not progress, dynamic_ncols=True)
-        logs: list[dict[str, float]] = []  # the training numbers since the last validation
-        for epoch in range(start, learner.epochs):
-            if learner.patience is not None and best.state is not None and epoch - best.epoch > learner.patience:
-                break
-            model.train()
-            learner.start_epoch(epoch, rng)
-            for step in range(learner.steps_per_epoch):
-                loss, numbers = learner.training_step(epoch, step, rng)
-                optimizer.zero_grad(set_to_none=True)
-                loss.backward()
-                if learner.clip_grad_norm is not None:
-                    nn.utils.clip_grad_norm_(model.parameters(), learner.clip_grad_norm)
-                optimizer.step()
-                scheduler.step()
-                logs.append(numbers)
-                bar.update(1)
-            if (epoch + 1) % learner.val_every and epoch + 1 != learner.epochs:
-                continue
-            model.eval()
-            with torch.inference_mode():
-                validation = learner.validate(epoch)
-            row = {"epoch": epoch + 1, **{f"train_{k}": float(np.mean([n[k] for n in logs])) for k in logs[0]},
-                   **validation, "seconds": round(time.perf_counter() - t0, 1)}
-            logs = []
-            history.append(row)
-            score = -row[learner.monitor] if learner.maximize else row[learner.monitor]
-            if best.state is None or (learner.selectable(epoch) and score < best.value):
-                best = _Best(score if learner.selectable(epoch) else math.inf, epoch + 1,
-                             {k: v.clone() for k, v in model.state_dict().items()})
-            if state_path is not None:
-                save_state(state_path, model, optimizer, scheduler, rng, settings,
-                           {"history": history, "best": vars(best), "epoch": epoch + 1,
-                            "seconds": time.perf_counter() - t0}, learner.extra_state())
-            if files is not None:
-                write_history(history, files.history)
-                plot_curves(history, best.epoch, learner.title, files.curves)
-            bar.set_postfix_str(f"epoch {epoch + 1}, best {best.epoch}")
-            log(f"epoch {epoch + 1}: " + ", ".join(f"{k.replace('_', ' ')} {_fmt(v)}" for k, v in row.items()
-                                                   if k not in ("epoch", "seconds")))
-        bar.close()
+        try:
+            logs: list[dict[str, float]] = []  # the training numbers since the last validation
+            for epoch in range(start, learner.epochs):
+                if learner.patience is not None and best.state is not None and epoch - best.epoch > learner.patience:
+                    break
+                model.train()
+                learner.start_epoch(epoch, rng)
+                for step in range(learner.steps_per_epoch):
+                    loss, numbers = learner.training_step(epoch, step, rng)
+                    optimizer.zero_grad(set_to_none=True)
+                    loss.backward()
+                    if learner.clip_grad_norm is not None:
+                        nn.utils.clip_grad_norm_(model.parameters(), learner.clip_grad_norm)
+                    optimizer.step()
+                    scheduler.step()
+                    logs.append(numbers)
+                    bar.update(1)
+                if (epoch + 1) % learner.val_every and epoch + 1 != learner.epochs:
+                    continue
+                model.eval()
+                with torch.inference_mode():
+                    validation = learner.validate(epoch)
+                row = {"epoch": epoch + 1, **{f"train_{k}": float(np.mean([n[k] for n in logs])) for k in logs[0]},
+                       **validation, "seconds": round(time.perf_counter() - t0, 1)}
+                logs = []
+                history.append(row)
+                score = -row[learner.monitor] if learner.maximize else row[learner.monitor]
+                if best.state is None or (learner.selectable(epoch) and score < best.value):
+                    best = _Best(score if learner.selectable(epoch) else math.inf, epoch + 1,
+                                 {k: v.clone() for k, v in model.state_dict().items()})
+                if state_path is not None:
+                    save_state(state_path, model, optimizer, scheduler, rng, settings,
+                               {"history": history, "best": vars(best), "epoch": epoch + 1,
+                                "seconds": time.perf_counter() - t0}, learner.extra_state())
+                if files is not None:
+                    write_history(history, files.history)
+                    plot_curves(history, best.epoch, learner.title, files.curves)
+                bar.set_postfix_str(f"epoch {epoch + 1}, best {best.epoch}")
+                log(f"epoch {epoch + 1}: " + ", ".join(f"{k.replace('_', ' ')} {_fmt(v)}" for k, v in row.items()
+                                                       if k not in ("epoch", "seconds")))
+        finally:
+            bar.close()  # ends the bar's line before any error message
+            learner.end()
         model.load_state_dict(best.state)
         model.eval()
         return FitResult(learner, history, best.epoch, time.perf_counter() - t0)

@@ -21,7 +21,7 @@ Each round of the loop (an "epoch") first collects experience, then makes gradie
 from __future__ import annotations
 
 import copy
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +35,7 @@ from haisor_bench.agents.haisor.qnet import QEvaluator, collate, make_qnet, obse
 from haisor_bench.agents.haisor.replay import PrioritizedReplay
 from haisor_bench.agents.registry import load_agent
 from haisor_bench.agents.settings import make_agent, parse_agent_args
+from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import Rationality, compute_metrics, native_bfloat16
@@ -117,14 +118,116 @@ class Transition:
     demo: bool
 
 
+@dataclass(frozen=True)
+class RolloutSetup:
+    """What a rollout worker builds its environments from (it travels to other processes)."""
+
+    envs: int
+    env_config: EnvConfig
+    reward: RewardConfig
+    demonstrator: object
+    scene: object
+    """A room to build the environments on before their first reset."""
+    library_dir: str
+    rationality: object
+    """The reward's regressors (``Rationality``), loaded again where the worker runs."""
+
+
+class RolloutWorker:
+    """Environments of the collection that live in one worker, addressed by slot: they
+    step there and send back what the learner stores (SB3's vectorized environment: one
+    call per lockstep step for all of a worker's environments)."""
+
+    def __init__(self, setup: RolloutSetup, library=None, rationality=None):
+        library = AssetLibrary(Path(setup.library_dir)) if library is None else library
+        rationality = setup.rationality if rationality is None else rationality
+        self.envs = [SceneOptEnv(scene=setup.scene, library=library, config=setup.env_config, reward=setup.reward,
+                                 rationality=rationality) for _ in range(setup.envs)]
+        self.demonstrator = setup.demonstrator
+        self.demonstrators: list = [None] * setup.envs  # kept across episodes, as the environments are
+
+    def reset(self, jobs: list[tuple[int, tuple]]) -> list:
+        """``(slot, (scene, seed, demonstrator seed or None))`` each: the first observations."""
+        out = []
+        for slot, (scene, seed, demo_seed) in jobs:
+            env = self.envs[slot]
+            obs, _ = env.reset(seed=seed, options={"scene": scene})
+            out.append(observation_data(obs, env.action_mask()))
+            if demo_seed is not None:
+                self.demonstrators[slot] = copy.copy(self.demonstrator)
+                self.demonstrators[slot].reset(env, demo_seed)
+        return out
+
+    def step(self, jobs: list[tuple[int, int | None]]) -> list:
+        """``(slot, action, or None for the demonstrator's)`` each: ``(action, reward, done,
+        next observation or None when done)``."""
+        out = []
+        for slot, action in jobs:
+            env = self.envs[slot]
+            action = int(self.demonstrators[slot].act(env)) if action is None else action
+            _, reward, terminated, truncated, _ = env.step(action)
+            done = terminated or truncated
+            nxt = None if done else observation_data(env.observation(), env.action_mask())
+            out.append((action, float(reward), done, nxt))
+        return out
+
+
+def _start_worker(setup: RolloutSetup) -> RolloutWorker:
+    torch.set_num_threads(1)  # a worker is one core
+    return RolloutWorker(setup)
+
+
+def _reset(worker: RolloutWorker, jobs: list) -> list:
+    return worker.reset(jobs)
+
+
+def _step(worker: RolloutWorker, jobs: list) -> list:
+    return worker.step(jobs)
+
+
+class _InProcess:
+    """One rollout worker in this process, as a group of one."""
+
+    size = 1
+
+    def __init__(self, worker: RolloutWorker):
+        self.worker = worker
+
+    def call(self, fn, args: list) -> list:
+        return [fn(self.worker, args[0])]
+
+    def close(self) -> None:
+        pass
+
+
+class _Envs:
+    """The collection's environments over a group of rollout workers: environment ``i``
+    is slot ``i // size`` of worker ``i % size``; a call goes to every worker at once."""
+
+    def __init__(self, group, count: int):
+        self.group, self.count = group, count
+
+    def call(self, fn, jobs: dict[int, object]) -> dict[int, object]:
+        """``jobs`` by environment index; the answers by environment index."""
+        size = self.group.size
+        indices = [[i for i in jobs if i % size == w] for w in range(size)]
+        answers = self.group.call(fn, [[(i // size, jobs[i]) for i in worker] for worker in indices])
+        return {i: answer for worker, worker_answers in zip(indices, answers) for i, answer in zip(worker, worker_answers)}
+
+
 class DQNLearner(Learner):
-    """A dueling double DQN with prioritized replay and imitation, as a ``Learner``."""
+    """A dueling double DQN with prioritized replay and imitation, as a ``Learner``.
+
+    The collection's environments step in rollout workers: in this process with one worker,
+    otherwise in the executor's actors (local processes or a Ray cluster). The learner
+    draws every random number and takes every decision of the collection itself, so the
+    training is the same whatever the number of workers."""
 
     monitor = "val_return"
     maximize = True
 
     def __init__(self, pool: list, val: list, cfg: HaisorTrainConfig, net_cfg: QNetConfig, env_config: EnvConfig,
-                 reward: RewardConfig, demonstrator, library, rationality):
+                 reward: RewardConfig, demonstrator, library, rationality, executor=None):
         self.model = make_qnet(net_cfg, env_config.max_objects)
         self.target = copy.deepcopy(self.model)
         self.cfg, self.pool, self.val = cfg, pool, val
@@ -135,13 +238,34 @@ class DQNLearner(Learner):
         self.title = "haisor: DQN"
         demonstrations = cfg.imitation_steps + cfg.parallel_envs if cfg.keep_demonstrations else 0
         self.replay = PrioritizedReplay(cfg.replay_capacity + demonstrations, cfg.per_alpha)
-        self.envs = [SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
-                                 rationality=rationality) for _ in range(cfg.parallel_envs)]
-        self.demonstrator = demonstrator
+        self.template = SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
+                                    rationality=rationality)
+        self.rollout = RolloutSetup(cfg.parallel_envs, env_config, reward, demonstrator, pool[0],
+                                    str(library.directory), rationality)
+        self.executor = executor
+        self.envs: _Envs | None = None
         self.library, self.rationality = library, rationality
         self.env_steps = self.updates = 0
         self.returns: list[float] = []
         self.td: list[float] = []
+
+    def _workers(self) -> _Envs:
+        """The rollout workers, started at the first collection (a resumed training starts
+        them again)."""
+        if self.envs is None:
+            workers = min(self.executor.workers if self.executor else 1, self.cfg.parallel_envs)
+            if workers == 1:
+                group = _InProcess(RolloutWorker(self.rollout, self.library, self.rationality))
+            else:
+                slots = -(-self.cfg.parallel_envs // workers)
+                group = self.executor.actors(workers, _start_worker, replace(self.rollout, envs=slots))
+            self.envs = _Envs(group, self.cfg.parallel_envs)
+        return self.envs
+
+    def end(self) -> None:
+        if self.envs is not None:
+            self.envs.group.close()
+            self.envs = None
 
     # -- collection ---------------------------------------------------------------------
     def epsilon(self) -> float:
@@ -151,54 +275,55 @@ class DQNLearner(Learner):
 
     def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
         """Collect a round of experience: episodes on random pool rooms, to their end."""
+        envs = self._workers()
         target = self.env_steps + self.cfg.steps_per_round
-        live = []
-        for env in self.envs:
-            self._begin(env, rng)
-            live.append(env)
+        state = envs.call(_reset, {i: self._begin(rng) for i in range(envs.count)})
+        returns = dict.fromkeys(state, 0.0)
+        live = list(state)
         while live:
             demo = self.env_steps < self.cfg.imitation_steps
-            actions = self._actions(live, rng, demo)
-            still = []
-            for env, action in zip(live, actions):
-                state = env.last_data
-                _, reward, terminated, truncated, _ = env.step(action)
-                done = terminated or truncated
-                env.episode_return += reward
-                nxt = state if done else observation_data(env.observation(), env.action_mask())
-                self.replay.add(Transition(state, int(action), float(reward), nxt, done, demo),
+            actions = self._actions([state[i] for i in live], rng, demo)
+            results = envs.call(_step, dict(zip(live, actions)))
+            still, begins = [], {}
+            for i in live:
+                action, reward, done, nxt = results[i]
+                returns[i] += reward
+                nxt = state[i] if done else nxt
+                self.replay.add(Transition(state[i], action, reward, nxt, done, demo),
                                 keep=demo and self.cfg.keep_demonstrations)
                 self.env_steps += 1
-                env.last_data = nxt
+                state[i] = nxt
                 if not done:
-                    still.append(env)
+                    still.append(i)
                 else:
-                    self.returns.append(env.episode_return)
+                    self.returns.append(returns[i])
                     if self.env_steps < target:
-                        self._begin(env, rng)
-                        still.append(env)
+                        begins[i] = self._begin(rng)
+                        returns[i] = 0.0
+                        still.append(i)
+            state.update(envs.call(_reset, begins) if begins else {})
             live = still
         self.model.train()
 
-    def _begin(self, env, rng: np.random.Generator) -> None:
+    def _begin(self, rng: np.random.Generator) -> tuple:
+        """An episode's start: a pool room, the episode's seed and, while imitating, the
+        demonstrator's seed."""
         scene = self.pool[int(rng.integers(len(self.pool)))]
-        obs, _ = env.reset(seed=int(rng.integers(2**31)), options={"scene": scene})
-        env.last_data = observation_data(obs, env.action_mask())
-        env.episode_return = 0.0
-        if self.env_steps < self.cfg.imitation_steps:
-            env.demonstrator = copy.copy(self.demonstrator)
-            env.demonstrator.reset(env, int(rng.integers(2**31)))
+        seed = int(rng.integers(2**31))
+        demo_seed = int(rng.integers(2**31)) if self.env_steps < self.cfg.imitation_steps else None
+        return scene, seed, demo_seed
 
-    def _actions(self, envs: list, rng: np.random.Generator, demo: bool) -> list[int]:
+    def _actions(self, states: list, rng: np.random.Generator, demo: bool) -> list[int | None]:
+        """The network's ε-greedy actions; ``None`` each (the demonstrator's) while imitating."""
         if demo:
-            return [int(env.demonstrator.act(env)) for env in envs]
+            return [None] * len(states)
         self.model.eval()
         with torch.inference_mode():
-            q = self.model(collate([env.last_data for env in envs])).numpy()
+            q = self.model(collate(states)).numpy()
         out = []
-        for env, values in zip(envs, q):
+        for data, values in zip(states, q):
             if rng.random() < self.epsilon():
-                out.append(int(rng.choice(np.flatnonzero(env.action_mask()))))
+                out.append(int(rng.choice(np.flatnonzero(data.mask[0].numpy()))))
             else:
                 out.append(int(np.argmax(values)))
         return out
@@ -233,7 +358,7 @@ class DQNLearner(Learner):
         greedy = _Greedy(QEvaluator(self.model))
         rows = []
         for k, scene in enumerate(self.val):
-            env = replace_env(self.envs[0], scene)
+            env = replace_env(self.template, scene)
             episode = run_episode(env, greedy, seed=k)
             metrics = compute_metrics(env.scene, manip="kinematic", library=self.library, seed=k)
             rows.append((episode.total_return, metrics["collision"], metrics["free_space"],
@@ -330,7 +455,7 @@ class HaisorTrainer(Trainer):
         rationality = Rationality("A", bfloat16=native_bfloat16())
         files = TrainFiles(out)
         result = fit_configs(lambda: DQNLearner(pool, val, cfg, net_cfg, env_config, agent_cls.reward, demonstrator,
-                                                ctx.library, rationality),
+                                                ctx.library, rationality, ctx.executor),
                              net_cfg, cfg, files=files, progress=ctx.progress, log=ctx.log)
         save_qnet(out, result.model, args.room, name, {"train_config": asdict(cfg)})
         best = result.best

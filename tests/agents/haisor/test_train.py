@@ -10,6 +10,7 @@ from baselines.heuristic import HeuristicAgent
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import load_qnet
 from haisor_bench.agents.haisor.train import DQNLearner, HaisorTrainConfig
+from haisor_bench.bench import make_executor
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.training import fit_configs
 from tests.conftest import RECT, make_scene, run_cli
@@ -31,22 +32,38 @@ CFG = HaisorTrainConfig(env_steps=300, steps_per_round=100, updates_per_round=30
 NET = QNetConfig(hidden=32, part_hidden=16)
 
 
-def train(library, cfg=CFG, state_path=None, log=lambda line: None):
+def half_rational(layout, room_type):
+    """A constant rationality reward that travels to worker processes (a lambda cannot)."""
+    return 0.5
+
+
+def train(library, cfg=CFG, state_path=None, log=lambda line: None, executor=None):
     pool, val = rooms(4), rooms(1)
     return fit_configs(lambda: DQNLearner(pool, val, cfg, NET, EnvConfig(manip="kinematic", steps=20),
-                                          RewardConfig(), HeuristicAgent(), library, lambda layout, room: 0.5),
+                                          RewardConfig(), HeuristicAgent(), library, half_rational, executor),
                        NET, cfg, state_path=state_path, progress=False, log=log)
 
 
-def test_training_lowers_the_td_loss_and_repeats_for_a_seed(library):
+def test_training_lowers_the_td_loss_and_repeats_for_a_seed_on_any_number_of_workers(library):
     result = train(library)
     history = result.history
     assert [row["epoch"] for row in history] == [1, 2, 3]
     assert history[-1]["train_td_loss"] < history[0]["train_td_loss"]
     assert history[0]["train_margin_loss"] > 0 and history[1]["env_steps"] >= 200
-    again = train(library)
+    again = train(library, executor=make_executor("local", 2))  # the environments step in two processes
     state = result.model.state_dict()
     assert all(torch.equal(state[k], again.model.state_dict()[k]) for k in state)
+    timeless = [json.dumps([{k: v for k, v in row.items() if k != "seconds"} for row in h])  # NaN == NaN here
+                for h in (history, again.history)]
+    assert timeless[0] == timeless[1]
+
+
+@pytest.mark.slow
+def test_training_on_ray_actors_gives_the_same_weights(library):
+    pytest.importorskip("ray")
+    serial, ray = train(library), train(library, executor=make_executor("ray", 2))
+    state = serial.model.state_dict()
+    assert all(torch.equal(state[k], ray.model.state_dict()[k]) for k in state)
 
 
 def test_an_interrupted_training_resumes_to_the_same_weights(library, tmp_path):
