@@ -140,22 +140,51 @@ class FileSource:
             raise InputError(f"{self.path}: no .json scenes or .npz box files")
         self._by_type: dict[str, list[Scene]] | None = None
 
-    def scenes(self) -> dict[str, list[Scene]]:
+    def scenes(self) -> dict[str, list[Scene | Exception]]:
+        """The rooms per room type, in name order. A file that cannot be read keeps its place
+        as its error, so that its scene fails alone and the others keep their indices: in the
+        room type its content declares or its name says (``bedroom-07.json``); one that says
+        neither is left out with a warning."""
         if self._by_type is None:
-            self._by_type = {}
+            by_type: dict[str, list[Scene | Exception]] = {}
             for f in self.files:
-                if f.suffix == ".json":
-                    scene = load_scene(f, asset_ids=self.library.ids)
-                else:
-                    scene = read_atiss_boxes(f, self.library, self.retriever)
-                self._by_type.setdefault(scene.room_type, []).append(scene)
+                try:
+                    if f.suffix == ".json":
+                        scene = load_scene(f, asset_ids=self.library.ids)
+                    else:
+                        scene = read_atiss_boxes(f, self.library, self.retriever)
+                    by_type.setdefault(scene.room_type, []).append(scene)
+                except Exception as exc:  # noqa: BLE001 - the file's scene fails alone
+                    kind = _declared_room_type(f)
+                    if kind is None:
+                        print(f"warning: {exc}; it names no room type, so it is left out", file=sys.stderr)
+                    else:
+                        by_type.setdefault(kind, []).append(exc)
+            self._by_type = by_type
         return self._by_type
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         rooms = self.scenes().get(room_type, [])
         if index >= len(rooms):
             raise InputError(f"{self.path}: has {len(rooms)} {room_type} scenes, scene {index} was asked for")
+        if isinstance(rooms[index], Exception):
+            raise rooms[index]
         return rooms[index]
+
+
+def _declared_room_type(path: Path) -> str | None:
+    """The room type an unreadable file declares (``room_type``, ``scene_type``) or its name says."""
+    try:
+        if path.suffix == ".json":
+            data = json.loads(path.read_text(encoding="utf-8"))
+        else:
+            with np.load(path, allow_pickle=False) as npz:
+                data = {k: str(npz[k]) for k in ("scene_type",) if k in npz.files}
+        declared = data.get("room_type") or data.get("scene_type") if isinstance(data, dict) else None
+        kind = room_type_of(declared) if isinstance(declared, str) else None
+    except Exception:  # noqa: BLE001 - a file too broken to say; its name may
+        kind = None
+    return kind or room_type_of(path.stem)
 
 
 @GENERATORS.register("file", "rooms from files: haisor-scene/1 JSON or ATISS box lists (.npz), file:PATH")

@@ -71,6 +71,22 @@ def test_file_sources_read_folders_of_boxes_and_scenes(tmp_path, library):
     assert [o.asset for o in again.objects] == [o.asset for o in bedrooms[0].objects]
 
 
+def test_a_broken_file_fails_its_own_scene_and_keeps_the_others_in_place(tmp_path, library):
+    from haisor_bench.scene import save_scene
+
+    room = [(0, 0), (3, 0), (3, 3), (0, 3)]
+    for k in range(3):
+        save_scene(make_scene(room, [], scene_id=f"room{k}"), tmp_path / f"bedroom-{k}.json")
+    (tmp_path / "bedroom-1.json").write_text((tmp_path / "bedroom-1.json").read_text()[:40])  # cut short
+    (tmp_path / "x.json").write_bytes(b"\xff\xfe")  # says no room type: left out
+    source = make_source(f"file:{tmp_path}", library)
+    assert source.scene("bedroom", 0, 0).id == "room0" and source.scene("bedroom", 0, 2).id == "room2"
+    with pytest.raises(InputError, match="bedroom-1.json"):
+        source.scene("bedroom", 0, 1)
+    with pytest.raises(InputError, match="has 3 bedroom scenes"):
+        source.scene("bedroom", 0, 3)
+
+
 def test_bad_box_files_are_bad_input(tmp_path):
     np.savez(tmp_path / "partial.npz", class_labels=np.eye(3), translations=np.zeros((3, 3)))
     done = run_cli("gen", "--gen", f"file:{tmp_path / 'partial.npz'}", "--room", "bedroom", "--scenes", "1",
