@@ -1,0 +1,78 @@
+"""Throughput of the benchmark runner from 1 to N workers, on local processes and on Ray.
+
+Every configuration runs the same suite into a fresh run directory: the heuristic on
+ATISS bedrooms, scored with the SAPIEN humanoid (the reference fidelity), no pictures.
+Scenes per minute count the whole run, the workers' start-up (library, checkpoints,
+SAPIEN) included; the start of the local Ray instance is timed apart, as a cluster is
+started once for many runs. Every configuration's rows must equal the one-worker run's
+(wall times aside), as the runner promises.
+
+    python -m benchmarks.bench_scale [--workers 2] [--scenes 8] [--no-ray]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+from haisor_bench.bench import RunSpec, Task, make_executor, run_benchmark
+from haisor_bench.env import EnvConfig
+
+VOLATILE = ("wall_time_s",)
+
+
+def rows(run_dir: Path) -> list[dict]:
+    out = [json.loads(line) for line in (run_dir / "results.jsonl").read_text().splitlines()]
+    for row in out:
+        for key in VOLATILE:
+            row.pop(key, None)
+    return sorted(out, key=lambda r: (r["scene_index"], r["agent"]))
+
+
+def timed_run(task: Task, backend: str, workers: int, out: Path) -> float:
+    executor = make_executor(backend, workers)
+    t0 = time.perf_counter()
+    run_benchmark(RunSpec(task=task, agent="heuristic", out=out, images=False), executor, show_progress=False)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 2, help="the largest worker count")
+    parser.add_argument("--scenes", type=int, default=8)
+    parser.add_argument("--no-ray", action="store_true", help="local processes only")
+    args = parser.parse_args()
+    task = Task(name="scale", generator="atiss", rooms=("bedroom",), scenes=args.scenes,
+                env=EnvConfig(manip="physics"))
+    backends = ["local"]
+    if not args.no_ray:
+        import ray
+
+        t0 = time.perf_counter()
+        ray.init(include_dashboard=False, log_to_driver=False)
+        print(f"local Ray instance started in {time.perf_counter() - t0:.1f} s")
+        backends.append("ray")
+    print(f"{args.scenes} ATISS bedrooms, heuristic, physics manipulation; {os.cpu_count()} cores, "
+          f"{platform.processor() or platform.machine()}")
+    print(f"{'backend':8} {'workers':>7} {'seconds':>8} {'scenes/min':>10} {'speed-up':>8}  rows")
+    with tempfile.TemporaryDirectory() as tmp:
+        reference, serial_time = None, None
+        for backend in backends:
+            for workers in range(1, args.workers + 1):
+                out = Path(tmp) / f"{backend}-{workers}"
+                seconds = timed_run(task, backend, workers, out)
+                got = rows(out)
+                reference = reference or got
+                serial_time = serial_time or seconds
+                same = "equal" if got == reference else "DIFFERENT"
+                print(f"{backend:8} {workers:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
+                      f"{serial_time / seconds:>7.2f}×  {same}")
+
+
+if __name__ == "__main__":
+    main()
