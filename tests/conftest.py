@@ -3,12 +3,50 @@ import io
 import os
 import subprocess
 import sys
+import time
+from collections import Counter, defaultdict
 from pathlib import Path
 
 import pytest
 
 FIXTURES = Path(__file__).parent / "fixtures"
 REPO = Path(__file__).resolve().parent.parent
+HANG_SECONDS = 20.0
+FUZZ: defaultdict[str, Counter] = defaultdict(Counter)
+"""Outcomes of the fuzz tests' examples by input kind, summed up at the end of the run."""
+
+
+class FuzzCase:
+    outcome = "accepted as valid"
+
+    def rejected(self) -> None:
+        self.outcome = "rejected"
+
+
+@contextlib.contextmanager
+def fuzz_case(kind: str):
+    """Counts one fuzz example of ``kind``: accepted as valid, rejected (the test calls
+    ``case.rejected()`` on the one error it expects), or failed (any other exception, which
+    fails the test); and whether it took longer than a hang's bound."""
+    case, start = FuzzCase(), time.monotonic()
+    try:
+        yield case
+    except BaseException:
+        case.outcome = "failed"
+        raise
+    finally:
+        FUZZ[kind][case.outcome] += 1
+        FUZZ[kind]["hangs"] += time.monotonic() - start > HANG_SECONDS
+
+
+def pytest_terminal_summary(terminalreporter):
+    if FUZZ:
+        terminalreporter.section("fuzz examples")
+        for kind, counts in sorted(FUZZ.items()):
+            tried = sum(v for k, v in counts.items() if k != "hangs")
+            terminalreporter.line(f"{kind}: {tried} tried, {counts['rejected']} rejected, "
+                                  f"{counts['accepted as valid']} accepted as valid, {counts['failed']} failed, "
+                                  f"{counts['hangs']} over {HANG_SECONDS:.0f} s")
 
 
 def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from haisor_bench.assets import load_partnet_model
 from haisor_bench.errors import AssetError
-from tests.conftest import FIXTURES
+from tests.conftest import FIXTURES, fuzz_case
 
 URDF = (FIXTURES / "partnet_mobility" / "92001" / "mobility.urdf").read_text()
 ATTRIBUTES = [m.span(1) for m in re.finditer(r'="([^"]*)"', URDF)]  # every attribute value
@@ -29,12 +29,14 @@ def test_a_mutated_urdf_is_a_whole_model_or_one_asset_error(tmp_path, changes):
     for (start, end), value in sorted(changes, key=lambda c: -c[0][0]):
         text = text[:start] + value.replace('"', "'").replace("<", "").replace("&", "") + text[end:]
     (model_dir / "mobility.urdf").write_text(text)
-    try:
-        model = load_partnet_model(model_dir)
-    except AssetError as exc:
-        assert str(model_dir) in str(exc) and "\n" not in str(exc)
-    else:
-        for part in model.parts:
-            assert np.all(np.isfinite(part.extent)) and np.all(np.asarray(part.extent) > 0)
-            if part.joint is not None:
-                assert np.all(np.isfinite(part.joint.limit)) and part.joint.limit[0] <= part.joint.limit[1]
+    with fuzz_case("URDF model folders") as case:
+        try:
+            model = load_partnet_model(model_dir)
+        except AssetError as exc:
+            case.rejected()
+            assert str(model_dir) in str(exc) and "\n" not in str(exc)
+        else:
+            for part in model.parts:
+                assert np.all(np.isfinite(part.extent)) and np.all(np.asarray(part.extent) > 0)
+                if part.joint is not None:
+                    assert np.all(np.isfinite(part.joint.limit)) and part.joint.limit[0] <= part.joint.limit[1]

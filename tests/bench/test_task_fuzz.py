@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 
 from haisor_bench.bench import load_task
 from haisor_bench.errors import InputError
+from tests.conftest import fuzz_case
 
 TASK = {"generator": "designer", "rooms": ["bedroom"], "scenes": 3, "seed": 1,
         "env": {"steps": 20, "manip": "kinematic", "step_size": 0.1, "max_objects": 24},
@@ -52,8 +53,10 @@ def test_a_mutated_task_file_is_a_task_or_one_input_error(tmp_path, mutations, c
     text = _document(task)
     path = tmp_path / "fuzz.toml"
     path.write_text(text[: len(text) - cut] if cut else text)
-    try:
-        load_task(path)
-    except InputError as exc:  # anything else fails the test
-        message = str(exc)
-        assert message.startswith(f"{path}: ") and "\n" not in message
+    with fuzz_case("task files") as case:
+        try:
+            load_task(path)
+        except InputError as exc:  # anything else fails the test
+            case.rejected()
+            message = str(exc)
+            assert message.startswith(f"{path}: ") and "\n" not in message

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from haisor_bench.errors import SceneFormatError
 from haisor_bench.metrics import compute_metrics
 from haisor_bench.scene import load_scene
+from tests.conftest import HANG_SECONDS, fuzz_case
 from tests.scene.test_io import GOOD
 
 # Values a field may be replaced with: other types, edge numbers, huge and deep structures.
@@ -48,11 +49,29 @@ def _set(doc, path, value):
 
 
 _DELETE = object()
-MUTATION = st.tuples(st.sampled_from(PATHS), st.one_of(ODD, st.just(_DELETE)))
+MUTATION = st.tuples(st.sampled_from(PATHS), st.one_of(ODD, st.just(_DELETE), st.floats(-4.0, 4.0)))
+NUMBERS = [path for path, value in _paths(GOOD) if isinstance(value, float | int) and not isinstance(value, bool)]
+
+
+def check(path):
+    """``path`` is a valid scene whose metrics are in range, or one SceneFormatError naming it;
+    within a hang's bound either way."""
+    start = time.monotonic()
+    with fuzz_case("scene files") as case:
+        try:
+            scene = load_scene(path)
+        except SceneFormatError as exc:
+            case.rejected()
+            assert exc.problems and all(str(path) in p for p in exc.problems)
+        else:
+            metrics = compute_metrics(scene, manip="kinematic", accuracy=False)
+            assert 0.0 <= metrics["free_space"] <= 1.0 and metrics["collision"] >= 0
+    assert time.monotonic() - start < HANG_SECONDS
 
 
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(mutations=st.lists(MUTATION, min_size=1, max_size=3), as_bytes=st.booleans(), cut=st.integers(0, 40))
+@given(mutations=st.lists(MUTATION, min_size=1, max_size=3), as_bytes=st.sampled_from([False] * 5 + [True]),
+       cut=st.one_of(st.just(0), st.integers(1, 40)))
 def test_a_mutated_scene_file_is_valid_or_one_scene_format_error(tmp_path, mutations, as_bytes, cut):
     doc = GOOD
     for path, value in mutations:
@@ -65,12 +84,20 @@ def test_a_mutated_scene_file_is_valid_or_one_scene_format_error(tmp_path, mutat
         text = text[:-cut]
     path = tmp_path / "scene.json"
     path.write_bytes(text.encode() + (b"\xff\xfe" if as_bytes else b""))
-    start = time.monotonic()
-    try:
-        scene = load_scene(path)
-    except SceneFormatError as exc:
-        assert exc.problems and all(str(path) in p for p in exc.problems)
-    else:
-        metrics = compute_metrics(scene, manip="kinematic", accuracy=False)
-        assert 0.0 <= metrics["free_space"] <= 1.0 and metrics["collision"] >= 0
-    assert time.monotonic() - start < 20
+    check(path)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(moves=st.lists(st.tuples(st.sampled_from(NUMBERS), st.floats(-1.0, 1.0)), min_size=1, max_size=6))
+def test_a_scene_with_its_numbers_moved_is_valid_or_one_scene_format_error(tmp_path, moves):
+    """Plausible changes (floor corners, positions, sizes, yaws moved by up to 1): most files
+    stay valid, so the metrics of odd but legal rooms are fuzzed too."""
+    doc = GOOD
+    for path, delta in moves:
+        node = doc
+        for key in path:
+            node = node[key]
+        doc = _set(doc, path, node + delta)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(doc))
+    check(path)

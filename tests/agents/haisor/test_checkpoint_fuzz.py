@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from haisor_bench.agents.haisor.agent import qnet_checkpoint
 from haisor_bench.agents.haisor.qnet import load_qnet
 from haisor_bench.errors import InputError
+from tests.conftest import fuzz_case
 
 SHIPPED = qnet_checkpoint("haisor", "bedroom").read_bytes()
 
@@ -22,9 +23,11 @@ def test_a_damaged_checkpoint_is_a_network_or_one_input_error(tmp_path, cut, fli
             data[at] ^= mask
     path = tmp_path / "haisor-bedroom.pt"
     path.write_bytes(bytes(data))
-    try:
-        net, _ = load_qnet(path)
-    except InputError as exc:
-        assert str(exc).startswith(f"{path}: ") and "\n" not in str(exc)
-    else:
-        assert all(torch.isfinite(p).all() for p in net.parameters())
+    with fuzz_case("HAISOR checkpoints") as case:
+        try:
+            net, _ = load_qnet(path)
+        except InputError as exc:
+            case.rejected()
+            assert str(exc).startswith(f"{path}: ") and "\n" not in str(exc)
+        else:
+            assert all(torch.isfinite(p).all() for p in net.parameters())
