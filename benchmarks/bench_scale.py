@@ -5,9 +5,10 @@ ATISS bedrooms, scored with the SAPIEN humanoid (the reference fidelity), no pic
 Scenes per minute count the whole run, the workers' start-up (library, checkpoints,
 SAPIEN) included; the start of the local Ray instance is timed apart, as a cluster is
 started once for many runs. Every configuration's rows must equal the one-worker run's
-(wall times aside), as the runner promises.
+(wall times aside), as the runner promises. Each worker computes with one thread
+(``OMP_NUM_THREADS=1``, as Ray gives its one-CPU actors), so N workers ask for N cores.
 
-    python -m benchmarks.bench_scale [--workers 2] [--scenes 8] [--no-ray]
+    python -m benchmarks.bench_scale [--workers 2] [--scenes 24] [--no-ray]
 """
 
 from __future__ import annotations
@@ -20,8 +21,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from haisor_bench.bench import RunSpec, Task, make_executor, run_benchmark
-from haisor_bench.env import EnvConfig
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # before torch loads, here and in the spawned workers
+
+from haisor_bench.bench import RunSpec, Task, make_executor, run_benchmark  # noqa: E402
+from haisor_bench.env import EnvConfig  # noqa: E402
 
 VOLATILE = ("wall_time_s",)
 
@@ -34,6 +37,14 @@ def rows(run_dir: Path) -> list[dict]:
     return sorted(out, key=lambda r: (r["scene_index"], r["agent"]))
 
 
+def first_difference(reference: list[dict], got: list[dict]) -> str:
+    for want, row in zip(reference, got):
+        for key in sorted(set(want) | set(row)):
+            if want.get(key) != row.get(key):
+                return f"scene {row['scene_index']} {row['agent']} {key}: {want.get(key)!r} vs {row.get(key)!r}"
+    return f"{len(reference)} rows vs {len(got)}"
+
+
 def timed_run(task: Task, backend: str, workers: int, out: Path) -> float:
     executor = make_executor(backend, workers)
     t0 = time.perf_counter()
@@ -44,7 +55,7 @@ def timed_run(task: Task, backend: str, workers: int, out: Path) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 2, help="the largest worker count")
-    parser.add_argument("--scenes", type=int, default=8)
+    parser.add_argument("--scenes", type=int, default=24, help="ATISS bedrooms per configuration")
     parser.add_argument("--no-ray", action="store_true", help="local processes only")
     args = parser.parse_args()
     task = Task(name="scale", generator="atiss", rooms=("bedroom",), scenes=args.scenes,
@@ -69,7 +80,7 @@ def main() -> None:
                 got = rows(out)
                 reference = reference or got
                 serial_time = serial_time or seconds
-                same = "equal" if got == reference else "DIFFERENT"
+                same = "equal" if got == reference else f"DIFFERENT: {first_difference(reference, got)}"
                 print(f"{backend:8} {workers:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
                       f"{serial_time / seconds:>7.2f}×  {same}")
 

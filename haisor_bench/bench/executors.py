@@ -24,6 +24,7 @@ results of a job never depend on which executor ran it.
 from __future__ import annotations
 
 import multiprocessing
+import socket
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
 
@@ -95,10 +96,17 @@ _STATE: dict[str, Any] = {}  # the worker state of a process executor's worker p
 
 
 def _init_process(setup: Setup, setup_arg: Any) -> None:
-    _STATE["state"] = setup(setup_arg)
+    # A pool replaces a worker whose initializer raises, forever: keep the error and raise
+    # it from the first job instead, in the caller.
+    try:
+        _STATE["state"] = setup(setup_arg)
+    except Exception as exc:  # noqa: BLE001
+        _STATE["error"] = exc
 
 
 def _run_in_process(call: tuple[Job, Any]) -> Any:
+    if "error" in _STATE:
+        raise _STATE["error"]
     fn, job = call
     return fn(_STATE["state"], job)
 
@@ -201,6 +209,8 @@ class RayExecutor:
     def _start(self, n: int, setup: Setup, setup_arg: Any) -> list:
         ray = self._ray
         if not ray.is_initialized():
+            if self.address is not None:
+                _check_reachable(self.address)
             try:
                 ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
             except ConnectionError as exc:
@@ -233,11 +243,31 @@ class RayExecutor:
         return _RayActors(self, self._start(n, setup, setup_arg))
 
 
+def _check_reachable(address: str, timeout: float = 10.0) -> None:
+    """Ray waits minutes for a cluster that is not there (its retries); say so at once."""
+    if address in ("auto", "local"):
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        with socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout):
+            pass
+    except (OSError, ValueError) as exc:
+        raise InputError(f"--address {address}: no Ray cluster answers there ({exc})") from None
+
+
 class _RayWorker:
     def __init__(self, setup: Setup, setup_arg: Any):
-        self.state = setup(setup_arg)
+        # An actor whose constructor raises dies with Ray's own error; keep the setup's error
+        # and raise it from ``ready``, where it reaches the caller as itself.
+        self.error = None
+        try:
+            self.state = setup(setup_arg)
+        except Exception as exc:  # noqa: BLE001
+            self.error = exc
 
     def ready(self) -> bool:
+        if self.error is not None:
+            raise self.error
         return True
 
     def run(self, fn: Job, job: Any) -> Any:

@@ -50,6 +50,13 @@ from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
 from haisor_bench.scene import scene_text
 from haisor_bench.scene.io import write_bytes_atomic, write_text_atomic
+from haisor_bench.training.state import torch_threads
+
+
+SCENE_THREADS = 1
+"""Torch threads of a scene's work: a worker is one core, and the regressors' sums (hence the
+accuracy's last digits) depend on the thread count, so fixing it makes the rows the same on
+every backend and machine."""
 
 
 @dataclass(frozen=True)
@@ -143,7 +150,8 @@ def run_scene(ctx: RunContext, job: tuple[str, int]) -> SceneOutput:
     """Evaluate one scene, let the agent optimise it, evaluate the result; return the
     input's row and the agent's with the pictures, the optimised scene and the action log."""
     files: list[tuple[str, str, bytes]] = []
-    rows = _scene_rows(ctx, job, files)
+    with torch_threads(SCENE_THREADS):
+        rows = _scene_rows(ctx, job, files)
     return SceneOutput(rows, files)
 
 

@@ -45,7 +45,8 @@ def model_parser(name: str, trainer, parser_class=argparse.ArgumentParser) -> ar
     parser.add_argument("--out", type=Path, default=WORKING_FOLDER, metavar="DIR",
                         help=f"checkpoint folder, recorded in its manifest.json (default: {WORKING_FOLDER}; "
                              "--out assets/checkpoints replaces the shipped checkpoint)")
-    parser.add_argument("--workers", type=int, default=2, help="parallel workers making rooms (default: 2)")
+    parser.add_argument("--workers", type=int, default=2, help="parallel workers making rooms and, for models that collect experience, stepping "
+                             "the training's environments; the result is the same for any count (default: 2)")
     parser.add_argument("--backend", choices=BACKENDS, default="local",
                         help="local: this machine's processes; ray: a Ray cluster (default: local)")
     parser.add_argument("--address", default=None, metavar="ADDR", help="the Ray cluster's address")

@@ -46,9 +46,11 @@ def test_actors_keep_their_own_state_and_answer_in_worker_order(engine):
         group.close()
 
 
-def test_process_actors_that_cannot_start_raise_the_setup_error():
+def test_process_workers_that_cannot_start_raise_the_setup_error_instead_of_hanging():
     with pytest.raises(InputError, match="no library here"):
         ProcessExecutor(2).actors(2, cannot_start)
+    with pytest.raises(InputError, match="no library here"):
+        list(ProcessExecutor(2).map(add_offset, range(4), setup=cannot_start))
 
 
 def test_serial_and_process_give_the_same_results_in_order_or_as_they_finish():
@@ -79,6 +81,12 @@ def test_the_core_never_imports_ray():
     code = ("import sys, haisor_bench.cli, haisor_bench.bench, haisor_bench.env; "
             "print('ray' in sys.modules)")
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip() == "False"
+
+
+def test_an_unreachable_ray_address_is_one_line_at_once():
+    pytest.importorskip("ray")
+    with pytest.raises(InputError, match="no Ray cluster answers there"):
+        list(make_executor("ray", 1, address="127.0.0.1:1").map(add_offset, [1], setup=offset_setup, setup_arg=0))
 
 
 @pytest.mark.slow

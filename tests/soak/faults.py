@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 from collections import Counter
 
-import haisor_bench.metrics as metrics
 from baselines.heuristic import HeuristicAgent
+from haisor_bench import metrics
 from haisor_bench.geometry.manipulation import PartTrial
 
 EVERY, FIRST = 20, 3
