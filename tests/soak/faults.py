@@ -1,10 +1,7 @@
 """Faults injected into a run for the soak test, as an agent plug-in
 (``tests.soak.faults:FaultyHeuristic``): every worker process imports the agent's module, so
-importing this one is what puts the faults into the workers.
-
-Scene ``i`` of the soak set (id ``soak-NNN``) has a fault when ``i % EVERY == FIRST``, of the
-kind ``KINDS[(i // EVERY) % 3]``: the agent raises in its episode, the manipulation trial of
-the agent's result gives NaN, or the test cuts the scene's file short.
+importing this one is what puts the faults into the workers (and only there: the test
+process never imports it). Which scene has which fault: ``plan.py``.
 """
 
 from __future__ import annotations
@@ -15,17 +12,7 @@ from collections import Counter
 from baselines.heuristic import HeuristicAgent
 from haisor_bench import metrics
 from haisor_bench.geometry.manipulation import PartTrial
-
-EVERY, FIRST = 20, 3
-KINDS = ("agent", "nan", "file")
-
-
-def fault_of(index: int) -> str | None:
-    return KINDS[(index // EVERY) % len(KINDS)] if index % EVERY == FIRST else None
-
-
-def index_of(scene_id: str) -> int:
-    return int(scene_id.removeprefix("soak-"))
+from tests.soak.plan import fault_of, index_of
 
 
 class FaultyHeuristic(HeuristicAgent):

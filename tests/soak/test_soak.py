@@ -1,6 +1,6 @@
 """Soak: 200 designer bedrooms through ``run --workers 2`` with the kinematic proxy while one
-scene in 20 has a fault (``faults.py``): the run finishes, every fault fails its own scene
-with its reason, and every other row equals a fault-free run's."""
+scene in 20 has a fault (``plan.py``, injected by ``faults.py``): the run finishes, every fault
+fails its own scene with its reason, and every other row equals a fault-free run's."""
 
 import json
 from dataclasses import replace
@@ -10,7 +10,7 @@ import pytest
 from haisor_bench.generators import make_source
 from haisor_bench.scene import save_scene
 from tests.conftest import run_cli
-from tests.soak.faults import fault_of
+from tests.soak.plan import fault_of
 
 SCENES = 200
 SAME_RUN_ASIDE = ("wall_time_s", "agent", "generator", "task")  # names and times, not results
