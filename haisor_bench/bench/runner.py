@@ -182,15 +182,14 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
                           physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
         episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene
-        outcome = [("scenes", f"{scene.id}.json", scene_text(after_scene, f"scenes/{scene.id}.json").encode()),
-                   ("actions", f"{scene.id}.json", (json.dumps(episode.log()) + "\n").encode())]
+        files.extend([("scenes", f"{scene.id}.json", scene_text(after_scene, f"scenes/{scene.id}.json").encode()),
+                      ("actions", f"{scene.id}.json", (json.dumps(episode.log()) + "\n").encode())])
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "episode", exc, files)]
     try:
         after = ctx.evaluate(after_scene, seed)
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, files)]
-    files.extend(outcome)
     if ctx.spec.images:
         picture = scenes_png([scene, after_scene], ctx.library.parts,
                              titles=[f"input · collision {before['collision'] if before else '?'}",
