@@ -7,6 +7,12 @@ the object graph. Two heads follow the dueling architecture: a state value from 
 over the objects (Eq. 8) and four move advantages per object (Eq. 9), combined by Eq. 10;
 a third head gives the value of stopping, the virtual stop object's four actions (§5.2).
 Illegal actions are −∞.
+
+Every hidden ReLU, of the graph layers and of the heads, follows a LayerNorm. Without it the
+first trainings' bedroom network ended with a dead advantage head: its hidden units were
+negative for every object, so every object's four advantages were the same numbers, the
+large-margin loss (Eq. 12) stayed at its margin c for the whole training and the greedy
+policy agreed with its demonstrator on 1% of states.
 """
 
 from __future__ import annotations
@@ -86,7 +92,7 @@ def collate(states: list[SceneGraphData]) -> Batch:
 
 
 def _mlp(n_in: int, hidden: int, n_out: int) -> nn.Sequential:
-    return nn.Sequential(nn.Linear(n_in, hidden), nn.ReLU(inplace=True), nn.Linear(hidden, n_out))
+    return nn.Sequential(nn.Linear(n_in, hidden), nn.LayerNorm(hidden), nn.ReLU(inplace=True), nn.Linear(hidden, n_out))
 
 
 class EdgeMeanConv(MessagePassing):
@@ -173,6 +179,8 @@ class HaisorQNet(nn.Module):
         joined = hp + OBJECT_FEATURES + WALL_FEATURES
         self.object_convs = nn.ModuleList(
             EdgeMeanConv(joined if k == 0 else h, h, h) for k in range(config.object_rounds))
+        self.part_norms = nn.ModuleList(nn.LayerNorm(hp) for _ in range(config.part_rounds))
+        self.object_norms = nn.ModuleList(nn.LayerNorm(h) for _ in range(config.object_rounds))
         self.f_state = _mlp(h, h, 1)  # Eq. 8
         self.f_action = _mlp(h, h, N_MOVES)  # Eq. 9
         self.f_stop = _mlp(h, h, 1)  # §5.2: the virtual stop object's value
@@ -180,12 +188,12 @@ class HaisorQNet(nn.Module):
     def object_features(self, batch: Batch) -> torch.Tensor:
         """(N, hidden): every object's features after both graphs' message passing."""
         x = batch.x_part
-        for conv in self.part_convs:
-            x = torch.relu(conv(x, batch.edge_index_part, batch.x_part[:, :3]))
+        for conv, norm in zip(self.part_convs, self.part_norms):
+            x = torch.relu(norm(conv(x, batch.edge_index_part, batch.x_part[:, :3])))
         pooled = scatter(x, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")  # Eq. 7
         x = torch.cat([pooled, batch.x_obj, batch.wall], dim=-1)
-        for conv in self.object_convs:
-            x = torch.relu(conv(x, batch.edge_index_obj, batch.x_obj[:, :3]))
+        for conv, norm in zip(self.object_convs, self.object_norms):
+            x = torch.relu(norm(conv(x, batch.edge_index_obj, batch.x_obj[:, :3])))
         return x
 
     def forward(self, batch: Batch) -> torch.Tensor:
@@ -214,8 +222,8 @@ class MLPQNet(nn.Module):
         self.config, self.max_objects = config, max_objects
         self.width = OBJECT_FEATURES + WALL_FEATURES + PART_FEATURES
         h = config.hidden
-        self.body = nn.Sequential(nn.Linear(max_objects * self.width, h), nn.ReLU(inplace=True),
-                                  nn.Linear(h, h), nn.ReLU(inplace=True))
+        self.body = nn.Sequential(nn.Linear(max_objects * self.width, h), nn.LayerNorm(h), nn.ReLU(inplace=True),
+                                  nn.Linear(h, h), nn.LayerNorm(h), nn.ReLU(inplace=True))
         self.f_state, self.f_stop = nn.Linear(h, 1), nn.Linear(h, 1)
         self.f_action = nn.Linear(h, N_MOVES * max_objects)
 
@@ -305,7 +313,7 @@ class QEvaluator:
         return out
 
 
-CHECKPOINT_FORMAT = "haisor-qnet/1"
+CHECKPOINT_FORMAT = "haisor-qnet/2"
 
 
 def save_qnet(path: Path, net: nn.Module, room_type: str, variant: str, extra: dict | None = None) -> None:
