@@ -19,13 +19,18 @@ import numpy as np
 from haisor_bench.errors import SceneFormatError
 from haisor_bench.paths import NAME, bundled_library_dir, library_model_ids
 from haisor_bench.scene.categories import CATEGORY_INDEX, ROOM_TYPES
-from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, signed_area
+from haisor_bench.scene.model import Object, Opening, Room, Scene, polygon_is_simple, signed_area
 
 FORMAT = "haisor-scene/1"
 MAX_ABS = 1000.0  # metres (and radians for yaw): anything larger is a unit or data error
 MAX_FILE_CHARS = 10_000_000  # a scene of the format's largest legal size is far smaller
 SCENE_KEYS = ("format", "id", "room_type", "floor", "objects")
+OPTIONAL_SCENE_KEYS = ("openings",)
 OBJECT_KEYS = ("id", "category", "asset", "position", "yaw", "size")
+OPENING_KEYS = {"door": ("id", "kind", "wall", "offset", "width", "height", "swing", "hinge"),
+                "window": ("id", "kind", "wall", "offset", "width", "height", "sill")}
+SWINGS = ("in", "out", "none")
+HINGES = ("start", "end")
 
 
 def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None) -> Scene:
@@ -73,7 +78,9 @@ def scene_text(scene: Scene, source: str = "<scene>") -> str:
 
 
 def scene_to_dict(scene: Scene) -> dict[str, Any]:
-    return {
+    """The file's document; ``openings`` only when the room has some, so that a room
+    without them is written as before openings existed."""
+    data = {
         "format": FORMAT,
         "id": scene.id,
         "room_type": scene.room_type,
@@ -90,6 +97,13 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
             for o in scene.objects
         ],
     }
+    if scene.openings:
+        data["openings"] = [{key: _plain(getattr(o, key)) for key in OPENING_KEYS[o.kind]} for o in scene.openings]
+    return data
+
+
+def _plain(value: Any) -> Any:
+    return float(value) if isinstance(value, (float, np.floating)) else value
 
 
 def format_scene_json(data: dict[str, Any]) -> str:
@@ -97,7 +111,11 @@ def format_scene_json(data: dict[str, Any]) -> str:
     head = ",\n".join(f"  {json.dumps(k)}: {json.dumps(data[k])}" for k in SCENE_KEYS[:-1])
     objects = ",\n".join(f"    {json.dumps(o)}" for o in data["objects"])
     body = f"[\n{objects}\n  ]" if data["objects"] else "[]"
-    return f'{{\n{head},\n  "objects": {body}\n}}\n'
+    tail = ""
+    if data.get("openings"):
+        openings = ",\n".join(f"    {json.dumps(o)}" for o in data["openings"])
+        tail = f',\n  "openings": [\n{openings}\n  ]'
+    return f'{{\n{head},\n  "objects": {body}{tail}\n}}\n'
 
 
 def write_text_atomic(path: Path, text: str) -> None:
@@ -146,7 +164,7 @@ def scene_from_dict(
     if not isinstance(data, dict):
         v.note(None, None, f"top level must be a JSON object, got {_type_name(data)}")
         v.done()
-    v.check_keys(data, SCENE_KEYS, None)
+    v.check_keys(data, SCENE_KEYS, None, OPTIONAL_SCENE_KEYS)
     if "format" in data and data["format"] != FORMAT:
         v.note(None, "format", f"expected {FORMAT!r}, got {_short(data['format'])}")
     scene_id = v.read(data, "id", v.name, None, "id")
@@ -176,18 +194,73 @@ def scene_from_dict(
         size = v.read(raw, "size", v.size, label)
         if asset is not _NO_VALUE and not any(x is None for x in (oid, category, position, yaw, size)):
             objects.append(Object(oid, category, position, yaw, size, asset))
+    openings = _openings(v, v.read(data, "openings", v.list_of, "openings", failed=[]), floor)
     v.done()
-    return Scene(id=scene_id, room_type=room_type, room=Room(floor), objects=tuple(objects))
+    return Scene(id=scene_id, room_type=room_type, room=Room(floor), objects=tuple(objects), openings=openings)
+
+
+FIT_TOLERANCE = 1e-6  # m an opening may pass its wall's end or its neighbour (rounding)
+
+
+def _openings(v: _Validator, raw_openings: list, floor) -> tuple[Opening, ...]:
+    """The validated openings: each one's fields, its fit on its wall (which needs a valid
+    floor) and no overlap with another opening of the same wall."""
+    walls = Room(floor).walls if floor is not None else None
+    openings: list[Opening] = []
+    seen: set[str] = set()
+    for index, raw in enumerate(raw_openings):
+        label = _OpeningLabel(raw["id"] if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"]
+                              else f"#{index}")
+        if not isinstance(raw, dict):
+            v.note(label, None, f"must be a JSON object, got {_type_name(raw)}")
+            continue
+        kind = v.read(raw, "kind", v.choice, label, "kind", tuple(OPENING_KEYS))
+        if kind is None:
+            if "kind" not in raw:
+                v.note(label, "kind", "missing")
+            continue
+        v.check_keys(raw, OPENING_KEYS[kind], label)
+        oid = v.read(raw, "id", v.name, label, "id")
+        if oid is not None and oid in seen:
+            v.note(label, "id", "duplicate opening id")
+        seen.add(oid)
+        wall = v.read(raw, "wall", v.index, label, "wall", None if walls is None else len(walls))
+        offset = v.read(raw, "offset", v.bounded, label, "offset", 0.0)
+        width = v.read(raw, "width", v.bounded, label, "width", MIN_OPENING)
+        height = v.read(raw, "height", v.bounded, label, "height", MIN_OPENING)
+        extra = ({"swing": v.read(raw, "swing", v.choice, label, "swing", SWINGS),
+                  "hinge": v.read(raw, "hinge", v.choice, label, "hinge", HINGES)} if kind == "door"
+                 else {"sill": v.read(raw, "sill", v.bounded, label, "sill", 0.0)})
+        values = (oid, wall, offset, width, height, *extra.values())
+        if walls is not None and None not in (wall, offset, width):
+            length = float(np.linalg.norm(walls[wall][1] - walls[wall][0]))
+            if offset + width > length + FIT_TOLERANCE:
+                v.note(label, "offset", f"the opening does not fit its wall: offset + width = {offset + width:g} m, "
+                                        f"wall {wall} is {length:g} m long")
+                continue
+        if None not in values:
+            openings.append(Opening(oid, kind, wall, offset, width, height, **extra))
+    for k, later in enumerate(openings):
+        for earlier in openings[:k]:
+            if earlier.wall == later.wall and min(earlier.offset + earlier.width, later.offset + later.width) - \
+                    max(earlier.offset, later.offset) > FIT_TOLERANCE:
+                v.note(_OpeningLabel(later.id), "offset", f"overlaps opening {json.dumps(earlier.id)} on wall {later.wall}")
+    return tuple(openings)
 
 
 MAX_VERTICES = 256  # a floor's; rooms have tens, and the simple-polygon check is quadratic
 MIN_SIZE = 0.005  # m: anything thinner is a unit error, and divides into NaN downstream
 BELOW_FLOOR = 0.01  # m an object's bottom may sit below the floor (rounding)
+MIN_OPENING = 0.05  # m: a door or window narrower or lower is a unit error
 _NO_VALUE = object()  # a field whose check failed (``None`` is a valid asset)
 
 
 class _Skip(Exception):
     """Raised by ``_Validator.fail``: the rest of the field's checks depend on the failed one."""
+
+
+class _OpeningLabel(str):
+    """An opening's id (or ``#index``) in a message, which names it as an opening."""
 
 
 class _Validator:
@@ -200,7 +273,8 @@ class _Validator:
     def note(self, object_id: str | None, field: str | None, message: str) -> None:
         where = [self.source]
         if object_id is not None:
-            where.append(f"object {json.dumps(object_id)}")
+            what = "opening" if isinstance(object_id, _OpeningLabel) else "object"
+            where.append(f"{what} {json.dumps(str(object_id))}")
         if field is not None:
             where.append(f"field {json.dumps(field)}")
         self.problems.append(": ".join(where + [message]))
@@ -223,10 +297,10 @@ class _Validator:
         if self.problems:
             raise SceneFormatError(*self.problems)
 
-    def check_keys(self, data: dict, expected: tuple[str, ...], object_id: str | None):
+    def check_keys(self, data: dict, expected: tuple[str, ...], object_id: str | None, optional: tuple[str, ...] = ()):
         for key in data:
-            if key not in expected:
-                self.note(object_id, key, f"unknown key (expected {', '.join(expected)})")
+            if key not in expected and key not in optional:
+                self.note(object_id, key, f"unknown key (expected {', '.join(expected + optional)})")
         for key in expected:
             if key not in data:
                 self.note(object_id, key, "missing")
@@ -256,6 +330,32 @@ class _Validator:
         if not isinstance(value, list):
             self.fail(None, "objects", f"must be a list, got {_type_name(value)}")
         return value
+
+    def list_of(self, value: Any, field: str) -> list:
+        if not isinstance(value, list):
+            self.fail(None, field, f"must be a list, got {_type_name(value)}")
+        return value
+
+    def choice(self, value: Any, label: str, field: str, known: tuple[str, ...]) -> str:
+        value = self.string(value, label, field)
+        if value not in known:
+            self.fail(label, field, f"{_short(value)} is not one of {', '.join(known)}")
+        return value
+
+    def index(self, value: Any, label: str, field: str, count: int | None) -> int:
+        """An index into the floor's walls (``count`` None: the floor is invalid, so only
+        the type is checked)."""
+        if isinstance(value, bool) or not isinstance(value, int):
+            self.fail(label, field, f"must be an integer, got {_type_name(value)}")
+        if count is not None and not 0 <= value < count:
+            self.fail(label, field, f"{_short(value)} is not a wall of the floor (0 to {count - 1})")
+        return value
+
+    def bounded(self, value: Any, label: str, field: str, least: float) -> float:
+        number = self.number(value, label, field)
+        if number < least:
+            self.fail(label, field, f"must be at least {least:g} m, got {number:g}")
+        return number
 
     def category(self, value: Any, label: str) -> str:
         value = self.string(value, label, "category")

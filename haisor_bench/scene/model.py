@@ -16,6 +16,9 @@ from haisor_bench.spatial import axis_angle_matrix, matrix_to_quat, yaw_matrix
 
 Vec3 = tuple[float, float, float]
 JointType = Literal["hinge", "slider"]
+OpeningKind = Literal["door", "window"]
+Swing = Literal["in", "out", "none"]
+Hinge = Literal["start", "end"]
 
 
 @dataclass(frozen=True)
@@ -145,11 +148,51 @@ class Part:
 
 
 @dataclass(frozen=True)
+class Opening:
+    """A door or a window in a wall of the room.
+
+    Attributes:
+        id: unique among the scene's openings.
+        kind: "door" or "window".
+        wall: the floor edge from vertex ``wall`` to vertex ``wall + 1`` (the last edge closes
+            the polygon).
+        offset: distance along that edge from its start vertex to the opening's near side.
+        width: along the wall; height: of the opening, from its sill (a door's is 0).
+        swing: a door's leaf turns into the room ("in"), out of it ("out"), or there is no
+            leaf ("none", a doorway). Windows: "none".
+        hinge: the end of the opening ("start": nearer the wall's start vertex, or "end")
+            the door's leaf turns on.
+        sill: a window's height above the floor (doors: 0).
+    """
+
+    id: str
+    kind: OpeningKind
+    wall: int
+    offset: float
+    width: float
+    height: float
+    swing: Swing = "none"
+    hinge: Hinge = "start"
+    sill: float = 0.0
+
+    def span(self, room: Room) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(start, end, inward): the opening's two ends on the wall, (x, z), from the wall's
+        start vertex onward, and the unit normal pointing into the room (the floor is
+        counter-clockwise, so the room is on the left of every edge)."""
+        a, b = room.walls[self.wall]
+        along = (b - a) / np.linalg.norm(b - a)
+        start = a + along * self.offset
+        return start, start + along * self.width, np.array([-along[1], along[0]])
+
+
+@dataclass(frozen=True)
 class Scene:
     id: str
     room_type: RoomType
     room: Room
     objects: tuple[Object, ...] = field(default_factory=tuple)
+    openings: tuple[Opening, ...] = field(default_factory=tuple)
+    """Doors and windows; optional in the file format (none: the room has no openings)."""
 
     def object(self, object_id: str) -> Object:
         for obj in self.objects:

@@ -5,7 +5,7 @@ import pytest
 
 from haisor_bench.cli import main
 from haisor_bench.errors import SceneFormatError
-from haisor_bench.scene import Object, Room, Scene, load_scene, save_scene
+from haisor_bench.scene import Object, Opening, Room, Scene, load_scene, save_scene
 from tests.conftest import run_cli
 
 GOOD = {
@@ -19,6 +19,11 @@ GOOD = {
         {"id": "nightstand_0", "category": "nightstand", "asset": "nightstand-01",
          "position": [0.8, 0.0, 0.3], "yaw": 0.0, "size": [0.45, 0.55, 0.4]},
     ],
+    "openings": [
+        {"id": "door_0", "kind": "door", "wall": 0, "offset": 1.2, "width": 0.9, "height": 2.1,
+         "swing": "in", "hinge": "start"},
+        {"id": "window_0", "kind": "window", "wall": 2, "offset": 0.5, "width": 1.2, "height": 1.2, "sill": 0.9},
+    ],
 }
 
 
@@ -28,6 +33,8 @@ def test_round_trip_is_exact(tmp_path):
         room=Room(((0.0, 0.0), (5.1, 0.0), (5.1, 2.0), (2.0, 2.0), (2.0, 4.3), (0.0, 4.3))),
         objects=(Object("sofa_0", "sofa", (0.1 + 0.2, 0.0, 1.0 / 3.0), math.pi / 7, (2.1, 0.88, 0.92), "sofa-02"),
                  Object("box", "cabinet", (4.0, 0.0, 1.0), -1.25, (0.8, 0.9, 0.4), None)),
+        openings=(Opening("door_0", "door", 3, 0.1 + 0.2, 0.9, 2.1, swing="out", hinge="end"),
+                  Opening("window_0", "window", 0, 1.0 / 3.0, 1.4, 1.2, sill=0.85)),
     )
     path = tmp_path / "scene.json"
     save_scene(scene, path)
@@ -44,12 +51,32 @@ def test_reads_the_design_example(tmp_path):
     assert scene.room.area == pytest.approx(14.0)
     assert [o.id for o in scene.objects] == ["double_bed_0", "nightstand_0"]
     assert scene.object("nightstand_0").asset == "nightstand-01"
+    door, window = scene.openings
+    assert (door.kind, door.swing, door.hinge, window.sill) == ("door", "in", "start", 0.9)
+    start, end, inward = door.span(scene.room)
+    assert start.tolist() == [1.2, 0.0] and end.tolist() == pytest.approx([2.1, 0.0]) and inward.tolist() == [0, 1]
+
+
+def test_a_scene_without_openings_is_written_as_before(tmp_path):
+    data = {k: v for k, v in GOOD.items() if k != "openings"}
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(data))
+    scene = load_scene(path)
+    assert scene.openings == ()
+    save_scene(scene, path)
+    assert "openings" not in json.loads(path.read_text())
 
 
 def _with(**changes):
     data = json.loads(json.dumps(GOOD))
     for key, value in changes.items():
-        if key.startswith("obj_"):
+        if key.startswith("op_"):
+            field = key[3:]
+            if value is _DELETE:
+                del data["openings"][0][field]
+            else:
+                data["openings"][0][field] = value
+        elif key.startswith("obj_"):
             field = key[4:]
             if value is _DELETE:
                 del data["objects"][1][field]
@@ -64,7 +91,8 @@ def _with(**changes):
 
 _DELETE = object()
 
-# (case, document or raw text, object id named in the message or None, field or None)
+DOOR = 'opening "door_0"'
+# (case, document or raw text, object id (or 'opening "ID"') named in the message or None, field or None)
 BAD = [
     ("invalid json", '{"format": "haisor-scene/1",', None, None),
     ("top level list", "[]", None, None),
@@ -109,6 +137,25 @@ BAD = [
     ("binary", bytes(range(256)) * 4, None, None),
     ("nested a thousand deep", "[" * 100_000 + "]" * 100_000, None, None),
     ("larger than any scene", " " * 10_000_001, None, None),
+    ("openings not a list", _with(openings={}), None, "openings"),
+    ("opening of no known kind", _with(op_kind="vent"), DOOR, "kind"),
+    ("opening without a kind", _with(op_kind=_DELETE), DOOR, "kind"),
+    ("opening on no wall of the floor", _with(op_wall=4), DOOR, "wall"),
+    ("opening wall not an integer", _with(op_wall=1.0), DOOR, "wall"),
+    ("opening past its wall's end", _with(op_offset=3.5), DOOR, "offset"),
+    ("opening before its wall's start", _with(op_offset=-0.1), DOOR, "offset"),
+    ("opening of no width", _with(op_width=0.0), DOOR, "width"),
+    ("opening of absurd height", _with(op_height=1e9), DOOR, "height"),
+    ("door swinging sideways", _with(op_swing="sideways"), DOOR, "swing"),
+    ("door hinged in the middle", _with(op_hinge="middle"), DOOR, "hinge"),
+    ("door without a hinge", _with(op_hinge=_DELETE), DOOR, "hinge"),
+    ("door with a sill", _with(op_sill=0.5), DOOR, "sill"),
+    ("opening id a path", _with(op_id="../door"), 'opening "../door"', "id"),
+    ("duplicate opening id", _with(openings=[GOOD["openings"][0], dict(GOOD["openings"][1], id="door_0")]),
+     DOOR, "id"),
+    ("window below the floor", _with(openings=[dict(GOOD["openings"][1], sill=-0.2)]), 'opening "window_0"', "sill"),
+    ("overlapping openings", _with(openings=[GOOD["openings"][0], dict(GOOD["openings"][1], wall=0, offset=1.9)]),
+     'opening "window_0"', "offset"),
 ]
 
 
@@ -126,7 +173,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case, doc, object_id,
     assert line.startswith("error: ") and "Traceback" not in line
     assert str(path) in line
     if object_id is not None:
-        assert f'object "{object_id}"' in line
+        assert (object_id if object_id.startswith("opening ") else f'object "{object_id}"') in line
     if field is not None:
         assert f'field "{field}"' in line
 
