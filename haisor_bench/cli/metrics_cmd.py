@@ -39,4 +39,16 @@ def run(args) -> int:
     print(f"  accuracy               {'n/a' if accuracy is None else f'{accuracy:.1f}'}")
     for p in metrics["parts"]:
         print(f"    {p['object']:20s} {p['part']:8s} {p['joint']:6s} p = {p['p']:.2f}  ({p['reason']})")
+    if metrics["openings"]:
+        doors, windows = metrics["doors_blocked"], metrics["windows_blocked"]
+        entrance, reach = metrics["entrance_free_space"], metrics["entrance_reach"]
+        print(f"  doors blocked          {'n/a' if doors is None else doors}  "
+              f"(swing blocked: {'n/a' if doors is None else metrics['door_swing_blocked']})")
+        print(f"  windows blocked        {'n/a' if windows is None else windows}")
+        print(f"  entrance free space    {'n/a' if entrance is None else f'{entrance:.3f}'}  "
+              f"(objects with movable parts reached: {'n/a' if reach is None else f'{reach:.2f}'})")
+        for o in metrics["openings"]:
+            swing = "" if o["swing_blocked"] is None else f", swing {'blocked' if o['swing_blocked'] else 'clear'}"
+            print(f"    {o['id']:20s} {o['kind']:8s} {'blocked' if o['blocked'] else 'clear':8s} "
+                  f"occluded {o['occluded']:.2f}{swing}")
     return 0

@@ -13,6 +13,8 @@ from haisor_bench.errors import InputError
 from haisor_bench.geometry import (
     FREE_SPACE_SAMPLING, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, kinematic_trials, openable,
 )
+from haisor_bench.geometry.freespace import free_space_ratio
+from haisor_bench.geometry.openings import reached_objects
 from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
 from haisor_bench.metrics.registry import METRICS, Metric, MetricInputs, register_metric, table_metrics
 from haisor_bench.scene.model import Scene
@@ -32,6 +34,32 @@ def _manipulation(x: MetricInputs) -> float | None:
     return float(np.mean([t.p for t in x.trials])) if x.trials else None
 
 
+def _blocked(kind: str, swing: bool = False):
+    """The count of ``kind`` openings blocked in front (or, ``swing``, in their swing);
+    null when the scene has none of that kind."""
+    def count(x: MetricInputs) -> int | None:
+        states = [s for s in x.openings if s.kind == kind]
+        if not states:
+            return None
+        return sum(bool(s.swing_blocked) if swing else s.blocked for s in states)
+    return count
+
+
+def _entrance_free_space(x: MetricInputs) -> float | None:
+    if x.entrance is None:
+        return None
+    lay = x.geometry.layout
+    return free_space_ratio(int(x.entrance.sum()) * x.geometry.grid.cell_area, lay.floor_area,
+                            lay.object_footprint_area())
+
+
+def _entrance_reach(x: MetricInputs) -> float | None:
+    if x.entrance is None:
+        return None
+    reached, owners = reached_objects(x.geometry.layout, x.geometry.grid, x.entrance)
+    return reached / owners if owners else None
+
+
 def _accuracy(x: MetricInputs) -> float | None:
     if x.rationality is None:
         return None
@@ -48,6 +76,12 @@ register_metric(Metric("free_area", "Free area", lambda x: x.geometry.free_area,
 register_metric(Metric("movable_manipulation", "Movable Manipulation", _manipulation, "higher", column=True))
 register_metric(Metric("n_movable", "Movable parts",
                        lambda x: sum(openable(p) for p in x.geometry.layout.parts), digits=0))
+# Doors and windows (``geometry.openings``), null for scenes without them.
+register_metric(Metric("doors_blocked", "Blocked doors", _blocked("door"), "lower", digits=2))
+register_metric(Metric("windows_blocked", "Blocked windows", _blocked("window"), "lower", digits=2))
+register_metric(Metric("door_swing_blocked", "Blocked door swings", _blocked("door", swing=True), "lower", digits=2))
+register_metric(Metric("entrance_free_space", "Entrance free space", _entrance_free_space, "higher"))
+register_metric(Metric("entrance_reach", "Entrance reach", _entrance_reach, "higher"))
 
 
 def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = None,
@@ -88,7 +122,10 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         One value per metric of ``METRICS`` (``n_wall``, ``n_obj``, ``collision`` =
         3·n_wall + n_obj, ``free_space``, ``free_area`` in m², ``movable_manipulation``,
         the mean p over openable parts or null, ``n_movable``, ``accuracy`` = 100 × regressor
-        B's score), and ``parts``: one entry per openable part.
+        B's score, and for scenes with doors or windows ``doors_blocked``,
+        ``windows_blocked``, ``door_swing_blocked``, ``entrance_free_space`` and
+        ``entrance_reach``, null otherwise), ``parts``: one entry per openable part, and
+        ``openings``: one entry per door or window (blocked, occluded fraction, swing).
     """
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
@@ -101,4 +138,6 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
     out["parts"] = [{"object": layout.object_ids[t.object_index], "part": layout.parts[t.part_index].link,
                      "joint": layout.parts[t.part_index].joint.type, "p": t.p, "stand_ok": t.stand_ok,
                      "reason": t.reason} for t in trials]
+    out["openings"] = [{"id": s.id, "kind": s.kind, "blocked": s.blocked, "occluded": s.occluded,
+                        "swing_blocked": s.swing_blocked} for s in inputs.openings]
     return out

@@ -6,12 +6,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING, Any, Literal
 
 from haisor_bench.registry import Registry
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from haisor_bench.geometry import PartTrial, SceneGeometry
+    from haisor_bench.geometry.openings import OpeningState
     from haisor_bench.metrics.rationality import Rationality
     from haisor_bench.scene.model import Scene
 
@@ -26,6 +30,23 @@ class MetricInputs:
     """One manipulation trial per openable part (empty when manipulation is not measured)."""
     rationality: Rationality | None
     """Regressor B, or None when the accuracy is not asked for."""
+
+    @cached_property
+    def openings(self) -> list[OpeningState]:
+        """Every door and window against the furniture (``geometry.openings``)."""
+        from haisor_bench.geometry.openings import opening_states
+
+        return opening_states(self.geometry.layout, self.scene.room, self.scene.openings)
+
+    @cached_property
+    def entrance(self) -> np.ndarray | None:
+        """The free-space cells a person entering by a door reaches; None without doors."""
+        from haisor_bench.geometry.openings import entrance_cells, entrance_component
+
+        if not any(o.kind == "door" for o in self.scene.openings):
+            return None
+        entry = entrance_cells(self.geometry.grid, self.scene.room, self.scene.openings)
+        return entrance_component(self.geometry.valid_cells(), entry)
 
 
 @dataclass(frozen=True)
