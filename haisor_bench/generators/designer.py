@@ -18,6 +18,10 @@ there is room to stand and pull (0.95 m), beside hinged doors room to swing, in 
 seats room to sit. Chairs are tucked under tables as far as their parts allow. The finished
 room is checked part by part (no collisions, nothing through a wall) and with the kinematic
 manipulation proxy; pieces whose drawers or doors still cannot open are left out.
+
+Doors and windows go where the furnished room leaves them usable (``generators.openings``):
+each door's swing and clearance box free of furniture, nothing taller than a window's sill
+in front of it. Where no door fits, the pieces placed last give way.
 """
 
 from __future__ import annotations
@@ -30,10 +34,11 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
+from haisor_bench.generators.openings import OpeningsConfig, sample_openings
 from haisor_bench.generators.sizes import sample_size
-from haisor_bench.geometry import SceneGeometry, handle_point, kinematic_trials, openable
+from haisor_bench.geometry import Layout, SceneGeometry, handle_point, kinematic_trials, openable
 from haisor_bench.geometry.kernels import clip_area
-from haisor_bench.scene.model import Object, Room, Scene
+from haisor_bench.scene.model import Object, Opening, Room, Scene
 
 Rect = tuple[float, float, float, float]  # x0, z0, x1, z1
 
@@ -54,6 +59,7 @@ class DesignerConfig:
     attempts: int = 12  # whole-room retries before the best attempt is kept
     tries: int = 40  # placements tried per object or group
     max_objects: dict = field(default_factory=lambda: {"bedroom": 13, "livingroom": 21})
+    openings: OpeningsConfig = field(default_factory=OpeningsConfig)
 
 
 @dataclass(frozen=True)
@@ -193,13 +199,29 @@ class DesignerGenerator:
                 best, best_score = plan, score
             if score[0] == 0:
                 break
+        room = Room(tuple(map(tuple, best.floor.tolist())))
+        openings = self._openings(room, room_type, best, scene_rng(f"{self.name}:openings", room_type, seed, index))
         numbered: dict[str, int] = {}
         objects = []
         for item in best.items:
             k = numbered[item.obj.category] = numbered.get(item.obj.category, -1) + 1
             objects.append(replace(item.obj, id=f"{item.obj.category}_{k}"))
-        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type,
-                     Room(tuple(map(tuple, best.floor.tolist()))), tuple(objects))
+        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type, room, tuple(objects), openings)
+
+    def _openings(self, room: Room, room_type: str, plan: Plan, rng: np.random.Generator) -> tuple[Opening, ...]:
+        """Doors and windows where the furnished room leaves them usable. Where no door
+        fits, the group placed last gives way, and so on (the bed or the sofa never does)."""
+        while True:
+            scene = Scene("check", room_type, room, tuple(i.obj for i in plan.items))
+            layout = Layout(scene, self.library.parts)
+            openings = sample_openings(room, room_type, rng, layout, self.config.openings)
+            if any(o.kind == "door" for o in openings):
+                return openings
+            droppable = [i for i in plan.items if not i.essential]
+            if not droppable:
+                return sample_openings(room, room_type, rng, None, self.config.openings)
+            group = droppable[-1].group
+            plan.items[:] = [i for i in plan.items if i.group != group or i.essential]
 
 
 class _Room:

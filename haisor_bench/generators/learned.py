@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import ClassVar
 
@@ -26,6 +26,7 @@ from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, sample_floor
+from haisor_bench.generators.openings import sample_openings
 from haisor_bench.generators.stats import compare
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, write_checkpoint
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
@@ -259,7 +260,10 @@ class LearnedGenerator:
         floor = sample_floor(room_type, rng, DesignerConfig())
         categories, boxes = self.sample(self.network(room_type), room_type, floor, rng)
         objects = decode_boxes(room_type, floor, categories, boxes)
-        return furnish(f"{self.name}-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+        scene = furnish(f"{self.name}-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+        # The designer's doors and windows on the bare floor: the network never sees them.
+        openings = sample_openings(scene.room, room_type, scene_rng(f"{self.name}:openings", room_type, seed, index))
+        return replace(scene, openings=openings)
 
 
 def register_learned(cls: type[LearnedGenerator], description: str) -> type[LearnedGenerator]:
