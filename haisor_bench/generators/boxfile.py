@@ -13,6 +13,9 @@ PATH is one file or a folder of them (read in name order, one list per room type
   ``class_labels``) beside the file or in a folder above it. Boxes are furnished by
   retrieval as generated rooms are (top-10, paper §7.1); labels with no floor category
   (lamps hanging from the ceiling, ATISS's start and end tokens) are dropped with a warning.
+  Optional ``doors`` and ``windows`` arrays (k, 6) hold each opening's box, its centre
+  relative to ``floor_plan_centroid`` and its half extents along x, y and z, projected onto
+  the nearest wall as ``import-3dfront`` does.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
-from haisor_bench.generators.threedfront import floor_outline, room_type_of
+from haisor_bench.generators.threedfront import floor_outline, room_type_of, wall_openings
 from haisor_bench.scene.categories import category_from_label
 from haisor_bench.scene.io import load_scene
 from haisor_bench.scene.model import Object, Room, Scene
@@ -81,7 +84,15 @@ def read_atiss_boxes(path: Path, library: AssetLibrary, retriever: Retriever | N
         bottom = (float(centre[0]), float(centre[1] - size[1] / 2), float(centre[2]))
         objects.append(Object(f"{category}_{k}", category, bottom, float(yaw), size, asset))
     scene_id = str(data.get("scene_uid", data.get("scene_id", path.stem)))
-    return Scene(scene_id, kind, Room(floor), tuple(objects))
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
+    found = [(kind_, centroid + box[:3] + corners * np.abs(box[3:]), f"{key}[{i}]")
+             for kind_, key in (("door", "doors"), ("window", "windows")) if key in data
+             for i, box in enumerate(_rows(path, data, key, 6))]
+    dropped: list[str] = []
+    openings = wall_openings(Room(floor), found, path.name, dropped)
+    for message in dropped:
+        warn(message)
+    return Scene(scene_id, kind, Room(floor), tuple(objects), openings)
 
 
 def _labels(path: Path, data: dict) -> list[str]:

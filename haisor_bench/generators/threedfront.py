@@ -10,6 +10,13 @@ Rooms whose type contains "bedroom" are bedrooms (Bedroom, MasterBedroom, Second
 "living" living rooms (LivingRoom, LivingDiningRoom). The floor polygon is the
 outline of the room's floor meshes; an object's position is the centre of the bottom of its
 scaled model, turned by the yaw of its rotation.
+
+Doors and windows are the room's meshes of type "Door", "Window" or "BayWindow" and its
+furniture whose class names a door or a window. Each is projected onto the floor's nearest
+wall: its extent along the wall is the opening's offset and width, its lowest and highest
+points a window's sill and height (a door's height from the floor). The data set does not
+record which way a door swings: imported doors swing into the room, hinged at the start of
+their span, the stricter reading for the swing metric.
 """
 
 from __future__ import annotations
@@ -28,11 +35,15 @@ from haisor_bench.assets.mesh import read_obj
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS
 from haisor_bench.scene import load_scene
+from haisor_bench.scene.io import MIN_OPENING
 from haisor_bench.scene.categories import category_from_label
-from haisor_bench.scene.model import Object, Room, Scene, polygon_is_simple, signed_area
+from haisor_bench.scene.model import Object, Opening, Room, Scene, polygon_is_simple, signed_area
 
 ROOM_KEYWORDS = {"bedroom": "bedroom", "living": "livingroom"}
 WELD = 1e-4  # m: floor-mesh vertices closer than this are one vertex
+OPENING_MESHES = {"door": "door", "window": "window", "baywindow": "window"}  # mesh type (lower case) → kind
+OPENING_LABEL = re.compile(r"\b(door|window)", re.IGNORECASE)  # in a furniture class; not "outdoor"
+WALL_REACH = 0.5  # m: an opening farther than this from every wall is not one of the room's
 
 
 @dataclass
@@ -84,6 +95,7 @@ def import_house(path: Path, future_dir: Path, model_info: dict[str, str],
         name = f"{house_id}/{room.get('instanceid', room_index)}"
         floor_tris = []
         placed = []
+        openings = []  # (kind, (k, 3) world points, label)
         for child in room.get("children", []):
             ref = child.get("ref")
             rot = _rotation(child.get("rot", [0, 0, 0, 1]))
@@ -91,16 +103,30 @@ def import_house(path: Path, future_dir: Path, model_info: dict[str, str],
             scale = np.asarray(child.get("scale", [1, 1, 1]), float)
             if ref in meshes:
                 mesh = meshes[ref]
+                kind = OPENING_MESHES.get(str(mesh.get("type", "")).lower())
                 if mesh.get("type") == "Floor":
                     xyz = np.asarray(mesh["xyz"], float).reshape(-1, 3) * scale @ rot.T + pos
                     faces = np.asarray(mesh["faces"], int).reshape(-1, 3)
                     floor_tris.append(xyz[faces][:, :, [0, 2]])
+                elif kind is not None and len(mesh.get("xyz", [])) >= 3:
+                    openings.append((kind, np.asarray(mesh["xyz"], float).reshape(-1, 3) * scale @ rot.T + pos,
+                                     f"{mesh.get('type')} mesh {ref}"))
                 continue
             item = furniture.get(ref)
             if item is None:
                 continue
             jid = item.get("jid", "")
             label = model_info.get(jid) or item.get("category") or item.get("title") or ""
+            opening = OPENING_LABEL.search(label)
+            if opening is not None:
+                if jid not in extents:
+                    extents[jid] = _model_extents(future_dir / jid / "raw_model.obj")
+                if extents[jid] is None:
+                    report.warnings.append(f"{name}: {jid}: {label!r} dropped, no {jid}/raw_model.obj")
+                    continue
+                corners = np.array(np.meshgrid(*zip(*extents[jid]), indexing="ij")).reshape(3, -1).T
+                openings.append((opening.group(1).lower(), corners * scale @ rot.T + pos, f"{label!r} ({jid})"))
+                continue
             try:
                 category = category_from_label(label)
             except KeyError:
@@ -145,8 +171,44 @@ def import_house(path: Path, future_dir: Path, model_info: dict[str, str],
             objects.append(Object(f"{category}_{k}", category, tuple(float(v) for v in position),
                                   float(yaw), size, asset))
         scene_id = re.sub(r"[^A-Za-z0-9_.-]+", "-", f"{house_id}-{room.get('instanceid', room_index)}")
-        report.scenes.append(Scene(scene_id, room_type, Room(floor), tuple(objects)))
+        on_walls = wall_openings(Room(floor), openings, name, report.warnings)
+        report.scenes.append(Scene(scene_id, room_type, Room(floor), tuple(objects), on_walls))
     return report
+
+
+def wall_openings(room: Room, found: list[tuple[str, np.ndarray, str]], name: str,
+                  warnings: list[str]) -> tuple[Opening, ...]:
+    """The doors and windows ``found`` (kind, world points, label) projected onto the
+    nearest wall of ``room``; one that is far from every wall, too small once clipped to
+    its wall, or overlapping one before it on the same wall is left out with a warning."""
+    walls = room.walls
+    starts, ends = walls[:, 0], walls[:, 1]
+    lengths = np.linalg.norm(ends - starts, axis=1)
+    along = (ends - starts) / lengths[:, None]
+    out: list[Opening] = []
+    counts: dict[str, int] = {}
+    for kind, points, label in found:
+        center = points[:, [0, 2]].mean(axis=0)
+        t = np.clip(np.einsum("wk,wk->w", center - starts, along), 0.0, lengths)
+        distance = np.linalg.norm(starts + along * t[:, None] - center, axis=1)
+        wall = int(np.argmin(distance))
+        if distance[wall] > WALL_REACH:
+            warnings.append(f"{name}: {label}: dropped, {distance[wall]:.2f} m from the nearest wall")
+            continue
+        u = (points[:, [0, 2]] - starts[wall]) @ along[wall]
+        lo, hi = max(float(u.min()), 0.0), min(float(u.max()), float(lengths[wall]))
+        bottom = max(float(points[:, 1].min()), 0.0) if kind == "window" else 0.0
+        height = float(points[:, 1].max()) - bottom
+        if hi - lo < MIN_OPENING or height < MIN_OPENING:
+            warnings.append(f"{name}: {label}: dropped, {hi - lo:.2f} × {height:.2f} m on its wall")
+            continue
+        if any(o.wall == wall and min(o.offset + o.width, hi) > max(o.offset, lo) for o in out):
+            warnings.append(f"{name}: {label}: dropped, it overlaps another opening of its wall")
+            continue
+        k = counts[kind] = counts.get(kind, -1) + 1
+        extra = {"swing": "in", "hinge": "start"} if kind == "door" else {"sill": bottom}
+        out.append(Opening(f"{kind}_{k}", kind, wall, lo, hi - lo, height, **extra))
+    return tuple(out)
 
 
 def floor_outline(triangles: np.ndarray) -> tuple[tuple[float, float], ...] | None:

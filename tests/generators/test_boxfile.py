@@ -17,7 +17,7 @@ ATISS_BEDROOM = ["armchair", "bookshelf", "cabinet", "ceiling_lamp", "chair", "c
                  "shelf", "single_bed", "sofa", "stool", "table", "tv_stand", "wardrobe", "start", "end"]
 
 
-def write_boxes(path, labels, scene_type="bedroom", one_hot=True, names=None):
+def write_boxes(path, labels, scene_type="bedroom", one_hot=True, names=None, **openings):
     """A room in the layout of ATISS's boxes.npz: a 4 × 3 m floor mesh around centroid
     (10, 0, 20), boxes centred relative to it, half sizes, angles (n, 1)."""
     centroid = np.array([10.0, 0.0, 20.0])
@@ -30,6 +30,7 @@ def write_boxes(path, labels, scene_type="bedroom", one_hot=True, names=None):
     sizes = np.array([[0.8, 0.5, 1.0]] * n)
     angles = np.array([[math.pi / 2 * k] for k in range(n)])
     extra = {"class_names": np.asarray(names)} if names is not None else {}
+    extra.update(openings)
     np.savez_compressed(path, class_labels=class_labels, translations=translations, sizes=sizes, angles=angles,
                         floor_plan_vertices=vertices, floor_plan_faces=faces, floor_plan_centroid=centroid,
                         scene_type=scene_type, scene_uid=f"{path.stem}-uid", **extra)
@@ -51,6 +52,25 @@ def test_an_atiss_box_file_becomes_a_furnished_room(tmp_path, library):
     assert bed.position == pytest.approx((9.0, 0.0, 20.0))  # bottom centre: centroid + t, less half the height
     assert stool.position == pytest.approx((11.0, 0.0, 20.6))
     assert stool.yaw == pytest.approx(math.pi)
+
+
+def test_a_box_file_may_carry_doors_and_windows(tmp_path, library):
+    # The floor spans x 8–12, z 18.5–21.5 around the centroid (10, 0, 20).
+    doors = np.array([[-1.0, 1.05, -1.5, 0.45, 1.05, 0.05]])  # in the wall z = 18.5, x 8.55–9.45
+    windows = np.array([[2.0, 1.5, 0.5, 0.05, 0.6, 0.7],  # in the wall x = 12, z 19.8–21.2, 0.9–2.1 m up
+                        [0.0, 1.5, 0.0, 0.3, 0.3, 0.3]])  # in the middle of the room: no wall's
+    path = tmp_path / "bedroom.npz"
+    write_boxes(path, ["double_bed"], names=ATISS_BEDROOM, doors=doors, windows=windows)
+    warnings = []
+    scene = read_atiss_boxes(path, library, None, warn=warnings.append)
+    door, window = scene.openings
+    walls = scene.room.walls
+    assert (door.kind, window.kind) == ("door", "window")
+    assert sorted(map(tuple, walls[door.wall].tolist())) == [(8.0, 18.5), (12.0, 18.5)]
+    assert (door.offset, door.width, door.height) == pytest.approx((0.55, 0.9, 2.1))
+    assert sorted(map(tuple, walls[window.wall].tolist())) == [(12.0, 18.5), (12.0, 21.5)]
+    assert (window.offset, window.width, window.sill, window.height) == pytest.approx((1.3, 1.4, 0.9, 1.2))
+    assert len(warnings) == 1 and "windows[1]" in warnings[0]
 
 
 def test_file_sources_read_folders_of_boxes_and_scenes(tmp_path, library):

@@ -61,6 +61,29 @@ def test_hand_written_house():
     assert "Pendant Lamp" in warnings and "Hologram" in warnings and "m-missing" in warnings
 
 
+def test_doors_and_windows_are_projected_onto_their_walls():
+    report = _import(HOUSE2, "house-2.json")
+    bed = next(s for s in report.scenes if s.room_type == "bedroom")
+    walls = bed.room.walls
+
+    def on(opening):  # the wall's two ends
+        return tuple(map(tuple, walls[opening.wall].tolist()))
+
+    door, = (o for o in bed.openings if o.kind == "door")
+    assert on(door) == ((0.0, 0.0), (4.0, 0.0))
+    assert (door.offset, door.width, door.height, door.swing) == pytest.approx((1.0, 0.9, 2.1, "in"))
+    windows = {on(o): o for o in bed.openings if o.kind == "window"}
+    assert set(windows) == {((0.0, 5.0), (0.0, 0.0)), ((4.0, 3.0), (2.0, 3.0))}
+    mesh_window = windows[((0.0, 5.0), (0.0, 0.0))]  # a Window mesh in the wall x = 0
+    assert (mesh_window.offset, mesh_window.width, mesh_window.sill, mesh_window.height) == \
+        pytest.approx((2.3, 1.2, 0.9, 1.2))
+    model_window = windows[((4.0, 3.0), (2.0, 3.0))]  # a window model among the furniture
+    assert (model_window.offset, model_window.width, model_window.sill, model_window.height) == \
+        pytest.approx((0.5, 1.0, 1.0, 1.0))
+    assert any("903/2" in w and "from the nearest wall" in w for w in report.warnings)
+    assert not any(o.category == "cabinet" for o in bed.objects)  # the window model is no furniture
+
+
 def test_floor_outline_welds_and_orients():
     square = np.array([[[0, 0], [0, 1], [1, 1]], [[0, 0], [1, 1], [1, 0]]], dtype=float)  # clockwise
     assert signed_area(np.array(floor_outline(square))) == pytest.approx(1.0)
@@ -72,10 +95,12 @@ def test_cli_import_and_folder_source(tmp_path, library):
     result = run_cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
                      "--model-info", HOUSE2 / "model_info.json", "--out", out)
     assert result.returncode == 0, result.stderr
-    assert result.stderr.count("warning:") == 4  # 3 objects dropped, model_info.json skipped
+    # 3 objects and a window far from every wall dropped, model_info.json skipped
+    assert result.stderr.count("warning:") == 5
     files = sorted(out.glob("*.json"))
     assert len(files) == 2
     scenes = [load_scene(f) for f in files]
+    assert sorted(len(s.openings) for s in scenes) == [0, 3]  # the bedroom's door and windows, written and read back
     assert all(o.asset is not None for s in scenes for o in s.objects)  # furnished by retrieval
     source = make_source(f"3dfront:{out}", library)
     assert source.scene("bedroom", 0, 0).id == "house-2-MasterBedroom-1"
