@@ -1,5 +1,7 @@
 """Colour top-down pictures of scenes: floor and walls, every part in its category's
-colour, the path of every drawer and door coloured by how far it opens, and a legend."""
+colour, the path of every drawer and door coloured by how far it opens, the room's doors
+(their swing and clearance box) and windows (breaks in the wall), blocked ones in red, and
+a legend."""
 
 from __future__ import annotations
 
@@ -19,6 +21,7 @@ import numpy as np  # noqa: E402
 from haisor_bench.geometry import Layout, handle_point, kinematic_trials, openable  # noqa: E402
 from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_WIDTH  # noqa: E402
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame  # noqa: E402
+from haisor_bench.geometry.openings import clearance_prism, opening_states  # noqa: E402
 from haisor_bench.scene.categories import CATEGORIES  # noqa: E402
 from haisor_bench.scene.model import Scene  # noqa: E402
 from haisor_bench.spatial import quat_to_matrix, rotate_xz  # noqa: E402
@@ -26,6 +29,7 @@ from haisor_bench.spatial import quat_to_matrix, rotate_xz  # noqa: E402
 _PALETTE = plt.get_cmap("tab20").colors
 CATEGORY_COLORS = {c: _PALETTE[(i * 7) % 20] for i, c in enumerate(CATEGORIES)}
 PATH_COLORS = {"free": "#2e9d4a", "partial": "#e8a317", "blocked": "#d62728"}
+OPENING_COLORS = {"door": "#6b4f2a", "window": "#4a90c8", "blocked": "#d62728"}
 
 
 def _path_color(p: float | None) -> str:
@@ -39,6 +43,7 @@ def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths:
     floor = scene.room.vertices
     ax.add_patch(Polygon(floor, closed=True, facecolor="#f4efe6", edgecolor="#3b3b3b", lw=3, zorder=0))
     layout = Layout(scene, parts_of)
+    _draw_openings(ax, scene, layout)
     trials = {t.part_index: t.p for t in kinematic_trials(layout)} if show_paths else {}
     for k, part in enumerate(layout.parts):
         i = int(layout.part_owner[k])
@@ -64,6 +69,34 @@ def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths:
     ax.tick_params(labelsize=7)
     if title:
         ax.set_title(title, fontsize=9)
+
+
+def _draw_openings(ax, scene: Scene, layout: Layout) -> None:
+    """Windows as breaks in the wall; doors as a break, the leaf opened square to the wall
+    with the arc it swings through, and the clearance box in front. Blocked in red."""
+    for opening, state in zip(scene.openings, opening_states(layout, scene.room, scene.openings)):
+        start, end, inward = opening.span(scene.room)
+        ax.plot(*np.array([start, end]).T, color="white", lw=4.5, solid_capstyle="butt", zorder=1)
+        color = OPENING_COLORS["blocked"] if state.blocked else OPENING_COLORS[opening.kind]
+        if opening.kind == "window":
+            for side in (-0.03, 0.03):
+                ax.plot(*(np.array([start, end]) + side * inward).T, color=color, lw=1.0, zorder=1)
+            continue
+        footprint, _ = clearance_prism(opening, scene.room)
+        ax.add_patch(Polygon(footprint, closed=True, fill=False, ls=":", lw=0.9, edgecolor=color, zorder=1.5))
+        if opening.swing == "none":
+            continue
+        hinge, free = (start, end) if opening.hinge == "start" else (end, start)
+        normal = inward if opening.swing == "in" else -inward
+        leaf_end = hinge + opening.width * normal
+        swing_color = OPENING_COLORS["blocked"] if state.swing_blocked else OPENING_COLORS["door"]
+        ax.plot(*np.array([hinge, leaf_end]).T, color=swing_color, lw=1.6, zorder=9)
+        a0 = math.degrees(math.atan2(*(free - hinge)[::-1]))
+        a1 = math.degrees(math.atan2(*normal[::-1]))
+        if (a1 - a0) % 360 > 180:
+            a0, a1 = a1, a0
+        ax.add_patch(Wedge(hinge, opening.width, a0, a1, fill=False, ls="-", lw=0.7, edgecolor=swing_color,
+                           zorder=9))
 
 
 def _draw_path(ax, layout: Layout, k: int, p: float | None) -> None:
@@ -115,6 +148,11 @@ def _legend_handles(scenes) -> list:
     handles += [Patch(facecolor="white", edgecolor="#505050", hatch="////", label="movable part")]
     handles += [Line2D([], [], color=PATH_COLORS[k], ls="--", label=f"path: {k}")
                 for k in ("free", "partial", "blocked")]
+    if any(s.openings for s in scenes):
+        handles += [Line2D([], [], color=OPENING_COLORS["door"], lw=1.6, label="door, its swing"),
+                    Line2D([], [], color=OPENING_COLORS["door"], ls=":", label="door clearance"),
+                    Line2D([], [], color=OPENING_COLORS["window"], label="window"),
+                    Line2D([], [], color=OPENING_COLORS["blocked"], label="blocked opening")]
     return handles
 
 
