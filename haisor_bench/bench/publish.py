@@ -25,6 +25,7 @@ from haisor_bench.bench.report import ROOM_TITLES
 from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
+from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene.io import write_text_atomic
 
 FEW_SCENES = 10
@@ -33,10 +34,14 @@ SIGNIFICANT = 0.05
 PICTURES_PER_CELL = 2
 
 
+SUITE_TITLES = {"physcene": "PhyScene's scene metrics", "sceneeval": "SceneEval's scene metrics"}
+
+
 def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference: str | None = None,
-                      allow_mixed: bool = False) -> list[Path]:
+                      allow_mixed: bool = False, metric_suites: tuple[str, ...] = ()) -> list[Path]:
     """Write ``report.md``, ``report.html``, ``results.csv`` and ``figures/`` into ``out``
-    from the tidy rows ``df`` of the runs in ``paths``; returns the files written."""
+    from the tidy rows ``df`` of the runs in ``paths``, with a second table per other
+    benchmark's metric suite in ``metric_suites``; returns the files written."""
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
@@ -60,6 +65,12 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     md += [_intro(df), ""]
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
+    for suite in metric_suites:
+        theirs = cells(df, suite)
+        note = f"Computed here: {SUITE_PARAMETERS[suite]}; n/a where the runs predate the metric or the rooms have no door."
+        md += [f"## {SUITE_TITLES[suite]} (re-implemented)", "", note, ""]
+        for generator in dict.fromkeys(df["generator"]):
+            md += [f"### {generator}", "", _table(theirs, generator, agents, suite), ""]
     md += ["## Leaderboard", "", "Mean rank over every generator, room and metric cell (1 the best).", "",
            _markdown(board.assign(mean_rank=board["mean_rank"].round(2)), ["agent", "mean_rank", "cells"]), ""]
     md += ["## Against the input", "", _paired_table(against_input), ""]
@@ -83,8 +94,8 @@ def _intro(df: pd.DataFrame) -> str:
             f"differences, * where p < {SIGNIFICANT}.")
 
 
-def _table(table: pd.DataFrame, generator: str, agents: list[str]) -> str:
-    metrics = table_metrics()
+def _table(table: pd.DataFrame, generator: str, agents: list[str], suite: str = "haisor") -> str:
+    metrics = table_metrics(suite)
     mine = table[table["generator"] == generator]
     rooms = [r for r in ROOM_TITLES if (mine["room_type"] == r).any()]
     head = ["Agent"] + [f"{ROOM_TITLES[r]}: {m.heading}" for r in rooms for m in metrics]

@@ -45,7 +45,7 @@ from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
-from haisor_bench.metrics import METRICS, Rationality, compute_metrics, native_bfloat16
+from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, compute_metrics, native_bfloat16
 from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
 from haisor_bench.scene import scene_text
@@ -130,7 +130,7 @@ class RunContext:
         task = self.spec.task
         values = compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
                                  seed=seed, library=self.library, rationality=self.accuracy, physics=task.physics,
-                                 trial=task.trial)
+                                 trial=task.trial, suite=tuple(METRIC_SUITES))
         bad = [name for name, value in _metrics(values).items()
                if isinstance(value, float) and not math.isfinite(value)]
         if bad:
@@ -202,7 +202,7 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
 
 
 def _metrics(values: dict) -> dict:
-    return {m.name: values[m.name] for m in METRICS.entries()}
+    return {m.name: values[m.name] for m in all_metrics()}
 
 
 def _failed(common: dict, agent: str, stage: str, exc: Exception, files: list) -> dict:
@@ -211,7 +211,7 @@ def _failed(common: dict, agent: str, stage: str, exc: Exception, files: list) -
     text = "".join(traceback.format_exception(exc))
     files.append(("errors", slug(f"{common['scene_id']}.{agent}")[:128] + ".txt", f"{stage}: {text}".encode()))
     return {**common, "agent": agent, "status": "failed", "stage": stage, "error": error,
-            **{m.name: None for m in METRICS.entries()}}
+            **{m.name: None for m in all_metrics()}}
 
 
 def failed_rows(rows: list[dict]) -> list[dict]:

@@ -29,7 +29,7 @@ COMMANDS = [
     ("optimize", "let an agent optimise one scene file", optimize_cmd,
      ["optimize scene.json --agent heuristic --out optimized.json"]),
     ("report", "one table from the results of several runs", report_cmd,
-     ["report runs/table1 --suite table1 --out reports/table1", "report runs/a runs/b --reference heuristic"]),
+     ["report runs/table1 --suite table1 --out reports/table1", "report runs/a runs/b --reference heuristic --metrics physcene"]),
     ("agents", "list the agents that can be named", agents_cmd, ["agents", "agents haisor"]),
     ("assets", "list, inspect or build PartNet-Mobility furniture libraries", assets_cmd,
      ["assets list --assets /data/partnet-mobility", "assets inspect wardrobe-02 --json"]),
@@ -41,7 +41,7 @@ COMMANDS = [
      [("import-3dfront 3D-FRONT/ --future-dir 3D-FUTURE-model --model-info 3D-FUTURE-model/model_info.json "
        "--out front/")]),
     ("metrics", "collisions, free space and manipulation of a scene", metrics_cmd,
-     ["metrics scene.json", "metrics scene.json --json --manip kinematic"]),
+     ["metrics scene.json --json --manip kinematic", "metrics scene.json --suite physcene"]),
     ("manip-trace", "one physical drawer or door trial drawn from above", trace_cmd,
      ["manip-trace scene.json --part dresser_0/link_1 --out trace.png"]),
     ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd,

@@ -6,7 +6,8 @@ from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
-from haisor_bench.metrics import Rationality, compute_metrics
+from haisor_bench.metrics import METRIC_SUITES, Rationality, compute_metrics, metric_suite
+from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene import load_scene
 
 
@@ -16,6 +17,9 @@ def configure(parser) -> None:
     add_env_options(parser, steps=False)
     parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
+    parser.add_argument("--suite", choices=list(METRIC_SUITES), default="haisor",
+                        help="whose metrics: this suite's, or PhyScene's or SceneEval's scene metrics, "
+                             "re-implemented (default: %(default)s)")
     add_assets_option(parser)
     add_checkpoints_option(parser)
 
@@ -25,9 +29,16 @@ def run(args) -> int:
     scene = load_scene(args.scene, asset_ids=library.ids)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
                               seed=args.seed, library=library, accuracy=not args.no_accuracy,
-                              rationality=Rationality("B", args.checkpoints))
+                              rationality=Rationality("B", args.checkpoints), suite=args.suite)
     if args.json:
         print_json(metrics)
+        return 0
+    if args.suite != "haisor":
+        print(f"{scene.id} ({scene.room_type}, {len(scene.objects)} objects): {args.suite} metrics")
+        for m in metric_suite(args.suite).entries():
+            value = metrics[m.name]
+            print(f"  {m.heading:28s} {'n/a' if value is None else f'{value:.3f}'}")
+        print(f"  ({SUITE_PARAMETERS[args.suite]})")
         return 0
     manip = metrics["movable_manipulation"]
     accuracy = metrics["accuracy"]

@@ -8,6 +8,9 @@ from pathlib import Path
 from haisor_bench.bench.publish import write_publication
 from haisor_bench.bench.results import load_results
 from haisor_bench.bench.suites import available_suites, load_suite
+from haisor_bench.metrics import METRIC_SUITES
+
+OTHER_SUITES = [name for name in METRIC_SUITES if name != "haisor"]
 
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
                 "table3": "Table 3: ablations of HAISOR"}
@@ -26,6 +29,8 @@ def configure(parser) -> None:
     parser.add_argument("--allow-mixed", action="store_true",
                         help="report runs that differ in scenes, step budget or manipulation fidelity, saying so")
     parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
+    parser.add_argument("--metrics", action="append", choices=OTHER_SUITES, default=[],
+                        help="add a second table of another benchmark's scene metrics, repeatable (default: none)")
 
 
 def run(args) -> int:
@@ -39,10 +44,10 @@ def run(args) -> int:
         reference = reference or ("haisor" if "haisor" in suite.agents else None)
     title = title or "Benchmark report: " + ", ".join(str(r) for r in args.runs)
     if args.out is not None:
-        written = write_publication(df, args.runs, args.out, title, reference, args.allow_mixed)
+        written = write_publication(df, args.runs, args.out, title, reference, args.allow_mixed, tuple(args.metrics))
         print("wrote " + ", ".join(str(p) for p in written[:3]) + f" and {len(written) - 3} figures")
         return 0
     with tempfile.TemporaryDirectory() as folder:
-        write_publication(df, args.runs, Path(folder), title, reference, args.allow_mixed)
+        write_publication(df, args.runs, Path(folder), title, reference, args.allow_mixed, tuple(args.metrics))
         print((Path(folder) / "report.md").read_text(encoding="utf-8"))
     return 0

@@ -11,7 +11,7 @@ furniture is the same as without them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -58,35 +58,34 @@ def sample_openings(room: Room, room_type: str, rng: np.random.Generator, layout
         swing = str(rng.choice(["in", "out", "none"], p=cfg.swing))
         hinge = str(rng.choice(["start", "end"]))
         door = _place(room, rng, cfg, out, layout, range(len(room.floor)),
-                      lambda wall, offset: Opening(f"door_{k}", "door", wall, offset, width, height, swing, hinge))
+                      Opening(f"door_{k}", "door", 0, 0.0, width, height, swing, hinge))
         if door is not None:
             out.append(door)
     door_walls = {o.wall for o in out}
     for k in range(n_windows):
         width, height, sill = (_uniform(rng, r) for r in (cfg.window_width, cfg.window_height, cfg.sill))
-        make = lambda wall, offset: Opening(f"window_{k}", "window", wall, offset, width, height, sill=sill)  # noqa: E731
+        template = Opening(f"window_{k}", "window", 0, 0.0, width, height, sill=sill)
         others = [w for w in range(len(room.floor)) if w not in door_walls]
-        window = _place(room, rng, cfg, out, layout, others, make) if others else None
+        window = _place(room, rng, cfg, out, layout, others, template) if others else None
         if window is None:
-            window = _place(room, rng, cfg, out, layout, range(len(room.floor)), make)
+            window = _place(room, rng, cfg, out, layout, range(len(room.floor)), template)
         if window is not None:
             out.append(window)
     return tuple(out)
 
 
 def _place(room: Room, rng: np.random.Generator, cfg: OpeningsConfig, placed: list[Opening], layout: Layout | None,
-           walls, make) -> Opening | None:
-    """The first of ``cfg.tries`` random positions on ``walls`` where ``make(wall, offset)``
-    is usable, or None."""
+           walls, template: Opening) -> Opening | None:
+    """``template`` at the first of ``cfg.tries`` random positions on ``walls`` where it is
+    usable, or None."""
     walls = list(walls)
     lengths = np.linalg.norm(room.walls[:, 1] - room.walls[:, 0], axis=1)
     for _ in range(cfg.tries):
         wall = walls[int(rng.integers(len(walls)))]
-        probe = make(wall, 0.0)
-        free = lengths[wall] - probe.width - 2 * cfg.corner_margin
+        free = lengths[wall] - template.width - 2 * cfg.corner_margin
         if free < 0:
             continue
-        opening = make(wall, round(cfg.corner_margin + float(rng.uniform(0.0, free)), 3))
+        opening = replace(template, wall=wall, offset=round(cfg.corner_margin + float(rng.uniform(0.0, free)), 3))
         if usable(opening, room, placed, layout, cfg.corner_margin):
             return opening
     return None

@@ -154,13 +154,19 @@ def _prism_volumes(footprint, y0, y1, part_poly, part_y):
 
 def entrance_cells(grid: Grid, room: Room, openings: tuple[Opening, ...]) -> np.ndarray:
     """(cells, cells) the grid cells whose point lies within ``ENTRY_DEPTH`` in front of a door."""
-    out = np.zeros(grid.points.shape[:2], dtype=bool)
+    return in_entrance(grid.points, room, openings)
+
+
+def in_entrance(points: np.ndarray, room: Room, openings: tuple[Opening, ...]) -> np.ndarray:
+    """(...,) whether each (x, z) point of ``points`` (..., 2) lies within ``ENTRY_DEPTH``
+    in front of a door."""
+    out = np.zeros(points.shape[:-1], dtype=bool)
     for opening in openings:
         if opening.kind != "door":
             continue
         start, end, inward = opening.span(room)
         along = (end - start) / opening.width
-        rel = grid.points - start
+        rel = points - start
         u, v = rel @ along, rel @ inward
         out |= (u >= 0) & (u <= opening.width) & (v >= 0) & (v <= ENTRY_DEPTH)
     return out

@@ -16,13 +16,15 @@ from haisor_bench.geometry import (
 from haisor_bench.geometry.freespace import free_space_ratio
 from haisor_bench.geometry.openings import reached_objects
 from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
-from haisor_bench.metrics.registry import METRICS, Metric, MetricInputs, register_metric, table_metrics
+from haisor_bench.metrics.registry import (
+    METRIC_SUITES, METRICS, Metric, MetricInputs, all_metrics, metric_suite, register_metric, table_metrics,
+)
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
-__all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "METRICS", "Fidelity", "FreeSpaceSampling", "Metric",
-           "MetricInputs", "Rationality", "RationalityRegressor", "compute_metrics", "manipulation_trials",
-           "native_bfloat16", "register_metric", "table_metrics"]
+__all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "METRICS", "METRIC_SUITES", "Fidelity", "FreeSpaceSampling",
+           "Metric", "MetricInputs", "Rationality", "RationalityRegressor", "all_metrics", "compute_metrics",
+           "manipulation_trials", "metric_suite", "native_bfloat16", "register_metric", "table_metrics"]
 
 Fidelity = Literal["physics", "kinematic", "none"]
 """How movable manipulation is measured: the SAPIEN humanoid (the reference), the fast
@@ -84,6 +86,9 @@ register_metric(Metric("entrance_free_space", "Entrance free space", _entrance_f
 register_metric(Metric("entrance_reach", "Entrance reach", _entrance_reach, "higher"))
 
 
+import haisor_bench.metrics.others  # noqa: E402, F401 - registers the other benchmarks' suites
+
+
 def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = None,
                         library: AssetLibrary | None = None, physics: PhysicsConfig = PhysicsConfig(),
                         trial: TrialConfig = TrialConfig()) -> list[PartTrial]:
@@ -103,8 +108,8 @@ def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = N
 def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_sampling: FreeSpaceSampling = "random",
                     seed: int = 0, library: AssetLibrary | None = None, accuracy: bool = True,
                     rationality: Rationality | None = None, physics: PhysicsConfig = PhysicsConfig(),
-                    trial: TrialConfig = TrialConfig()) -> dict[str, Any]:
-    """Every registered metric of one scene.
+                    trial: TrialConfig = TrialConfig(), suite: str | tuple[str, ...] = "haisor") -> dict[str, Any]:
+    """Every metric of one scene of a metric suite or of several.
 
     Args:
         manip: fidelity of movable manipulation: "kinematic" (the swept-volume proxy, the
@@ -118,6 +123,8 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         rationality: the regressors B that give the accuracy (default: the shipped ones,
             loaded once per process).
         physics, trial: the physical trial's settings (``manip="physics"``).
+        suite: "haisor" (this suite's metrics, below), "physcene" or "sceneeval" (those
+            benchmarks' scene metrics, ``metrics.others``), or a tuple of them.
     Returns:
         One value per metric of ``METRICS`` (``n_wall``, ``n_obj``, ``collision`` =
         3·n_wall + n_obj, ``free_space``, ``free_area`` in m², ``movable_manipulation``,
@@ -126,15 +133,21 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         ``windows_blocked``, ``door_swing_blocked``, ``entrance_free_space`` and
         ``entrance_reach``, null otherwise), ``parts``: one entry per openable part, and
         ``openings``: one entry per door or window (blocked, occluded fraction, swing).
+        The other suites give their metrics only.
     """
+    suites = (suite,) if isinstance(suite, str) else tuple(suite)
+    registries = [metric_suite(name) for name in suites]
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
     library = library or AssetLibrary.bundled()
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
     layout = geo.layout
-    trials = manipulation_trials(layout, manip, scene, library, physics, trial)
-    inputs = MetricInputs(scene, geo, trials, (rationality or Rationality("B")) if accuracy else None)
-    out: dict[str, Any] = {m.name: m.compute(inputs) for m in METRICS.entries()}
+    ours = "haisor" in suites
+    trials = manipulation_trials(layout, manip, scene, library, physics, trial) if ours else []
+    inputs = MetricInputs(scene, geo, trials, (rationality or Rationality("B")) if accuracy and ours else None)
+    out: dict[str, Any] = {m.name: m.compute(inputs) for registry in registries for m in registry.entries()}
+    if not ours:
+        return out
     out["parts"] = [{"object": layout.object_ids[t.object_index], "part": layout.parts[t.part_index].link,
                      "joint": layout.parts[t.part_index].joint.type, "p": t.p, "stand_ok": t.stand_ok,
                      "reason": t.reason} for t in trials]

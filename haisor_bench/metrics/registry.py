@@ -5,7 +5,7 @@ columns all read it, so a metric is added in one place."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -30,6 +30,8 @@ class MetricInputs:
     """One manipulation trial per openable part (empty when manipulation is not measured)."""
     rationality: Rationality | None
     """Regressor B, or None when the accuracy is not asked for."""
+    memo: dict = field(default_factory=dict, compare=False, repr=False)
+    """What several metrics of the scene share (the walkability rasters of ``metrics.others``)."""
 
     @cached_property
     def openings(self) -> list[OpeningState]:
@@ -75,6 +77,9 @@ class Metric:
 
 
 METRICS: Registry[Metric] = Registry("metric")
+"""This suite's metrics: every run's rows and the paper's table."""
+METRIC_SUITES: dict[str, Registry[Metric]] = {"haisor": METRICS}
+"""Metric sets by name: this suite's and other benchmarks' (``metrics.others``)."""
 
 
 def register_metric(metric: Metric) -> Metric:
@@ -82,6 +87,19 @@ def register_metric(metric: Metric) -> Metric:
     return metric
 
 
-def table_metrics() -> list[Metric]:
-    """The report's columns, in order."""
-    return [m for m in METRICS.entries() if m.column]
+def table_metrics(suite: str = "haisor") -> list[Metric]:
+    """The columns of a suite's table, in order."""
+    return [m for m in metric_suite(suite).entries() if m.column]
+
+
+def metric_suite(name: str) -> Registry[Metric]:
+    if name not in METRIC_SUITES:
+        from haisor_bench.errors import InputError
+
+        raise InputError(f"unknown metric suite {name!r} (known: {', '.join(METRIC_SUITES)})")
+    return METRIC_SUITES[name]
+
+
+def all_metrics() -> list[Metric]:
+    """Every suite's metrics: the fields of a result row."""
+    return [m for suite in METRIC_SUITES.values() for m in suite.entries()]

@@ -94,3 +94,18 @@ def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(
     assert mismatches(load_results(other, runs["heuristic"]))
     mixed = cli("report", other, runs["heuristic"], "--out", tmp_path / "mixed", "--allow-mixed")
     assert mixed.returncode == 0 and "Mixed runs" in (tmp_path / "mixed" / "report.md").read_text()
+
+
+def test_the_report_adds_other_benchmarks_metrics_as_second_tables(runs, tmp_path):
+    df = load_results(runs["random"], runs["heuristic"])
+    assert df["physcene_r_walkable"].between(0, 1).all() and df["doors_blocked"].notna().all()  # rooms have doors
+    out = tmp_path / "theirs"
+    result = cli("report", runs["random"], runs["heuristic"], "--out", out, "--metrics", "physcene",
+                 "--metrics", "sceneeval")
+    assert result.returncode == 0, result.stderr
+    text = (out / "report.md").read_text()
+    section = text.split("## PhyScene's scene metrics (re-implemented)")[1].split("## SceneEval")[0]
+    assert "robot 0.3 m wide" in section and "Col_obj (↓)" in section and "R_reach (↑)" in section
+    assert section.count("| heuristic |") == 1 and "Navigability (↑)" in text
+    plain = cli("report", runs["random"], runs["heuristic"])
+    assert plain.returncode == 0 and "PhyScene" not in plain.stdout
