@@ -36,11 +36,20 @@ class RewardConfig:
     remove_cost: float = -25.0
     """§7.5: removing an object (the ``remove`` extension) costs this × S, S the sum of its
     bounding box's width, height and depth in metres."""
+    door_blocked_weight: float = -20.0
+    window_blocked_weight: float = -10.0
+    swing_blocked_weight: float = -10.0
+    """The opening score (not in the paper; its §8 (d) names doors and windows as missing):
+    these weights × the room's blocked doors, blocked windows and blocked door swings
+    (``geometry.openings``), shaped per step like the collision score and given at the end
+    when ``openings`` is on."""
     collision: bool = True
     free_space: bool = True
     first_clear: bool = True
     manipulation: bool = True
     rationality: bool = True
+    openings: bool = False
+    """Off by default, so that the paper's agents and numbers are unchanged."""
 
 
 Extension = Literal["rotate", "remove"]

@@ -22,6 +22,7 @@ from haisor_bench.geometry import (
     DIRECTION_NAMES, MOVE_DIRECTIONS, FreeSpaceSampling, GraphBuilder, Layout, SceneGeometry,
 )
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
+from haisor_bench.geometry.openings import opening_states
 from haisor_bench.metrics import Fidelity, Rationality, manipulation_trials, native_bfloat16
 from haisor_bench.scene.categories import RoomType
 from haisor_bench.scene.model import Scene
@@ -140,6 +141,7 @@ class SceneOptEnv(gym.Env):
         self._cleared = False
         self._phi_collision = self._collision_potential()
         self._phi_free = self._free_potential()
+        self._phi_openings = self._openings_potential()
         return self.observation(), self._info()
 
     def step(self, action):
@@ -160,6 +162,10 @@ class SceneOptEnv(gym.Env):
             terms["collision"] = rc.gamma * phi_c - self._phi_collision
             terms["free_space"] = rc.gamma * phi_f - self._phi_free
             self._phi_collision, self._phi_free = phi_c, phi_f
+            if rc.openings:
+                phi_o = self._openings_potential()
+                terms["openings"] = rc.gamma * phi_o - self._phi_openings
+                self._phi_openings = phi_o
             collisions = self.geometry.collision
             if rc.first_clear and not self._cleared and self._collisions > 0 and collisions == 0:
                 terms["first_clear"] = rc.first_clear_bonus
@@ -207,6 +213,8 @@ class SceneOptEnv(gym.Env):
         rc = self.reward_config
         terms = {"final_collision": self._collision_potential(), "final_free_space": self._free_potential(),
                  "manipulation": 0.0, "rationality": 0.0}
+        if rc.openings:
+            terms["final_openings"] = self._openings_potential()
         if rc.manipulation:
             scene = self.scene if self.config.manip == "physics" else None
             for trial in manipulation_trials(self.geometry.layout, self.config.manip, scene, self.library,
@@ -218,9 +226,10 @@ class SceneOptEnv(gym.Env):
         return terms
 
     def potential(self) -> float:
-        """Φ(s), the collision score plus the free-space reward: the per-step rewards are
-        its discounted differences, so an episode's shaping sums to about Φ(end) − Φ(start)."""
-        return self._collision_potential() + self._free_potential()
+        """Φ(s), the collision score plus the free-space reward (plus the opening score when
+        it is on): the per-step rewards are its discounted differences, so an episode's
+        shaping sums to about Φ(end) − Φ(start)."""
+        return self._collision_potential() + self._free_potential() + self._openings_potential()
 
     @property
     def cleared(self) -> bool:
@@ -309,6 +318,14 @@ class SceneOptEnv(gym.Env):
     def _free_potential(self) -> float:
         rc = self.reward_config
         return rc.free_space_weight * self.geometry.free_space if rc.free_space else 0.0
+
+    def _openings_potential(self) -> float:
+        rc = self.reward_config
+        if not rc.openings or not self._scene.openings:
+            return 0.0
+        states = opening_states(self.geometry.layout, self._scene.room, self._scene.openings)
+        return sum((rc.door_blocked_weight if s.kind == "door" else rc.window_blocked_weight) * s.blocked
+                   + rc.swing_blocked_weight * bool(s.swing_blocked) for s in states)
 
     def _info(self) -> dict[str, Any]:
         geo = self.geometry

@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -7,6 +9,7 @@ import haisor_bench  # noqa: F401 - registers the environment
 from benchmarks import shapely_reference as ref
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
 from haisor_bench.errors import InputError
+from haisor_bench.scene import Opening
 from tests.conftest import RECT, make_scene
 
 TWO_BOXES = make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1.0, 1.0, 1.0)),
@@ -69,6 +72,26 @@ def test_reward_terms_by_hand():
     assert terms["rationality"] == pytest.approx(100 * env.rationality(env.geometry.layout, env.room), abs=1e-4)
     assert 0.0 < terms["rationality"] < 100.0
     assert terms["final_free_space"] == pytest.approx(15 * fs1, abs=15 * 0.02)
+
+
+def test_the_opening_score_is_off_by_default_and_shaped_like_the_collision_score():
+    """A cabinet 0.6 m deep against wall 0, across a door that swings in: blocked door −20 and
+    blocked swing −10. Eight moves along +x take it past the door's far side."""
+    door = Opening("door_0", "door", 0, 1.0, 0.8, 2.1, swing="in", hinge="start")
+    scene = replace(make_scene(RECT, [("cabinet", None, (1.4, 0.3), 0.0, (0.6, 0.9, 0.6))]), openings=(door,))
+    plain = env_of(scene)
+    _, _, _, _, info = plain.step(plain.encode(0, 0))
+    assert "openings" not in info["reward_terms"] and plain.potential() == pytest.approx(
+        plain._collision_potential() + plain._free_potential())
+    env = env_of(scene, reward=RewardConfig(gamma=1.0, openings=True))
+    assert env.potential() - env._collision_potential() - env._free_potential() == pytest.approx(-30.0)
+    gained = 0.0
+    for _ in range(8):  # x 1.1–1.7 → 1.9–2.5, clear of the door's 1.0–1.8, its box and its swing
+        _, _, _, _, info = env.step(env.encode(0, 0))
+        gained += info["reward_terms"]["openings"]
+    assert gained == pytest.approx(30.0)
+    _, _, terminated, _, info = env.step(env.stop_actions[0])
+    assert terminated and info["reward_terms"]["final_openings"] == 0.0
 
 
 def test_manipulation_and_rationality_final_terms():

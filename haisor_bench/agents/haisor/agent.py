@@ -4,7 +4,8 @@
 (``assets/checkpoints/haisor-ROOM.pt``) and stops when the stop action wins or the step
 budget ends. The variants are thin subclasses that change class attributes only: which
 checkpoint they load, how they search, which reward terms their search (and training)
-uses. They are found through the ``haisor_bench.agents`` entry points of this
+uses: the eight ablations of Table 3, and ``haisor-openings``, which also keeps doors and
+windows clear. They are found through the ``haisor_bench.agents`` entry points of this
 distribution, so that naming another agent does not import the network's libraries.
 """
 
@@ -171,6 +172,16 @@ class HaisorNoRationality(HaisorAgent):
     reward = RewardConfig(rationality=False)
 
 
+class HaisorOpenings(HaisorAgent):
+    """HAISOR trained and searching with the opening score: doors, swings, windows kept clear.
+
+    The score is ``RewardConfig.openings``; not in the paper, which names doors and windows
+    as missing (§8 (d))."""
+
+    name = variant = "haisor-openings"
+    reward = RewardConfig(openings=True)
+
+
 VARIANTS = (HaisorAgent, HaisorNoIL, HaisorNoMCTS, HaisorPureMCTS, HaisorNoGCN, HaisorNoFreeSpace,
-            HaisorNoManipulation, HaisorNoCollision, HaisorNoRationality)
+            HaisorNoManipulation, HaisorNoCollision, HaisorNoRationality, HaisorOpenings)
 """Every registered HAISOR agent (``pyproject.toml``'s entry points name them)."""

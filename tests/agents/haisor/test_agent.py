@@ -22,10 +22,12 @@ def env():
 def test_every_variant_is_named_and_differs_by_attributes_only():
     names = {cls.name for cls in VARIANTS}
     assert names == {"haisor", "haisor-no-il", "haisor-no-mcts", "haisor-pure-mcts", "haisor-no-gcn",
-                     "haisor-no-free-space", "haisor-no-manipulation", "haisor-no-collision", "haisor-no-rationality"}
+                     "haisor-no-free-space", "haisor-no-manipulation", "haisor-no-collision", "haisor-no-rationality",
+                     "haisor-openings"}
     for cls in VARIANTS:
         assert load_agent(cls.name) is cls and cls.__init__ is HaisorAgent.__init__
     assert load_agent("haisor-no-free-space").reward.free_space is False
+    assert load_agent("haisor-openings").reward.openings and not load_agent("haisor").reward.openings
     assert load_agent("haisor-no-mcts").search_config.search is False
     assert not load_agent("haisor-pure-mcts")().needs_network
 
