@@ -25,6 +25,7 @@ from haisor_bench.bench.report import ROOM_TITLES
 from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
+from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_DEPTH
 from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene.io import write_text_atomic
 
@@ -34,14 +35,22 @@ SIGNIFICANT = 0.05
 PICTURES_PER_CELL = 2
 
 
-SUITE_TITLES = {"physcene": "PhyScene's scene metrics", "sceneeval": "SceneEval's scene metrics"}
+SECOND_TABLES = {
+    "physcene": ("PhyScene's scene metrics (re-implemented)", SUITE_PARAMETERS["physcene"]),
+    "sceneeval": ("SceneEval's scene metrics (re-implemented)", SUITE_PARAMETERS["sceneeval"]),
+    "openings": ("Doors and windows",
+                 (f"part boxes, yaw-exact; clearance box as wide and high as the opening, {DOOR_MIN_DEPTH:g} m "
+                  f"deep or the door's width (windows {WINDOW_DEPTH:g} m); swing: the quarter disc of the door's "
+                  f"width; entrance: free-space cells 8-connected to those within {ENTRY_DEPTH:g} m inside a door")),
+}
+"""Each second table's heading and what it states beside its numbers."""
 
 
 def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference: str | None = None,
-                      allow_mixed: bool = False, metric_suites: tuple[str, ...] = ()) -> list[Path]:
+                      allow_mixed: bool = False, second_tables: tuple[str, ...] = ()) -> list[Path]:
     """Write ``report.md``, ``report.html``, ``results.csv`` and ``figures/`` into ``out``
-    from the tidy rows ``df`` of the runs in ``paths``, with a second table per other
-    benchmark's metric suite in ``metric_suites``; returns the files written."""
+    from the tidy rows ``df`` of the runs in ``paths``, with each of ``second_tables`` (keys
+    of ``SECOND_TABLES``) after the main one; returns the files written."""
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
@@ -65,12 +74,13 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     md += [_intro(df), ""]
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
-    for suite in metric_suites:
-        theirs = cells(df, suite)
-        note = f"Computed here: {SUITE_PARAMETERS[suite]}; n/a where the runs predate the metric or the rooms have no door."
-        md += [f"## {SUITE_TITLES[suite]} (re-implemented)", "", note, ""]
+    for name in second_tables:
+        theirs = cells(df, name)
+        heading, parameters = SECOND_TABLES[name]
+        note = f"Computed here: {parameters}; n/a where the runs predate the metric or the rooms have no door."
+        md += [f"## {heading}", "", note, ""]
         for generator in dict.fromkeys(df["generator"]):
-            md += [f"### {generator}", "", _table(theirs, generator, agents, suite), ""]
+            md += [f"### {generator}", "", _table(theirs, generator, agents, name), ""]
     md += ["## Leaderboard", "", "Mean rank over every generator, room and metric cell (1 the best).", "",
            _markdown(board.assign(mean_rank=board["mean_rank"].round(2)), ["agent", "mean_rank", "cells"]), ""]
     md += ["## Against the input", "", _paired_table(against_input), ""]
@@ -94,8 +104,8 @@ def _intro(df: pd.DataFrame) -> str:
             f"differences, * where p < {SIGNIFICANT}.")
 
 
-def _table(table: pd.DataFrame, generator: str, agents: list[str], suite: str = "haisor") -> str:
-    metrics = table_metrics(suite)
+def _table(table: pd.DataFrame, generator: str, agents: list[str], name: str = "haisor") -> str:
+    metrics = table_metrics(name)
     mine = table[table["generator"] == generator]
     rooms = [r for r in ROOM_TITLES if (mine["room_type"] == r).any()]
     head = ["Agent"] + [f"{ROOM_TITLES[r]}: {m.heading}" for r in rooms for m in metrics]

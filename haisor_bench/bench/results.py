@@ -70,13 +70,13 @@ def bootstrap_ci(values, resamples: int = 2000, seed: int = 0) -> tuple[float, f
     return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)), len(v)
 
 
-def cells(df: pd.DataFrame, suite: str = "haisor") -> pd.DataFrame:
-    """Mean, bootstrap interval and count of every table metric of ``suite`` per generator,
+def cells(df: pd.DataFrame, table: str = "haisor") -> pd.DataFrame:
+    """Mean, bootstrap interval and count of every column of ``table`` per generator,
     room and agent (none for a metric the rows lack: runs made before it existed)."""
     out = []
     ok = df[df["status"] == "ok"]
     for (generator, room, agent), group in ok.groupby(["generator", "room_type", "agent"], sort=False):
-        for m in table_metrics(suite):
+        for m in table_metrics(table):
             mean, lo, hi, n = bootstrap_ci(group[m.name] if m.name in group else [])
             out.append({"generator": generator, "room_type": room, "agent": agent, "metric": m.name,
                         "mean": mean, "lo": lo, "hi": hi, "n": n})

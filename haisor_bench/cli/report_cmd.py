@@ -8,9 +8,7 @@ from pathlib import Path
 from haisor_bench.bench.publish import write_publication
 from haisor_bench.bench.results import load_results
 from haisor_bench.bench.suites import available_suites, load_suite
-from haisor_bench.metrics import METRIC_SUITES
-
-OTHER_SUITES = [name for name in METRIC_SUITES if name != "haisor"]
+from haisor_bench.metrics import second_tables
 
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
                 "table3": "Table 3: ablations of HAISOR"}
@@ -29,8 +27,9 @@ def configure(parser) -> None:
     parser.add_argument("--allow-mixed", action="store_true",
                         help="report runs that differ in scenes, step budget or manipulation fidelity, saying so")
     parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
-    parser.add_argument("--metrics", action="append", choices=OTHER_SUITES, default=[],
-                        help="add a second table of another benchmark's scene metrics, repeatable (default: none)")
+    parser.add_argument("--metrics", action="append", choices=second_tables(), default=[],
+                        help="add a second table: another benchmark's scene metrics, or doors and windows; "
+                             "repeatable (default: none)")
 
 
 def run(args) -> int:

@@ -17,14 +17,15 @@ from haisor_bench.geometry.freespace import free_space_ratio
 from haisor_bench.geometry.openings import reached_objects
 from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
 from haisor_bench.metrics.registry import (
-    METRIC_SUITES, METRICS, Metric, MetricInputs, all_metrics, metric_suite, register_metric, table_metrics,
+    METRIC_SUITES, METRICS, Metric, MetricInputs, all_metrics, metric_suite, register_metric, second_tables,
+    table_metrics,
 )
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
 __all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "METRICS", "METRIC_SUITES", "Fidelity", "FreeSpaceSampling",
            "Metric", "MetricInputs", "Rationality", "RationalityRegressor", "all_metrics", "compute_metrics",
-           "manipulation_trials", "metric_suite", "native_bfloat16", "register_metric", "table_metrics"]
+           "manipulation_trials", "metric_suite", "native_bfloat16", "register_metric", "second_tables", "table_metrics"]
 
 Fidelity = Literal["physics", "kinematic", "none"]
 """How movable manipulation is measured: the SAPIEN humanoid (the reference), the fast
@@ -45,6 +46,17 @@ def _blocked(kind: str, swing: bool = False):
             return None
         return sum(bool(s.swing_blocked) if swing else s.blocked for s in states)
     return count
+
+
+def _any_blocked(kind: str):
+    """1 when one of the scene's ``kind`` openings is blocked in front, 0 when none is; null
+    when it has none (the mean over scenes is the share of rooms with a blocked one)."""
+    count = _blocked(kind)
+
+    def blocked(x: MetricInputs) -> float | None:
+        n = count(x)
+        return None if n is None else float(n > 0)
+    return blocked
 
 
 def _entrance_free_space(x: MetricInputs) -> float | None:
@@ -79,11 +91,15 @@ register_metric(Metric("movable_manipulation", "Movable Manipulation", _manipula
 register_metric(Metric("n_movable", "Movable parts",
                        lambda x: sum(openable(p) for p in x.geometry.layout.parts), digits=0))
 # Doors and windows (``geometry.openings``), null for scenes without them.
-register_metric(Metric("doors_blocked", "Blocked doors", _blocked("door"), "lower", digits=2))
-register_metric(Metric("windows_blocked", "Blocked windows", _blocked("window"), "lower", digits=2))
-register_metric(Metric("door_swing_blocked", "Blocked door swings", _blocked("door", swing=True), "lower", digits=2))
-register_metric(Metric("entrance_free_space", "Entrance free space", _entrance_free_space, "higher"))
-register_metric(Metric("entrance_reach", "Entrance reach", _entrance_reach, "higher"))
+register_metric(Metric("doors_blocked", "Blocked doors", _blocked("door"), "lower", table="openings"))
+register_metric(Metric("door_blocked_room", "Rooms with a blocked door", _any_blocked("door"), "lower",
+                       table="openings"))
+register_metric(Metric("windows_blocked", "Blocked windows", _blocked("window"), "lower", table="openings"))
+register_metric(Metric("door_swing_blocked", "Blocked door swings", _blocked("door", swing=True), "lower",
+                       table="openings"))
+register_metric(Metric("entrance_free_space", "Entrance free space", _entrance_free_space, "higher",
+                       table="openings"))
+register_metric(Metric("entrance_reach", "Entrance reach", _entrance_reach, "higher", table="openings"))
 
 
 import haisor_bench.metrics.others  # noqa: E402, F401 - registers the other benchmarks' suites

@@ -64,6 +64,9 @@ class Metric:
     """Printed before the arrow in a column title, e.g. "%"."""
     column: bool = False
     """One of the report's columns (the paper's Table 1 metrics)."""
+    table: str | None = None
+    """A second table of the report that has this metric as a column (``report --metrics
+    TABLE``), for metrics of this suite outside the paper's table."""
 
     @property
     def arrow(self) -> str:
@@ -87,9 +90,22 @@ def register_metric(metric: Metric) -> Metric:
     return metric
 
 
-def table_metrics(suite: str = "haisor") -> list[Metric]:
-    """The columns of a suite's table, in order."""
-    return [m for m in metric_suite(suite).entries() if m.column]
+def table_metrics(table: str = "haisor") -> list[Metric]:
+    """The columns of a table, in order: a suite's own, or one of ``second_tables()``."""
+    if table in METRIC_SUITES:
+        return [m for m in METRIC_SUITES[table].entries() if m.column]
+    columns = [m for m in all_metrics() if m.table == table]
+    if not columns:
+        from haisor_bench.errors import InputError
+
+        raise InputError(f"unknown metric table {table!r} (known: {', '.join(['haisor', *second_tables()])})")
+    return columns
+
+
+def second_tables() -> list[str]:
+    """The tables ``report --metrics`` adds: other benchmarks' suites, then this suite's own."""
+    others = [name for name in METRIC_SUITES if name != "haisor"]
+    return others + list(dict.fromkeys(m.table for m in all_metrics() if m.table))
 
 
 def metric_suite(name: str) -> Registry[Metric]:

@@ -109,3 +109,17 @@ def test_the_report_adds_other_benchmarks_metrics_as_second_tables(runs, tmp_pat
     assert section.count("| heuristic |") == 1 and "Navigability (↑)" in text
     plain = cli("report", runs["random"], runs["heuristic"])
     assert plain.returncode == 0 and "PhyScene" not in plain.stdout
+
+
+def test_the_report_adds_a_table_of_doors_and_windows(runs, tmp_path):
+    df = load_results(runs["random"], runs["heuristic"])
+    assert set(df["door_blocked_room"].dropna()) <= {0.0, 1.0}
+    assert (df["door_blocked_room"] == (df["doors_blocked"] > 0)).all()
+    out = tmp_path / "doors"
+    result = cli("report", runs["random"], runs["heuristic"], "--out", out, "--metrics", "openings")
+    assert result.returncode == 0, result.stderr
+    section = (out / "report.md").read_text().split("## Doors and windows")[1].split("## Leaderboard")[0]
+    assert "Rooms with a blocked door (↓)" in section and "Entrance free space (↑)" in section
+    assert "1 m deep" in section and section.count("| heuristic |") == 1
+    heuristic_share = df[df["agent"] == "heuristic"]["door_blocked_room"].mean()
+    assert f"{heuristic_share:.2f} [" in section

@@ -19,10 +19,10 @@ SCENE = make_scene(L_SHAPE, [
 def test_metric_document(library):
     m = compute_metrics(SCENE, manip="kinematic", free_space_sampling="center", library=library)
     assert set(m) == {"n_wall", "n_obj", "collision", "free_space", "free_area",
-                      "movable_manipulation", "n_movable", "parts", "accuracy", "doors_blocked",
+                      "movable_manipulation", "n_movable", "parts", "accuracy", "doors_blocked", "door_blocked_room",
                       "windows_blocked", "door_swing_blocked", "entrance_free_space", "entrance_reach",
                       "openings"}
-    assert m["openings"] == [] and m["doors_blocked"] is None  # a room without doors or windows
+    assert m["openings"] == [] and m["doors_blocked"] is m["door_blocked_room"] is None  # a room without doors or windows
     assert (m["n_wall"], m["n_obj"], m["collision"]) == (1, 1, 4)
     assert 0 < m["accuracy"] < 100  # the shipped regressor B of bedrooms
     assert compute_metrics(SCENE, manip="none", library=library, accuracy=False)["accuracy"] is None
