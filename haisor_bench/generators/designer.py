@@ -21,7 +21,8 @@ manipulation proxy; pieces whose drawers or doors still cannot open are left out
 
 Doors and windows go where the furnished room leaves them usable (``generators.openings``):
 each door's swing and clearance box free of furniture, nothing taller than a window's sill
-in front of it. Where no door fits, the pieces placed last give way.
+in front of it. Where no door fits, the pieces placed last give way; where even the bed
+or the sofa leaves no wall a door (a small room whose bed spans it), the room is drawn anew.
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ class DesignerConfig:
     wall_gap: float = 0.01
     retrieval_top_k: int = 3
     attempts: int = 12  # whole-room retries before the best attempt is kept
+    redraws: int = 5  # rooms drawn anew when even the essential furniture leaves no wall a door
     tries: int = 40  # placements tried per object or group
     max_objects: dict = field(default_factory=lambda: {"bedroom": 13, "livingroom": 21})
     openings: OpeningsConfig = field(default_factory=OpeningsConfig)
@@ -190,6 +192,24 @@ class DesignerGenerator:
         if room_type not in ("bedroom", "livingroom"):
             raise InputError(f"the designer makes bedrooms and livingrooms, not {room_type!r}")
         rng = scene_rng(self.name, room_type, seed, index)
+        openings_rng = scene_rng(f"{self.name}:openings", room_type, seed, index)
+        for _ in range(self.config.redraws):
+            best = self._furnished(room_type, rng)
+            room = Room(tuple(map(tuple, best.floor.tolist())))
+            openings = self._openings(room, room_type, best, openings_rng)
+            if openings is not None:
+                break
+        else:  # a door somewhere beats a room with none
+            openings = sample_openings(room, room_type, openings_rng, None, self.config.openings)
+        numbered: dict[str, int] = {}
+        objects = []
+        for item in best.items:
+            k = numbered[item.obj.category] = numbered.get(item.obj.category, -1) + 1
+            objects.append(replace(item.obj, id=f"{item.obj.category}_{k}"))
+        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type, room, tuple(objects), openings)
+
+    def _furnished(self, room_type: str, rng: np.random.Generator) -> Plan:
+        """The best of ``attempts`` furnished rooms: the first without a flaw, or the least flawed."""
         best, best_score = None, None
         for _ in range(self.config.attempts):
             room = _Room(self, room_type, rng)
@@ -199,18 +219,13 @@ class DesignerGenerator:
                 best, best_score = plan, score
             if score[0] == 0:
                 break
-        room = Room(tuple(map(tuple, best.floor.tolist())))
-        openings = self._openings(room, room_type, best, scene_rng(f"{self.name}:openings", room_type, seed, index))
-        numbered: dict[str, int] = {}
-        objects = []
-        for item in best.items:
-            k = numbered[item.obj.category] = numbered.get(item.obj.category, -1) + 1
-            objects.append(replace(item.obj, id=f"{item.obj.category}_{k}"))
-        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type, room, tuple(objects), openings)
+        return best
 
-    def _openings(self, room: Room, room_type: str, plan: Plan, rng: np.random.Generator) -> tuple[Opening, ...]:
+    def _openings(self, room: Room, room_type: str, plan: Plan,
+                  rng: np.random.Generator) -> tuple[Opening, ...] | None:
         """Doors and windows where the furnished room leaves them usable. Where no door
-        fits, the group placed last gives way, and so on (the bed or the sofa never does)."""
+        fits, the group placed last gives way, and so on (the bed or the sofa never does);
+        None when even those leave no door a place."""
         while True:
             scene = Scene("check", room_type, room, tuple(i.obj for i in plan.items))
             layout = Layout(scene, self.library.parts)
@@ -219,7 +234,7 @@ class DesignerGenerator:
                 return openings
             droppable = [i for i in plan.items if not i.essential]
             if not droppable:
-                return sample_openings(room, room_type, rng, None, self.config.openings)
+                return None
             group = droppable[-1].group
             plan.items[:] = [i for i in plan.items if i.group != group or i.essential]
 

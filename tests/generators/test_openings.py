@@ -39,6 +39,14 @@ def test_no_door_or_swing_is_blocked_in_200_designer_rooms(library, room):
     _check_designer_rooms(library, room, 200)
 
 
+def test_a_room_whose_bed_leaves_no_wall_a_door_is_drawn_anew(library):
+    # Seed 0's bedroom 126 first came out 3.55 × 3.01 m with a 2.15 m bed across it: no wall
+    # kept a door's clearance free, and the door went into the bed's box.
+    scene = DesignerGenerator(library).scene("bedroom", 0, 126)
+    m = compute_metrics(scene, manip="none", accuracy=False, library=library)
+    assert m["doors_blocked"] == 0 and m["door_swing_blocked"] == 0
+
+
 def test_a_door_goes_where_the_furniture_leaves_room(library):
     # Wardrobes along three walls: the only place for a door is the fourth.
     wardrobes = [Object("w0", "wardrobe", (2.0, 0.0, 0.3), 0.0, (3.9, 2.0, 0.6)),
