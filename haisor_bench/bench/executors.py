@@ -280,10 +280,17 @@ class _RayActors:
 
     def call(self, fn: Job, args: list) -> list:
         ray = self.executor._ray
-        try:
-            return ray.get([actor.run.remote(fn, arg) for actor, arg in zip(self.handles, args)])
-        except ray.exceptions.RayTaskError as exc:
-            raise exc.as_instanceof_cause() from None
+        refs = [actor.run.remote(fn, arg) for actor, arg in zip(self.handles, args)]
+        # All replies first, then the first error in worker order, as the process actors do:
+        # ray.get of the list raises whichever error arrives first.
+        ray.wait(refs, num_returns=len(refs))
+        results = []
+        for ref in refs:
+            try:
+                results.append(ray.get(ref))
+            except ray.exceptions.RayTaskError as exc:
+                raise exc.as_instanceof_cause() from None
+        return results
 
     def close(self) -> None:
         self.executor._stop(self.handles)
