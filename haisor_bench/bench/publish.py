@@ -24,8 +24,8 @@ import pandas as pd
 from haisor_bench.bench.report import ROOM_TITLES
 from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
 from haisor_bench.errors import InputError
-from haisor_bench.metrics import table_metrics
 from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_DEPTH
+from haisor_bench.metrics import table_metrics
 from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene.io import write_text_atomic
 
