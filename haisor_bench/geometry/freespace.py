@@ -25,7 +25,7 @@ GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
 HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
 HUMAN_DEPTH = 0.55  # m
 HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person
-_EIGHT_CONNECTED = np.ones((3, 3), dtype=int)
+EIGHT_CONNECTED = np.ones((3, 3), dtype=int)  # ndimage.label's structure for 8-connectivity
 
 
 @dataclass(frozen=True)
@@ -106,7 +106,7 @@ def valid_cells(grid: Grid, counts: np.ndarray) -> np.ndarray:
 
 def largest_component(valid: np.ndarray) -> int:
     """Cell count of the largest 8-connected component."""
-    labels, n = ndimage.label(valid, structure=_EIGHT_CONNECTED)
+    labels, n = ndimage.label(valid, structure=EIGHT_CONNECTED)
     if n == 0:
         return 0
     return int(np.bincount(labels.ravel())[1:].max())

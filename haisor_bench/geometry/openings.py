@@ -23,7 +23,7 @@ from numba import njit
 from scipy import ndimage
 
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE
-from haisor_bench.geometry.freespace import HUMAN_WIDTH, Grid
+from haisor_bench.geometry.freespace import EIGHT_CONNECTED, HUMAN_WIDTH, Grid
 from haisor_bench.geometry.kernels import box_overlap_volume
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import openable, part_world_frame, standing_pose
@@ -33,7 +33,6 @@ DOOR_MIN_DEPTH = 1.0  # m a door's clearance box reaches into the room at least 
 WINDOW_DEPTH = 0.5  # m a window's clearance box reaches into the room (SceneEval)
 ENTRY_DEPTH = HUMAN_WIDTH  # m in front of a door where a person entering stands
 SWING_ARC_POINTS = 16  # vertices on the arc of a door's swing sector
-_EIGHT_CONNECTED = np.ones((3, 3), dtype=int)
 
 
 @dataclass(frozen=True)
@@ -174,7 +173,7 @@ def in_entrance(points: np.ndarray, room: Room, openings: tuple[Opening, ...]) -
 
 def entrance_component(valid: np.ndarray, entry: np.ndarray) -> np.ndarray:
     """The valid cells 8-connected to a valid entry cell."""
-    labels, _ = ndimage.label(valid, structure=_EIGHT_CONNECTED)
+    labels, _ = ndimage.label(valid, structure=EIGHT_CONNECTED)
     reached = np.unique(labels[entry & valid])
     return np.isin(labels, reached[reached > 0])
 

@@ -70,22 +70,14 @@ def test_a_scene_without_openings_is_written_as_before(tmp_path):
 def _with(**changes):
     data = json.loads(json.dumps(GOOD))
     for key, value in changes.items():
-        if key.startswith("op_"):
-            field = key[3:]
-            if value is _DELETE:
-                del data["openings"][0][field]
-            else:
-                data["openings"][0][field] = value
-        elif key.startswith("obj_"):
-            field = key[4:]
-            if value is _DELETE:
-                del data["objects"][1][field]
-            else:
-                data["objects"][1][field] = value
-        elif value is _DELETE:
-            del data[key]
+        target = data
+        for prefix, entry in (("op_", data["openings"][0]), ("obj_", data["objects"][1])):
+            if key.startswith(prefix):
+                target, key = entry, key.removeprefix(prefix)
+        if value is _DELETE:
+            del target[key]
         else:
-            data[key] = value
+            target[key] = value
     return data
 
 
