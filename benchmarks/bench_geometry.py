@@ -3,8 +3,9 @@
 For 100 designer rooms (50 bedrooms, 50 living rooms):
 
 1. geometry: ``compute_metrics(..., manip="none", accuracy=False)`` (collisions, free
-   space) against a plain shapely implementation of the same definitions
-   (``shapely_reference.py``), measured in the same run, and their ratio (target ≥ 50×);
+   space) on the rooms without their doors and windows, against a plain shapely
+   implementation of the same definitions (``shapely_reference.py``), measured in the same
+   run, and their ratio (target ≥ 50×); then the six door and window metrics on their own;
 2. the accuracy alone: regressor B scoring the same rooms one by one;
 3. ``compute_metrics`` with its default arguments (kinematic manipulation and accuracy),
    as a loop over scenes calls it, and its parts.
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -61,7 +63,11 @@ def main() -> None:
     for scene in rooms:  # load every model and the regressors, compile the kernels
         compute_metrics(scene, library=library)
 
-    t_ours = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), rooms)
+    # The reference knows collisions and free space only: time ours on the rooms without
+    # their doors and windows, and the opening metrics on their own below.
+    bare = [replace(s, openings=()) for s in rooms]
+    t_ours = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), bare)
+    t_with_openings = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), rooms)
     t0 = time.perf_counter()
     theirs = [(ref.collisions(s, library), ref.free_space(s, library)) for s in rooms]
     t_ref = time.perf_counter() - t0
@@ -83,6 +89,7 @@ def main() -> None:
     t_kin = timed(lambda s: kinematic_trials(Layout(s, library.parts)), rooms)
     t_default = timed(compute_metrics, rooms)
     print("the other metrics, per room:")
+    print(f"  doors and windows (their six metrics):         {(t_with_openings - t_ours) / n * 1e3:8.2f} ms")
     print(f"  accuracy (regressor B, one room at a time):    {t_acc / n * 1e3:8.2f} ms")
     print(f"  kinematic manipulation proxy:                  {t_kin / n * 1e3:8.2f} ms")
     print(f"  compute_metrics(scene), default arguments:     {t_default / n * 1e3:8.2f} ms "
