@@ -5,7 +5,8 @@ For 100 designer rooms (50 bedrooms, 50 living rooms):
 1. geometry: ``compute_metrics(..., manip="none", accuracy=False)`` (collisions, free
    space) on the rooms without their doors and windows, against a plain shapely
    implementation of the same definitions (``shapely_reference.py``), measured in the same
-   run, and their ratio (target ≥ 50×); then the six door and window metrics on their own;
+   run, and their ratio (target ≥ 50×); then the six door and window metrics on their own
+   (the rooms with and without them, fastest of five interleaved passes);
 2. the accuracy alone: regressor B scoring the same rooms one by one;
 3. ``compute_metrics`` with its default arguments (kinematic manipulation and accuracy),
    as a loop over scenes calls it, and its parts.
@@ -54,6 +55,16 @@ def timed(fn, rooms: list[Scene]) -> float:
     return time.perf_counter() - t0
 
 
+def fastest_of(runs: list[tuple], rounds: int = 5) -> list[float]:
+    """Each (function, rooms) run's fastest pass, the passes interleaved: a difference of
+    two timings is only as good as the noise both share."""
+    best = [np.inf] * len(runs)
+    for _ in range(rounds):
+        for k, (fn, rooms) in enumerate(runs):
+            best[k] = min(best[k], timed(fn, rooms))
+    return best
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rooms", type=int, default=100)
@@ -66,8 +77,11 @@ def main() -> None:
     # The reference knows collisions and free space only: time ours on the rooms without
     # their doors and windows, and the opening metrics on their own below.
     bare = [replace(s, openings=()) for s in rooms]
-    t_ours = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), bare)
-    t_with_openings = timed(lambda s: compute_metrics(s, manip="none", accuracy=False, library=library), rooms)
+
+    def geometry(scene: Scene) -> dict:
+        return compute_metrics(scene, manip="none", accuracy=False, library=library)
+
+    t_ours = timed(geometry, bare)
     t0 = time.perf_counter()
     theirs = [(ref.collisions(s, library), ref.free_space(s, library)) for s in rooms]
     t_ref = time.perf_counter() - t0
@@ -89,7 +103,8 @@ def main() -> None:
     t_kin = timed(lambda s: kinematic_trials(Layout(s, library.parts)), rooms)
     t_default = timed(compute_metrics, rooms)
     print("the other metrics, per room:")
-    print(f"  doors and windows (their six metrics):         {(t_with_openings - t_ours) / n * 1e3:8.2f} ms")
+    t_bare, t_with_openings = fastest_of([(geometry, bare), (geometry, rooms)])
+    print(f"  doors and windows (their six metrics):         {(t_with_openings - t_bare) / n * 1e3:8.2f} ms")
     print(f"  accuracy (regressor B, one room at a time):    {t_acc / n * 1e3:8.2f} ms")
     print(f"  kinematic manipulation proxy:                  {t_kin / n * 1e3:8.2f} ms")
     print(f"  compute_metrics(scene), default arguments:     {t_default / n * 1e3:8.2f} ms "

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -67,6 +68,19 @@ def openable(part: Part) -> bool:
     return j is not None and not j.continuous and j.travel > 0
 
 
+def _frozen(fn):
+    """``fn`` of a part computed once per part (parts are immutable assets, met in every
+    scene and state), as a read-only array."""
+    @lru_cache(maxsize=4096)
+    def cached(part: Part) -> np.ndarray:
+        out = fn(part)
+        out.setflags(write=False)
+        return out
+    cached.__doc__ = fn.__doc__
+    return cached
+
+
+@_frozen
 def opening_normal(part: Part) -> np.ndarray:
     """Outward unit normal, in the object frame, of the face a person pulls: the box face
     toward which the part starts to move."""
@@ -82,6 +96,7 @@ def opening_normal(part: Part) -> np.ndarray:
     return rot @ n
 
 
+@_frozen
 def handle_point(part: Part) -> np.ndarray:
     """The grasp point in the object frame, closed state: the middle of the pulled face
     for a slider; for a hinge the point of that face at the edge opposite the axis, set in

@@ -179,7 +179,8 @@ class Opening:
         """(start, end, inward): the opening's two ends on the wall, (x, z), from the wall's
         start vertex onward, and the unit normal pointing into the room (the floor is
         counter-clockwise, so the room is on the left of every edge)."""
-        a, b = room.walls[self.wall]
+        v = room.floor
+        a, b = np.asarray(v[self.wall], float), np.asarray(v[(self.wall + 1) % len(v)], float)
         along = (b - a) / np.linalg.norm(b - a)
         start = a + along * self.offset
         return start, start + along * self.width, np.array([-along[1], along[0]])
