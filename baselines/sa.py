@@ -33,6 +33,8 @@ class SimulatedAnnealingAgent(PlannedAgent):
     """
 
     name = "sa"
+    report_note = ("anneals on a copy of the scene (kinematic manipulation in its energy), then plays the "
+                   "moves that reach the best state it met")
 
     def __init__(self, iterations: int = 4000, t0: float = 10.0, cooling: float = 0.9, cooling_every: int = 100):
         if iterations < 0 or t0 <= 0 or not 0 < cooling <= 1 or cooling_every < 1:

@@ -50,6 +50,8 @@ class Sync2GenOptAgent(TargetLayoutAgent):
     """
 
     name = "sync2gen-opt"
+    report_note = ("optimises continuously (L-BFGS over the object translations, paper §7.2); its "
+                   "0.1 m moves then walk to the optimised layout within the step budget")
 
     def __init__(self, prior_weight: float = 0.1, collision_weight: float = 100.0, wall_weight: float = 100.0,
                  free_space_weight: float = 10.0, iterations: int = 100):

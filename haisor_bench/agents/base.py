@@ -13,7 +13,8 @@ checkpoints, so that a missing one stops the run before it starts (exit status 2
 ``configure_env(self, config) -> config``, the ``EnvConfig`` it acts in (e.g. with the
 action-space extensions of §7.5); and ``checkpoints(self, rooms) -> list[Path]``, the files
 it loads for those room types, whose SHA-256 the run's ``config.json`` records beside the
-regressors'.
+regressors'; and ``report_note``, a sentence a reader of its results should know (how it
+differs from the others), which the run records and reports print beside its name.
 """
 
 from __future__ import annotations
@@ -45,3 +46,9 @@ def agent_checkpoints(agent, rooms: tuple[str, ...]) -> list[Path]:
     """The files the agent loads for ``rooms`` (its optional ``checkpoints`` hook)."""
     hook = getattr(agent, "checkpoints", None)
     return [Path(path) for path in hook(rooms)] if callable(hook) else []
+
+
+def agent_note(agent) -> str | None:
+    """The agent's optional ``report_note``."""
+    note = getattr(agent, "report_note", None)
+    return str(note) if note else None

@@ -74,6 +74,9 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     md += [_intro(df), ""]
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
+    notes = _agent_notes(runs)
+    if notes:
+        md += ["## About the agents", "", notes, ""]
     for name in second_tables:
         theirs = cells(df, name)
         heading, parameters = SECOND_TABLES[name]
@@ -157,6 +160,16 @@ def _failures(df: pd.DataFrame) -> str:
         scenes=("scene_id", "count"), failed=("status", lambda s: int((s == "failed").sum())),
         illegal_actions=("illegal_actions", lambda s: int(pd.to_numeric(s, errors="coerce").fillna(0).sum())))
     return _markdown(counts.reset_index(), ["generator", "room_type", "agent", "scenes", "failed", "illegal_actions"])
+
+
+def _agent_notes(runs: list[Path]) -> str:
+    """What the runs' agents ask a reader to know (their ``report_note``), once per agent."""
+    notes = {}
+    for run in runs:
+        config = json.loads((run / "config.json").read_text(encoding="utf-8"))
+        if config.get("agent_note"):
+            notes.setdefault(config.get("agent_name") or config["agent"], config["agent_note"])
+    return "\n".join(f"- {name}: {note}" for name, note in notes.items())
 
 
 def _provenance(runs: list[Path]) -> str:

@@ -35,7 +35,7 @@ from tqdm import tqdm
 
 from haisor_bench import __version__
 from haisor_bench.agents import (
-    agent_checkpoints, agent_name, load_agent, make_agent, prepare, resolve_settings, run_episode,
+    agent_checkpoints, agent_name, agent_note, load_agent, make_agent, prepare, resolve_settings, run_episode,
 )
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
@@ -328,6 +328,7 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "versions": _versions(),
         "checkpoints": ctx.checkpoints(),
         **({"inputs_from": str(spec.inputs)} if spec.inputs is not None else {}),
+        **({"agent_note": note} if (note := agent_note(ctx.agent)) else {}),
     }
 
 

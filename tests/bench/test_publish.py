@@ -123,3 +123,16 @@ def test_the_report_adds_a_table_of_doors_and_windows(runs, tmp_path):
     assert "1 m deep" in section and section.count("| heuristic |") == 1
     heuristic_share = df[df["agent"] == "heuristic"]["door_blocked_room"].mean()
     assert f"{heuristic_share:.2f} [" in section
+
+
+def test_the_report_says_what_an_agent_asks_its_readers_to_know(runs, tmp_path):
+    task = Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=1,
+                env=EnvConfig(steps=15, manip="kinematic"))
+    run = run_benchmark(RunSpec(task, "sync2gen-opt", tmp_path / "opt", images=False), show_progress=False)
+    assert "optimises continuously" in json.loads((run / "config.json").read_text())["agent_note"]
+    result = cli("report", run, "--out", tmp_path / "report")
+    assert result.returncode == 0, result.stderr
+    section = (tmp_path / "report" / "report.md").read_text().split("## About the agents")[1].split("## Leaderboard")[0]
+    assert section.strip().startswith("- sync2gen-opt: optimises continuously (L-BFGS")
+    plain = cli("report", runs["random"], runs["heuristic"], "--out", tmp_path / "plain")
+    assert plain.returncode == 0 and "About the agents" not in (tmp_path / "plain" / "report.md").read_text()
