@@ -13,6 +13,6 @@ from haisor_bench.agents.settings import (
 from haisor_bench.agents.target import PlannedAgent, TargetLayoutAgent, moves_toward
 
 __all__ = ["AGENTS", "ENTRY_POINT_GROUP", "Agent", "Episode", "PlannedAgent", "Setting", "Step", "TargetLayoutAgent",
-           "agent_checkpoints", "agent_name", "agent_note", "agent_settings", "available_agents", "describe_settings", "load_agent",
-           "make_agent", "moves_toward", "parse_agent_args", "prepare", "register_agent", "resolve_settings",
-           "run_episode"]
+           "agent_checkpoints", "agent_name", "agent_note", "agent_settings", "available_agents", "describe_settings",
+           "load_agent", "make_agent", "moves_toward", "parse_agent_args", "prepare", "register_agent",
+           "resolve_settings", "run_episode"]

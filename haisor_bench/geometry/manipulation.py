@@ -68,7 +68,7 @@ def openable(part: Part) -> bool:
     return j is not None and not j.continuous and j.travel > 0
 
 
-def _frozen(fn):
+def _once_per_part(fn):
     """``fn`` of a part computed once per part (parts are immutable assets, met in every
     scene and state), as a read-only array."""
     @lru_cache(maxsize=4096)
@@ -80,7 +80,7 @@ def _frozen(fn):
     return cached
 
 
-@_frozen
+@_once_per_part
 def opening_normal(part: Part) -> np.ndarray:
     """Outward unit normal, in the object frame, of the face a person pulls: the box face
     toward which the part starts to move."""
@@ -96,7 +96,7 @@ def opening_normal(part: Part) -> np.ndarray:
     return rot @ n
 
 
-@_frozen
+@_once_per_part
 def handle_point(part: Part) -> np.ndarray:
     """The grasp point in the object frame, closed state: the middle of the pulled face
     for a slider; for a hinge the point of that face at the edge opposite the axis, set in
