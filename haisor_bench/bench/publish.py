@@ -66,7 +66,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     figures = _bar_charts(table, agents, out / "figures")
     csv = out / "results.csv"
     df.to_csv(csv, index=False)
-    runs = run_folders(paths)
+    runs = {run: json.loads((run / "config.json").read_text(encoding="utf-8")) for run in run_folders(paths)}
 
     md = [f"# {title}", ""]
     if problems:
@@ -162,20 +162,19 @@ def _failures(df: pd.DataFrame) -> str:
     return _markdown(counts.reset_index(), ["generator", "room_type", "agent", "scenes", "failed", "illegal_actions"])
 
 
-def _agent_notes(runs: list[Path]) -> str:
+def _agent_notes(runs: dict[Path, dict]) -> str:
     """What the runs' agents ask a reader to know (their ``report_note``), once per agent."""
     notes = {}
-    for run in runs:
-        config = json.loads((run / "config.json").read_text(encoding="utf-8"))
+    for config in runs.values():
         if config.get("agent_note"):
             notes.setdefault(config.get("agent_name") or config["agent"], config["agent_note"])
     return "\n".join(f"- {name}: {note}" for name, note in notes.items())
 
 
-def _provenance(runs: list[Path]) -> str:
+def _provenance(runs: dict[Path, dict]) -> str:
+    """Each run's command, versions and checkpoint hashes, from its ``config.json``."""
     lines = []
-    for run in runs:
-        config = json.loads((run / "config.json").read_text(encoding="utf-8"))
+    for run, config in runs.items():
         command = " ".join(config.get("command") or []) or "(not recorded)"
         versions = ", ".join(f"{k} {v}" for k, v in config.get("versions", {}).items() if v)
         hashes = ", ".join(f"{Path(k).name} {str(v)[:12]}…" for k, v in (config.get("checkpoints") or {}).items())

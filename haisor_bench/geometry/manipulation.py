@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, wraps
 
 import numpy as np
 from numba import njit
@@ -72,11 +72,11 @@ def _once_per_part(fn):
     """``fn`` of a part computed once per part (parts are immutable assets, met in every
     scene and state), as a read-only array."""
     @lru_cache(maxsize=4096)
+    @wraps(fn)
     def cached(part: Part) -> np.ndarray:
         out = fn(part)
         out.setflags(write=False)
         return out
-    cached.__doc__ = fn.__doc__
     return cached
 
 
