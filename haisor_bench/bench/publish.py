@@ -245,8 +245,7 @@ def _small_png(path: Path, width: int = 640) -> str:
 def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
     """A page that needs no other file: the report's text and tables, the figures and the
     pictures inline."""
-    figs = "".join(f'<img alt="{p.stem}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
-                   for p in figures)
+    inline_figures = {f"figures/{p.name}": base64.b64encode(p.read_bytes()).decode() for p in figures}
     grid = "".join(
         f"<h3>{html.escape(cell)}: {html.escape(scene)}</h3><div class='grid'>"
         + "".join(f"<figure><img src='data:image/png;base64,{png}'><figcaption>{html.escape(agent)}</figcaption>"
@@ -256,13 +255,13 @@ def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
              "td,th{border:1px solid #ccc;padding:2px 6px}.grid{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}"
              "img{max-width:100%}")
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{style}</style></head><body>{_markdown_to_html(markdown)}<h2>Figures</h2>{figs}"
+            f"<style>{style}</style></head><body>{_markdown_to_html(markdown, inline_figures)}"
             f"<h2>Before and after</h2>{grid or '<p>No pictures in these runs.</p>'}</body></html>\n")
 
 
-def _markdown_to_html(markdown: str) -> str:
+def _markdown_to_html(markdown: str, inline_figures: dict[str, str]) -> str:
     """The report's own Markdown (headings, paragraphs, lists, pipe tables, bold) as HTML;
-    its figure links are left out, the page carries the figures itself."""
+    its figure links become the figures themselves (``inline_figures``: link → base64 PNG)."""
     out, table = [], []
 
     def inline(text: str) -> str:
@@ -282,7 +281,8 @@ def _markdown_to_html(markdown: str) -> str:
             table.append(line)
             continue
         flush()
-        if line.startswith("!["):
+        if figure := re.fullmatch(r"!\[(.*)\]\((.+)\)", line):
+            out.append(f'<img alt="{html.escape(figure[1])}" src="data:image/png;base64,{inline_figures[figure[2]]}">')
             continue
         if line.startswith("#"):
             level = len(line) - len(line.lstrip("#"))

@@ -82,6 +82,8 @@ def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(
         assert heading in text
     page = (out / "report.html").read_text()
     assert page.count("data:image/png;base64,") >= 4 + 2 and "src='images" not in page and 'src="figures' not in page
+    figures = page.split("<h2>Figures</h2>")
+    assert len(figures) == 2 and figures[1].split("<h2>")[0].count('<img alt="') == 4  # under their heading
     assert len(pd.read_csv(out / "results.csv")) == 9
     assert sorted(p.name for p in (out / "figures").iterdir()) == [
         "accuracy.png", "collision.png", "free_space.png", "movable_manipulation.png"]
