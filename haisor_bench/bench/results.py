@@ -57,7 +57,16 @@ def load_results(*paths) -> pd.DataFrame:
         generator, room, scene, _ = varied[varied].index[0]
         raise InputError(f"the input scene {scene} ({generator} {room}) differs between runs: not runs of one task")
     first_inputs = inputs.drop_duplicates(KEYS + ["manip"])
-    return pd.concat([first_inputs, df[df["agent"] != "input"]], ignore_index=True)
+    rows = pd.concat([first_inputs, df[df["agent"] != "input"]], ignore_index=True)
+    # Scenes finish in any order with several workers; sorted by scene (generators, rooms and
+    # agents in the order they came), the statistics do not depend on it.
+    def in_order(column: pd.Series) -> pd.Series:
+        if column.name == "scene_index":
+            return column
+        return column.map({value: k for k, value in enumerate(pd.unique(column))})
+
+    return rows.sort_values(["generator", "room_type", "scene_index", "agent"], key=in_order,
+                            kind="stable").reset_index(drop=True)
 
 
 def bootstrap_ci(values, resamples: int = 2000, seed: int = 0) -> tuple[float, float, float, int]:

@@ -31,6 +31,17 @@ def test_the_tidy_table_has_a_row_per_scene_and_agent_and_the_inputs_once(runs):
     assert set(df["run"]) == {str(runs["random"]), str(runs["heuristic"])} and set(df["task"]) == {"t"}
 
 
+def test_the_rows_do_not_depend_on_the_order_the_scenes_finished_in(runs, tmp_path):
+    shuffled = tmp_path / "shuffled"
+    shuffled.mkdir()
+    (shuffled / "config.json").write_text((runs["random"] / "config.json").read_text())
+    lines = (runs["random"] / "results.jsonl").read_text().splitlines(keepends=True)
+    (shuffled / "results.jsonl").write_text("".join(reversed(lines)))
+    as_run, as_shuffled = (load_results(folder).drop(columns="run") for folder in (runs["random"], shuffled))
+    pd.testing.assert_frame_equal(as_run, as_shuffled.loc[:, as_run.columns])
+    assert list(as_run["agent"]) == ["input", "random"] * 3 and list(as_run["scene_index"]) == [0, 0, 1, 1, 2, 2]
+
+
 def test_runs_whose_input_scenes_differ_are_refused(runs, tmp_path):
     forged = tmp_path / "forged"
     forged.mkdir()
