@@ -14,6 +14,12 @@ from haisor_bench.errors import InputError
 MAX_BATCH = 32  # proposals valued in one call at most
 
 
+def metropolis_accepts(energy: float, proposed: float, temperature: float, rng: np.random.Generator) -> bool:
+    """The Metropolis rule: a proposal that does not raise the energy is taken, one that
+    raises it by ΔE with probability exp(−ΔE / T) (a draw from ``rng`` only then)."""
+    return proposed <= energy or rng.random() < math.exp((energy - proposed) / temperature)
+
+
 class SimulatedAnnealingAgent(PlannedAgent):
     """Simulated annealing over the scene, then the moves that reach its best state.
 
@@ -75,9 +81,9 @@ class SimulatedAnnealingAgent(PlannedAgent):
                     used += 1
                     continue
                 e = next(energies)
-                temperature = self.t0 * self.cooling ** ((it + used) // self.cooling_every)
+                temperature = self.temperature(it + used)
                 used += 1
-                if e <= energy or rng.random() < math.exp((energy - e) / temperature):
+                if metropolis_accepts(energy, e, temperature, rng):
                     accepted += 1
                     state, energy, path = candidate, e, new_path
                     if energy < best:
@@ -91,6 +97,10 @@ class SimulatedAnnealingAgent(PlannedAgent):
             acceptance = 0.9 * acceptance + 0.1 * accepted / max(used, 1)
             it += max(used, 1)
         return best_path
+
+    def temperature(self, iteration: int) -> float:
+        """T = t0 · cooling^⌊iteration / cooling_every⌋."""
+        return self.t0 * self.cooling ** (iteration // self.cooling_every)
 
     def _speculate(self, state, path: list[int], size: int, budget: int, chain: bool, rng):
         """Up to ``size`` proposals as (action, path after it, state after it): a chain, each

@@ -73,6 +73,11 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         return [generator_checkpoint("sync2gen", room) for room in rooms]
 
     def target_layout(self, env, rng: np.random.Generator) -> np.ndarray:
+        return self.optimise(env)[0]
+
+    def optimise(self, env) -> tuple[np.ndarray, float, float]:
+        """The optimised (x, z) of every object (the scene's own where L-BFGS diverges), and
+        the objective E before and after."""
         if self._generator is None:
             self._generator = Sync2GenGenerator(env.library)
         net = self._generator.network(env.room)
@@ -93,8 +98,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         vae = Sync2GenTrainConfig()
         optimiser = torch.optim.LBFGS([t, z], max_iter=self.iterations, line_search_fn="strong_wolfe")
 
-        def closure():
-            optimiser.zero_grad()
+        def objective():
             decoded = net.decode(z[None], floor)[0]
             current = slots.clone()
             current[rows, 1:3] = ((t[objects] - center) / half).float()
@@ -102,13 +106,22 @@ class Sync2GenOptAgent(TargetLayoutAgent):
             prior = vae.existence_weight * F.binary_cross_entropy_with_logits(decoded[:, 0], exists, reduction="sum") \
                 + vae.attribute_weight * ((decoded[:, 1:] - current[:, 1:]) ** 2).sum(-1).mul(exists).sum() \
                 + 0.5 * (z ** 2).sum()
-            energy = self.prior_weight * prior.double() + terms(t)
+            return self.prior_weight * prior.double() + terms(t)
+
+        def closure():
+            optimiser.zero_grad()
+            energy = objective()
             energy.backward()
             return energy
 
+        with torch.no_grad():
+            before = float(objective())
         optimiser.step(closure)
         out = t.detach().numpy()
-        return out if np.all(np.isfinite(out)) else start
+        if not np.all(np.isfinite(out)):
+            return start, before, before
+        with torch.no_grad():
+            return out, before, float(objective())
 
 
 def _slots(slot_layout, room) -> tuple[np.ndarray, np.ndarray]:

@@ -1,3 +1,6 @@
+import math
+
+import numpy as np
 import pytest
 import torch
 
@@ -117,6 +120,23 @@ def test_a_move_and_its_inverse_cancel_in_the_plan():
     assert extend([0, 6], 3, 4) == [0, 6, 3]  # −z of object 0 does not undo its +x
 
 
+def test_annealing_accepts_a_worse_state_with_the_metropolis_probability_at_its_temperature():
+    from baselines.sa import metropolis_accepts
+
+    agent = SimulatedAnnealingAgent(t0=10.0, cooling=0.9, cooling_every=100)
+    assert [agent.temperature(i) for i in (0, 99, 100, 250)] == pytest.approx([10.0, 10.0, 9.0, 8.1])
+    rng = np.random.default_rng(0)
+    draws = 20_000
+    for temperature, worse in ((10.0, 5.0), (8.1, 5.0), (10.0, 20.0)):
+        taken = np.mean([metropolis_accepts(-30.0, -30.0 + worse, temperature, rng) for _ in range(draws)])
+        expected = math.exp(-worse / temperature)
+        assert abs(taken - expected) < 4 * math.sqrt(expected * (1 - expected) / draws)
+    # Not worse: always taken, and no draw spent on it.
+    state = rng.bit_generator.state
+    assert metropolis_accepts(-30.0, -31.0, 0.01, rng) and metropolis_accepts(-30.0, -30.0, 0.01, rng)
+    assert rng.bit_generator.state == state
+
+
 def test_annealing_settings_are_checked():
     with pytest.raises(InputError):
         SimulatedAnnealingAgent(cooling=1.5)
@@ -145,6 +165,23 @@ def test_sync2gen_opt_terms_on_hand_made_numbers():
     stacked = [("coffee_table", None, (1.0, 1.5), 0.0, (1.0, 0.4, 1.0)),
                ("shelf", None, (1.0, 1.5), 0.0, (1.0, 0.4, 1.0), 1.5)]
     assert energy(stacked, (100.0, 0.0, 0.0)) == 0.0
+
+
+def test_sync2gen_opt_lowers_its_objective_and_removes_the_overlap_of_two_objects():
+    from baselines.sync2gen_opt import Sync2GenOptAgent
+
+    scene = make_scene(RECT, [("cabinet", None, (1.5, 1.5), 0.0, (1.0, 1.0, 1.0)),
+                              ("cabinet", None, (1.8, 1.6), 0.0, (1.0, 1.0, 1.0))])
+    env = SceneOptEnv(scene=scene, manip="kinematic", rationality=lambda layout, room: 0.0)
+    env.reset(seed=0)
+    assert env.geometry.collision > 0
+    agent = Sync2GenOptAgent()
+    target, before, after = agent.optimise(env)
+    assert after < before
+    gap = np.abs(target[0] - target[1])
+    assert gap.max() >= 1.0 - 1e-3  # the two 1 m footprints no longer overlap
+    run_episode(env, agent, 0)
+    assert env.geometry.collision == 0
 
 
 def test_sync2gen_opt_resolves_collisions_of_a_generated_room_with_legal_moves():
