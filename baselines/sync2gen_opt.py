@@ -114,9 +114,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
             energy.backward()
             return energy
 
-        with torch.no_grad():
-            before = float(objective())
-        optimiser.step(closure)
+        before = float(optimiser.step(closure).detach())  # L-BFGS returns E at its first evaluation
         out = t.detach().numpy()
         if not np.all(np.isfinite(out)):
             return start, before, before
