@@ -38,8 +38,11 @@ def run_folders(paths) -> list[Path]:
 def load_results(*paths) -> pd.DataFrame:
     """One row per scene and agent of the runs in ``paths`` (run or suite folders), with the
     run's folder (``run``) and task (``task``, ``steps``); the input rows appear once per scene.
-    Two runs whose input rows of one scene differ are not of the same task: refused."""
-    frames = []
+    An agent whose runs have different settings is named by them in each run that has any
+    (``haisor[iterations=40]`` beside ``haisor``). Two runs whose input rows of one scene
+    differ are not of the same task, and one agent twice on a scene is not two agents:
+    both refused."""
+    frames, settings = [], []
     for folder in run_folders(paths):
         config = json.loads((folder / "config.json").read_text(encoding="utf-8"))
         frame = pd.DataFrame(read_rows(folder))
@@ -47,9 +50,19 @@ def load_results(*paths) -> pd.DataFrame:
         frame["task"] = config["task"]["name"]
         frame["steps_budget"] = config["task"]["env"]["steps"]
         frames.append(frame)
+        settings.append(config["task"].get("agent") or {})
     if not frames:
         raise InputError("no runs given")
+    _name_by_settings(frames, settings)
     df = pd.concat(frames, ignore_index=True)
+    agents = df[df["agent"] != "input"]
+    twice = agents[agents.duplicated(KEYS + ["manip", "agent"], keep=False)]
+    if len(twice):
+        first = twice.iloc[0]
+        same = twice[(twice["agent"] == first["agent"]) & (twice["scene_id"] == first["scene_id"])]
+        raise InputError(f"{first['agent']} ran {first['scene_id']} in more than one of the runs given "
+                         f"({', '.join(sorted(set(same['run'])))}): a run given twice, or runs of one agent "
+                         "with the same settings")
     inputs = df[df["agent"] == "input"]
     metrics = [m.name for m in table_metrics()]
     varied = inputs.groupby(KEYS + ["manip"])[metrics].nunique(dropna=False).max(axis=1) > 1
@@ -67,6 +80,24 @@ def load_results(*paths) -> pd.DataFrame:
 
     return rows.sort_values(["generator", "room_type", "scene_index", "agent"], key=in_order,
                             kind="stable").reset_index(drop=True)
+
+
+def _name_by_settings(frames: list[pd.DataFrame], settings: list[dict]) -> None:
+    """Rename, in place, the agent of each run that has settings when its runs do not all
+    have the same ones: a budget study's rows stay apart instead of pooling into one agent."""
+    by_agent: dict[str, set[str]] = {}
+    for frame, given in zip(frames, settings):
+        for agent in set(frame["agent"]) - {"input"}:
+            by_agent.setdefault(agent, set()).add(json.dumps(given, sort_keys=True))
+    for frame, given in zip(frames, settings):
+        for agent in set(frame["agent"]) - {"input"}:
+            if len(by_agent[agent]) > 1 and given:
+                label = ",".join(f"{k}={_setting_text(v)}" for k, v in sorted(given.items()))
+                frame.loc[frame["agent"] == agent, "agent"] = f"{agent}[{label}]"
+
+
+def _setting_text(value) -> str:
+    return "+".join(map(str, value)) if isinstance(value, list) else str(value)
 
 
 def bootstrap_ci(values, resamples: int = 2000, seed: int = 0) -> tuple[float, float, float, int]:

@@ -1,6 +1,7 @@
 """Tidy results, their statistics, and the report of several runs."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -51,6 +52,18 @@ def test_runs_whose_input_scenes_differ_are_refused(runs, tmp_path):
     (forged / "results.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     with pytest.raises(InputError, match="differs between runs"):
         load_results(runs["heuristic"], forged)
+
+
+def test_runs_of_one_agent_with_different_settings_stay_apart_and_a_run_given_twice_is_refused(runs, tmp_path):
+    deepest = run_benchmark(RunSpec(replace(TASK, agent={"choice": "deepest"}), "heuristic", tmp_path / "deepest"),
+                            show_progress=False)
+    df = load_results(runs["heuristic"], deepest)
+    assert sorted(df["agent"].value_counts().items()) == [
+        ("heuristic", 3), ("heuristic[choice=deepest]", 3), ("input", 3)]
+    assert set(df[df["agent"] == "heuristic[choice=deepest]"]["run"]) == {str(deepest)}
+    assert set(paired(df, "heuristic")["pairs"]) == {3}
+    with pytest.raises(InputError, match="heuristic ran .* in more than one of the runs given"):
+        load_results(runs["heuristic"], runs["random"], runs["heuristic"])
 
 
 def test_a_bootstrap_interval_holds_the_mean_and_stays_inside_the_values():
