@@ -3,19 +3,23 @@
 1. One batched Q-network evaluation of 64 states of designer living rooms (target < 20 ms),
    against the same network computing Eq. 6 literally (the two-layer MLP on every edge's
    concatenated features), measured in the same run on the same weights;
-2. an 80-step ``haisor`` episode with the default search budget on a 12-object living room
-   (target < 30 s), beside the heuristic's episode on the same room.
+2. ``haisor`` episodes with the default search budget on 12-object living rooms, beside the
+   heuristic's on the same rooms: the first five ATISS and five Sync2Gen living rooms of seed 0
+   with 12 objects or more, cut to their first 12. The network works on some of them for the
+   whole 80-step budget and leaves others early; the longest 80-step episode is the figure
+   (target < 30 s).
 
 The network is the shipped checkpoint of living rooms when there is one, else an untrained
 one of the same shape (the time does not depend on the weights).
 
-    python -m benchmarks.bench_agent [--episodes 1]
+    python -m benchmarks.bench_agent
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import itertools
 import tempfile
 import time
 from pathlib import Path
@@ -23,7 +27,6 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from benchmarks.bench_geometry import twelve_object_room
 from haisor_bench.agents import load_agent, run_episode
 from haisor_bench.agents.haisor.agent import qnet_checkpoint
 from haisor_bench.agents.haisor.config import QNetConfig
@@ -31,6 +34,7 @@ from haisor_bench.agents.haisor.qnet import EdgeMeanConv, HaisorQNet, collate, l
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import SceneOptEnv
 from haisor_bench.generators import make_source
+from haisor_bench.scene import Scene
 
 
 def literal_eq6(conv: EdgeMeanConv, x, edge_index, edge_attr):
@@ -42,6 +46,18 @@ def literal_eq6(conv: EdgeMeanConv, x, edge_index, edge_attr):
     w1 = torch.cat([conv.target.weight, conv.source.weight, conv.edge.weight], dim=1)
     hidden = torch.relu(torch.cat([x[dst], x[src], edge_attr], dim=1) @ w1.T + conv.target.bias)
     return scatter(conv.out(hidden), dst, dim=0, dim_size=x.size(0), reduce="mean")
+
+
+def generated_rooms(library: AssetLibrary, per_source: int = 5) -> list[Scene]:
+    """The first ``per_source`` ATISS and Sync2Gen living rooms of seed 0 with 12 objects or
+    more, cut to their first 12."""
+    rooms = []
+    for name in ("atiss", "sync2gen"):
+        source = make_source(name, library)
+        scenes = (source.scene("livingroom", 0, k) for k in itertools.count())
+        large = itertools.islice((s for s in scenes if len(s.objects) >= 12), per_source)
+        rooms += [Scene(s.id, s.room_type, s.room, s.objects[:12]) for s in large]
+    return rooms
 
 
 def timed_pair(first, second, repeat: int) -> tuple[float, float]:
@@ -58,9 +74,7 @@ def timed_pair(first, second, repeat: int) -> tuple[float, float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=1)
-    args = parser.parse_args()
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()
     torch.set_num_threads(1)
     library = AssetLibrary.bundled()
     path = qnet_checkpoint("haisor", "livingroom")
@@ -82,27 +96,32 @@ def main() -> None:
     print(f"  {ours * 1e3:7.1f} ms, median of 30 (target < 20 ms); Eq. 6 computed literally {literal * 1e3:7.1f} ms: "
           f"{literal / ours:.1f}x")
 
-    room = twelve_object_room(library)
+    rooms = generated_rooms(library)
     with tempfile.TemporaryDirectory() as folder:
         checkpoint = path if path.is_file() else Path(folder) / "haisor-livingroom.pt"
         if not path.is_file():
             save_qnet(checkpoint, net, "livingroom", "haisor")
-        for name in ("heuristic", "haisor"):
-            agent = load_agent(name)(**({"checkpoint": checkpoint} if name == "haisor" else {}))
-            seconds, steps = [], []
-            for k in range(args.episodes):
+        agents = {"heuristic": load_agent("heuristic")(), "haisor": load_agent("haisor")(checkpoint=checkpoint)}
+        print("episodes on 12-object living rooms (kinematic manipulation, one core):")
+        full = []
+        for room in rooms:
+            cells = []
+            for name, agent in agents.items():
                 t0 = time.perf_counter()
-                episode = run_episode(SceneOptEnv(scene=room, library=library, manip="kinematic"), agent, seed=k)
-                seconds.append(time.perf_counter() - t0)
-                steps.append(len(episode.steps))
-            per_step = sum(seconds) / sum(steps)
-            line = (f"{name:9s} episode on a 12-object living room: {sum(seconds) / len(seconds):6.1f} s, "
-                    f"{sum(steps) / len(steps):.0f} steps, {per_step * 1e3:.0f} ms a step")
-            if name == "haisor":
-                memo = agent.memo
-                line += (f"; 80 steps at this rate {80 * per_step:.1f} s (target < 30 s); the episode's memo "
-                         f"answered {memo.hits / max(1, memo.hits + memo.misses) * 100:.0f}% of evaluations")
-            print(line)
+                episode = run_episode(SceneOptEnv(scene=room, library=library, manip="kinematic"), agent, seed=0)
+                seconds, steps = time.perf_counter() - t0, len(episode.steps)
+                cells.append(f"{name} {seconds:5.1f} s, {steps:2d} steps")
+                if name == "haisor":
+                    memo = agent.memo
+                    cells[-1] += f" (memo answered {memo.hits / max(1, memo.hits + memo.misses) * 100:.0f}%)"
+                    if steps >= 80:
+                        full.append(seconds)
+            print(f"  {room.id}: " + "; ".join(cells))
+        if full:
+            print(f"haisor's 80-step episodes: {len(full)} of {len(rooms)}, the longest {max(full):.1f} s (target < 30 s)")
+        else:
+            print(f"haisor's 80-step episodes: none of {len(rooms)} rooms took the whole budget")
+
 
 if __name__ == "__main__":
     main()
