@@ -24,6 +24,7 @@ results of a job never depend on which executor ran it.
 from __future__ import annotations
 
 import multiprocessing
+import pickle
 import socket
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
@@ -111,21 +112,32 @@ def _run_in_process(call: tuple[Job, Any]) -> Any:
     return fn(_STATE["state"], job)
 
 
+def _send(connection, message: Any) -> None:
+    """Plain pickle, not the pipe's own: with torch imported, that one passes every tensor
+    as a shared-memory file descriptor, which stays open as long as the tensor lives, and a
+    replay buffer of received observations runs out of descriptors."""
+    connection.send_bytes(pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL))
+
+
+def _recv(connection) -> Any:
+    return pickle.loads(connection.recv_bytes())
+
+
 def _actor_process(connection, setup: Setup, setup_arg: Any) -> None:
     """A process actor's loop: build the state, then answer ``(fn, arg)`` calls until
     ``None``. An exception travels back and is raised in the caller."""
     try:
         state = setup(setup_arg)
-        connection.send(("ok", None))
+        _send(connection, ("ok", None))
     except BaseException as exc:  # noqa: BLE001 - reported to the caller
-        connection.send(("error", exc))
+        _send(connection, ("error", exc))
         return
-    while (message := connection.recv()) is not None:
+    while (message := _recv(connection)) is not None:
         fn, arg = message
         try:
-            connection.send(("ok", fn(state, arg)))
+            _send(connection, ("ok", fn(state, arg)))
         except BaseException as exc:  # noqa: BLE001
-            connection.send(("error", exc))
+            _send(connection, ("error", exc))
 
 
 class _ProcessActors:
@@ -149,11 +161,11 @@ class _ProcessActors:
 
     def call(self, fn: Job, args: list) -> list:
         for connection, arg in zip(self.connections, args):
-            connection.send((fn, arg))
+            _send(connection, (fn, arg))
         return self._gather()
 
     def _gather(self) -> list:
-        replies = [connection.recv() for connection in self.connections]  # all, so no reply is left behind
+        replies = [_recv(connection) for connection in self.connections]  # all, so no reply is left behind
         for status, value in replies:
             if status == "error":
                 raise value
@@ -162,7 +174,7 @@ class _ProcessActors:
     def close(self) -> None:
         for connection in self.connections:
             try:
-                connection.send(None)
+                _send(connection, None)
             except OSError:
                 pass  # the process has gone already
         for process in self.processes:

@@ -1,6 +1,10 @@
 """Executors: one protocol, the same results on every engine."""
 
+import os
+import resource
+
 import pytest
+import torch
 
 from haisor_bench.bench.executors import EXECUTORS, ProcessExecutor, SerialExecutor, make_executor
 from haisor_bench.errors import InputError
@@ -32,6 +36,10 @@ def cannot_start(arg):
     raise InputError("no library here")
 
 
+def tensors(state, count):
+    return [torch.zeros(4) for _ in range(count)]
+
+
 @pytest.mark.parametrize("engine", [SerialExecutor, ProcessExecutor])
 def test_actors_keep_their_own_state_and_answer_in_worker_order(engine):
     group = engine().actors(2, counter, 10)
@@ -44,6 +52,21 @@ def test_actors_keep_their_own_state_and_answer_in_worker_order(engine):
         assert group.call(bump, [0, 0]) == [12, 16]  # a failed call leaves the workers serving
     finally:
         group.close()
+
+
+def test_tensors_a_process_actor_sends_hold_no_file_descriptor():
+    """A training keeps every observation its environments' workers send; passed as shared
+    memory, each tensor would hold a descriptor open, and a thousand outlive a low limit."""
+    group = ProcessExecutor(1).actors(1, counter, 0)
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    low = len(os.listdir("/proc/self/fd")) + 200
+    try:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (min(low, hard), hard))
+        kept = [group.call(tensors, [200])[0] for _ in range(5)]
+    finally:
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
+        group.close()
+    assert sum(map(len, kept)) == 1000 and not any(t.is_shared() for batch in kept for t in batch)
 
 
 def test_process_workers_that_cannot_start_raise_the_setup_error_instead_of_hanging():
