@@ -44,8 +44,9 @@ class HaisorAgent:
     Args:
         checkpoint: a Q-network checkpoint, or a folder of ``VARIANT-ROOM.pt`` files
             (default: the shipped ones).
-        iterations, rollout, exploration: the search's budget, S and C (Eq. 13); by
-            default the variant's (``SearchConfig``: 20, 20, 1.4).
+        iterations, rollout, exploration, widening: the search's budget, S, C (Eq. 13) and
+            the progressive widening's exponent; by default the variant's (``SearchConfig``:
+            20, 20, 1.4, 1).
         extensions: extra actions (§7.5): ``rotate`` (+π/2, reward −10) and ``remove``
             (reward −25·S, S the sum of the object's width, height and depth).
     """
@@ -58,13 +59,15 @@ class HaisorAgent:
     """The reward terms the variant was trained on and searches with."""
 
     def __init__(self, checkpoint: Path | None = None, iterations: int | None = None, rollout: int | None = None,
-                 exploration: float | None = None, extensions: tuple[Extension, ...] = ()):
+                 exploration: float | None = None, widening: float | None = None,
+                 extensions: tuple[Extension, ...] = ()):
         self.checkpoint = checkpoint
         self.extensions = extensions
-        given = {"iterations": iterations, "rollout": rollout, "exploration": exploration}
+        given = {"iterations": iterations, "rollout": rollout, "exploration": exploration, "widening": widening}
         self.search = replace(self.search_config, **{k: v for k, v in given.items() if v is not None})
-        if self.search.iterations < 1 or self.search.rollout < 0:
-            raise InputError(f"agent {self.name!r}: iterations must be at least 1 and rollout at least 0")
+        if self.search.iterations < 1 or self.search.rollout < 0 or not 0 <= self.search.widening <= 1:
+            raise InputError(f"agent {self.name!r}: iterations must be at least 1, rollout at least 0 "
+                             f"and widening in [0, 1]")
         self._networks: dict[str, QEvaluator] = {}
 
     @property

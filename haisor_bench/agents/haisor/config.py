@@ -34,6 +34,12 @@ class SearchConfig:
     """S: steps each simulation runs from the expanded node."""
     exploration: float = 1.4
     """C of the UCT rule R + C·sqrt(ln N / n) (Eq. 13), on rewards normalised per search."""
+    widening: float = 1.0
+    """w of progressive widening: a node of n visits may have 1 + ⌊n^w⌋ children. At 1 a node
+    tries a new action at every visit, as MCTS without widening does: 20 iterations value the
+    Q-network's 20 best moves, each by its own rollout. At 0.5 the root gets about 5 children
+    and the tree goes deeper; on 20 rooms per cell of a development seed (2718) that had
+    lower accuracy in every cell (−4.0 to −10.1, all p < 0.05; ``reports/haisor-widening``)."""
     use_q: bool = True
     """False: pure MCTS (the Table 3 ablation), uniform expansion and random rollouts."""
     search: bool = True

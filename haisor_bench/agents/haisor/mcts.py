@@ -16,9 +16,10 @@ Every iteration has the paper's four steps:
    (``final_values``); as the agent may stop at any moment, a simulation is worth at
    least the state it starts from.
 
-A node with n visits may have ``1 + ⌊√n⌋`` children (progressive widening): with a few
-dozen iterations over some 50–100 actions this is what lets the search look more than one
-move ahead. Stopping is one of the actions: its child is the node's own state, valued
+A node with n visits may have ``1 + ⌊n^w⌋`` children (progressive widening). At the default
+w = 1 a node tries a new action at every visit, so a few dozen iterations over some 50–100
+actions value the network's best moves one by one, the rollouts looking further; a smaller w
+trades those for a deeper tree. Stopping is one of the actions: its child is the node's own state, valued
 without a simulation. The agent takes the root's child of the highest mean value, so it
 stops when stopping is worth more than every move it tried. Iterations run in waves whose
 simulations step together, so the network evaluates a whole wave's states in one batch.
@@ -90,9 +91,9 @@ class Node:
     def mean(self) -> float:
         return self.value_sum / self.visits if self.visits else 0.0
 
-    def can_grow(self) -> bool:
+    def can_grow(self, widening: float) -> bool:
         return not self.stopped and bool(self.untried) and \
-            len(self.children) < 1 + math.isqrt(self.visits + self.pending)
+            len(self.children) < 1 + math.floor((self.visits + self.pending) ** widening)
 
 
 class MCTS:
@@ -100,7 +101,7 @@ class MCTS:
     random rollouts).
 
     Args:
-        config: iterations, rollout length S, exploration constant C.
+        config: iterations, rollout length S, exploration constant C, widening w.
         q: the Q-function, or None.
         rng: the episode's random stream (ties, pure MCTS).
         wave: simulations stepped together in one batch.
@@ -137,11 +138,11 @@ class MCTS:
         node = root
         node.pending += 1
         self._rank_if_new(node)
-        while not node.can_grow() and node.children:
+        while not node.can_grow(self.config.widening) and node.children:
             node = max(node.children.values(), key=lambda c: self._uct(c, node.visits + node.pending))
             node.pending += 1
             self._rank_if_new(node)
-        if not node.can_grow():
+        if not node.can_grow(self.config.widening):
             return node  # a stop child (or a node with nothing to try): revalued as it is
         action = node.untried.pop(0)
         stop = action in node.env.stop_actions

@@ -2,6 +2,8 @@
 along x; moving either apart clears the collision. A Q-function that prefers a useless
 move is overruled by the simulated final rewards."""
 
+import math
+
 import numpy as np
 
 from haisor_bench.agents.haisor.config import SearchConfig
@@ -75,3 +77,27 @@ def test_an_episodes_memo_changes_no_decision_and_saves_evaluations():
     counted["states"] = 0
     assert actions(True) == without
     assert counted["states"] < fresh
+
+
+def _depth(node) -> int:
+    return 1 + max((_depth(c) for c in node.children.values()), default=0) if node.children else 0
+
+
+def test_widening_sets_how_many_children_a_node_may_grow():
+    """At the default w = 1 every iteration tries a new action of the root (a one-move-deep
+    search); at 0.5 a node of n visits has at most 1 + ⌊√n⌋ children and the tree goes deeper."""
+    wide = MCTS(SearchConfig(iterations=6, rollout=2), misleading_q, np.random.default_rng(0))
+    _, root = wide.search(env())
+    assert len(root.children) == 6 and _depth(root) == 1  # of the root's 9 legal actions
+    assert {2} | SEPARATING <= set(root.children)  # the Q-function's best three come first
+
+    narrow = MCTS(SearchConfig(iterations=12, rollout=2, widening=0.5), misleading_q, np.random.default_rng(0))
+    _, root = narrow.search(env())
+    assert len(root.children) <= 1 + math.isqrt(12) and _depth(root) >= 2
+
+    def children_and_visits(node):
+        yield len(node.children), node.visits
+        for child in node.children.values():
+            yield from children_and_visits(child)
+
+    assert all(k <= 1 + math.isqrt(n) for k, n in children_and_visits(root))
