@@ -2,6 +2,7 @@
 command that trains it, and episodes of the search with and without a network."""
 
 import numpy as np
+import pytest
 import torch
 
 from haisor_bench.agents import load_agent, run_episode
@@ -9,6 +10,7 @@ from haisor_bench.agents.haisor.agent import VARIANTS, HaisorAgent
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import HaisorQNet, save_qnet
 from haisor_bench.env import SceneOptEnv
+from haisor_bench.errors import InputError
 from tests.conftest import RECT, make_scene, run_cli
 
 SCENE = make_scene(RECT, [("cabinet", None, (1.5, 1.0), 0.0, (1.0, 1.0, 1.0)),
@@ -75,3 +77,10 @@ def test_a_run_records_the_hash_of_the_network_it_searched_with(tmp_path):
     recorded = json.loads((tmp_path / "run" / "config.json").read_text())["checkpoints"]
     assert recorded["haisor-livingroom.pt"] == file_sha256(path)
     assert {"rationality-livingroom-A.pt", "rationality-livingroom-B.pt"} <= set(recorded)
+
+
+def test_search_settings_out_of_range_are_refused_with_their_ranges():
+    for bad in ({"iterations": 0}, {"rollout": -1}, {"widening": 1.5}, {"widening": -0.1}):
+        with pytest.raises(InputError, match="widening in \\[0, 1\\]"):
+            HaisorAgent(**bad)
+    assert HaisorAgent(widening=0.5).search.widening == 0.5 and HaisorAgent().search.widening == 1.0
