@@ -24,9 +24,9 @@ def test_the_action_layout_grows_by_the_extensions():
     assert env.stop_actions == list(range(12, 18))
     assert env.describe_action(env.encode(1, 4)) == ("shelf_1", "rotate")
     assert env.describe_action(env.encode(0, 5)) == ("cabinet_0", "remove")
-    _, reward, *_, info = env.step(env.encode(0, 4))
+    *_, info = env.step(env.encode(0, 4))
     assert env.scene.objects[0].yaw == pytest.approx(math.pi / 2) and info["reward_terms"]["extension"] == -10.0
-    _, reward, *_, info = env.step(env.encode(1, 5))
+    *_, info = env.step(env.encode(1, 5))
     assert env.n_objects == 1 and [o.id for o in env.scene.objects] == ["cabinet_0"]
     assert info["reward_terms"]["extension"] == pytest.approx(-25 * (0.8 + 1.0 + 0.4))
     assert env.stop_actions == list(range(6, 12))
