@@ -326,6 +326,7 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "command": command or [],
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),
+        "machine": _machine(),
         "checkpoints": ctx.checkpoints(),
         **({"inputs_from": str(spec.inputs)} if spec.inputs is not None else {}),
         **({"agent_note": note} if (note := agent_note(ctx.agent)) else {}),
@@ -340,6 +341,22 @@ def library_fingerprint(directory: Path) -> str:
             digest.update(str(path.relative_to(directory)).encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()
+
+
+def _machine() -> dict:
+    """The processor a run ran on: agents that choose by a network's score (haisor, sa) can
+    take other moves on a processor whose kernels round differently (torch picks them by its
+    CPU capability), so rows compare best between runs of one machine."""
+    import torch
+
+    model = None
+    try:
+        model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                      if line.startswith("model name")), None)
+    except OSError:
+        pass
+    return {"processor": model or platform.processor() or platform.machine(), "cores": os.cpu_count(),
+            "torch_cpu_capability": torch.backends.cpu.get_cpu_capability()}
 
 
 def _versions() -> dict:

@@ -32,6 +32,8 @@ def test_run_directory(tmp_path):
     assert all(needed <= set(r) for r in rows)
     config = json.loads((out / "config.json").read_text())
     assert config["task"]["generator"] == "perturbed:designer" and config["versions"]["torch"]
+    assert config["machine"]["processor"] and config["machine"]["cores"] >= 1
+    assert config["machine"]["torch_cpu_capability"]  # the kernels torch picked: AVX2, AVX512, ...
     report = (out / "report.md").read_text()
     assert "Original (input)" in report and "heuristic" in report and "Living Room: Collision" in report
     assert len(list((out / "images").glob("*.png"))) == 2
