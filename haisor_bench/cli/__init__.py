@@ -16,7 +16,7 @@ from tqdm import tqdm
 
 from haisor_bench import __version__
 from haisor_bench.cli import (
-    agents_cmd, assets_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
+    agents_cmd, assets_cmd, export_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
     trace_cmd, train_cmd, validate_cmd,
 )
 from haisor_bench.cli.common import examples
@@ -37,6 +37,8 @@ COMMANDS = [
      ["gen --gen atiss --room bedroom --scenes 50 --out scenes/"]),
     ("gen-stats", "a scene source's rooms against designer rooms: categories, diversity, flaws", stats_cmd,
      ["gen-stats --gen atiss --room bedroom --scenes 40"]),
+    ("export", "write rooms in another data set's layout (3D-FRONT houses)", export_cmd,
+     ["export runs/haisor-atiss-all-seed0/scenes --format 3dfront --out front-export/"]),
     ("import-3dfront", "turn 3D-FRONT houses into haisor-scene/1 rooms", import_cmd,
      [("import-3dfront 3D-FRONT/ --future-dir 3D-FUTURE-model --model-info 3D-FUTURE-model/model_info.json "
        "--out front/")]),

@@ -8,8 +8,11 @@ from pathlib import Path
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.cli.common import add_assets_option, progress
 from haisor_bench.errors import InputError
-from haisor_bench.generators.threedfront import import_house, load_model_info
+from haisor_bench.generators.threedfront import (
+    IMPORT_RECORD, ImportReport, RoomFilters, append_import_record, import_house, load_model_info,
+)
 from haisor_bench.scene import save_scene
+from haisor_bench.training.data import read_id_list
 
 
 def configure(parser) -> None:
@@ -20,10 +23,20 @@ def configure(parser) -> None:
     parser.add_argument("--model-info", type=Path, required=True, metavar="FILE",
                         help="3D-FUTURE's model_info.json")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR",
-                        help="folder the rooms go to, one haisor-scene/1 file each")
+                        help=f"folder the rooms go to, one haisor-scene/1 file each, with {IMPORT_RECORD} (where "
+                             "each room came from, and every room left out with its reason)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the furniture retrieval (default: 0)")
     parser.add_argument("--boxes", action="store_true",
                         help="keep plain boxes instead of furnishing them with library models")
+    parser.add_argument("--filters", choices=("atiss", "none"), default="atiss",
+                        help="atiss: leave out the rooms ATISS's data preparation leaves out, each counted with its "
+                             "reason; none: keep every room with a floor and furniture, leaving out only what cannot "
+                             "be placed (default: atiss)")
+    parser.add_argument("--invalid-rooms", type=Path, default=None, metavar="FILE",
+                        help="ATISS's invalid_threed_front_rooms.txt: room ids to leave out (with --filters atiss)")
+    parser.add_argument("--blacklist", type=Path, default=None, metavar="FILE",
+                        help="ATISS's black_list.txt: 3D-FUTURE model ids whose rooms are left out "
+                             "(with --filters atiss)")
     add_assets_option(parser)
 
 
@@ -38,21 +51,33 @@ def run(args) -> int:
         raise InputError(f"{args.houses}: no house JSON files")
     if not args.future_dir.is_dir():
         raise InputError(f"{args.future_dir}: no such 3D-FUTURE-model folder")
+    if args.filters == "none" and (args.invalid_rooms or args.blacklist):
+        raise InputError("--invalid-rooms and --blacklist are ATISS's filters: leave out --filters none")
     model_info = load_model_info(args.model_info)
-    retriever = None if args.boxes else Retriever(AssetLibrary(args.assets))
-    written = 0
+    filters = None if args.filters == "none" else RoomFilters(
+        invalid_rooms=read_id_list(args.invalid_rooms) if args.invalid_rooms else frozenset(),
+        blacklist=read_id_list(args.blacklist) if args.blacklist else frozenset())
+    library = AssetLibrary(args.assets)
+    retriever = None if args.boxes else Retriever(library)
+    total, seen, read = ImportReport(), set(), 0
     for house in progress(houses, "houses", min_items=2):
         try:
-            report = import_house(house, args.future_dir, model_info, retriever, args.seed)
+            report = import_house(house, args.future_dir, model_info, retriever, args.seed, filters,
+                                  frozenset(library.ids), seen)
         except InputError as exc:
             if len(houses) == 1:
                 raise
+            report = ImportReport(skipped=[(house.name, "unreadable house")])
+            append_import_record(args.out, report)
+            total.add(report)
             print(f"warning: skipped {exc}", file=sys.stderr)  # a folder may hold other JSON
             continue
+        read += 1
         for warning in report.warnings:
             print(f"warning: {warning}", file=sys.stderr)
         for scene in report.scenes:
             save_scene(scene, args.out / f"{scene.id}.json")
-            written += 1
-    print(f"wrote {written} rooms from {len(houses)} houses to {args.out}")
+        append_import_record(args.out, report)
+        total.add(report)
+    print(f"{total.summary(read)}; wrote them to {args.out}")
     return 0

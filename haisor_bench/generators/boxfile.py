@@ -34,6 +34,7 @@ from haisor_bench.generators.threedfront import floor_outline, room_type_of, wal
 from haisor_bench.scene.categories import category_from_label
 from haisor_bench.scene.io import load_scene
 from haisor_bench.scene.model import Object, Room, Scene
+from haisor_bench.training.data import StoredRoom
 
 NPZ_KEYS = ("class_labels", "translations", "sizes", "angles", "floor_plan_vertices", "floor_plan_faces")
 
@@ -85,7 +86,7 @@ def read_atiss_boxes(path: Path, library: AssetLibrary, retriever: Retriever | N
         objects.append(Object(f"{category}_{k}", category, bottom, float(yaw), size, asset))
     scene_id = str(data.get("scene_uid", data.get("scene_id", path.stem)))
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
-    found = [(kind_, centroid + box[:3] + corners * np.abs(box[3:]), f"{key}[{i}]")
+    found = [(kind_, centroid + box[:3] + corners * np.abs(box[3:]), f"{key}[{i}]", None)
              for kind_, key in (("door", "doors"), ("window", "windows")) if key in data
              for i, box in enumerate(_rows(path, data, key, 6))]
     dropped: list[str] = []
@@ -173,6 +174,12 @@ class FileSource:
                         by_type.setdefault(kind, []).append(exc)
             self._by_type = by_type
         return self._by_type
+
+    def stored_rooms(self, room_type: str) -> list[StoredRoom]:
+        """Every room of the type; a file that cannot be read is a room with its problem."""
+        return [StoredRoom(i, room.id, {}) if isinstance(room, Scene)
+                else StoredRoom(i, f"{room_type}-{i}", {}, "unreadable or invalid file")
+                for i, room in enumerate(self.scenes().get(room_type, []))]
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         rooms = self.scenes().get(room_type, [])

@@ -108,6 +108,22 @@ FUTURE_TO_ATISS: dict[str, str] = {
 }
 
 
+FUTURE_NAME: dict[str, str] = {
+    "double_bed": "Double Bed", "single_bed": "Single bed", "nightstand": "Nightstand", "wardrobe": "Wardrobe",
+    "desk": "Desk", "dressing_table": "Dressing Table", "chair": "Dining Chair", "armchair": "Armchair",
+    "stool": "Footstool / Sofastool / Bed End Stool / Stool", "sofa": "Three-seat / Multi-seat Sofa",
+    "coffee_table": "Coffee Table", "side_table": "Corner/Side Table", "dining_table": "Dining Table",
+    "tv_stand": "TV Stand", "bookshelf": "Bookcase / jewelry Armoire", "cabinet": "Drawer Chest / Corner cabinet",
+    "shelf": "Shelf", "floor_lamp": "Floor Lamp",
+}
+"""Our category → the 3D-FUTURE ``category`` string that maps back to it (written by the
+3D-FRONT export); a category 3D-FUTURE has no name for (dresser, ottoman) keeps its own."""
+
+
+def future_name(category: str) -> str:
+    return FUTURE_NAME.get(category, category)
+
+
 def category_from_label(label: str) -> str | None:
     """Our category for a class name from 3D-FRONT, ATISS or our own vocabulary.
 

@@ -232,6 +232,35 @@ def polygon_is_simple(vertices: np.ndarray, eps: float = 1e-12) -> bool:
     return True
 
 
+def triangulate(vertices: np.ndarray) -> np.ndarray:
+    """Triangles (T, 3) of vertex indices covering a simple counter-clockwise polygon, by
+    ear clipping: repeatedly cut off a convex corner whose triangle holds no other vertex."""
+    points = np.asarray(vertices, dtype=float)
+    remaining = list(range(len(points)))
+    triangles = []
+
+    def cross(o, a, b) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    while len(remaining) > 3:
+        n = len(remaining)
+        for k in range(n):
+            i, j, l = remaining[k - 1], remaining[k], remaining[(k + 1) % n]
+            a, b, c = points[i], points[j], points[l]
+            if cross(a, b, c) <= 1e-12:
+                continue  # a reflex or straight corner is no ear
+            others = points[[v for v in remaining if v not in (i, j, l)]]
+            inside = ((cross(a, b, others.T) >= 0) & (cross(b, c, others.T) >= 0) & (cross(c, a, others.T) >= 0))
+            if not inside.any():
+                triangles.append((i, j, l))
+                del remaining[k]
+                break
+        else:
+            raise ValueError("not a simple counter-clockwise polygon")
+    triangles.append(tuple(remaining))
+    return np.asarray(triangles, dtype=np.int64)
+
+
 def _segments_intersect(p1, p2, p3, p4, eps) -> bool:
     def orient(p, q, r):
         return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])

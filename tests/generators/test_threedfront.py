@@ -93,7 +93,7 @@ def test_floor_outline_welds_and_orients():
 def test_cli_import_and_folder_source(tmp_path, library):
     out = tmp_path / "front"
     result = run_cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
-                     "--model-info", HOUSE2 / "model_info.json", "--out", out)
+                     "--model-info", HOUSE2 / "model_info.json", "--out", out, "--filters", "none")
     assert result.returncode == 0, result.stderr
     # 3 objects and a window far from every wall dropped, model_info.json skipped
     assert result.stderr.count("warning:") == 5
@@ -109,6 +109,15 @@ def test_cli_import_and_folder_source(tmp_path, library):
     missing = run_cli("import-3dfront", tmp_path / "nope.json", "--future-dir", HOUSE2,
                       "--model-info", HOUSE2 / "model_info.json", "--out", out)
     assert missing.returncode == 2 and "nope.json" in missing.stderr
+
+
+def test_atiss_filters_leave_out_the_hand_written_rooms(tmp_path):
+    # The bedroom lacks a model, the living room holds two objects: ATISS takes neither.
+    result = run_cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
+                     "--model-info", HOUSE2 / "model_info.json", "--out", tmp_path / "o")
+    assert result.returncode == 0, result.stderr
+    assert ("imported 0 rooms from 1 houses, skipped 3: 1 ATISS filter: 3–21 objects, 1 missing model, "
+            "1 unreadable house") in result.stdout
 
 
 def test_broken_house_is_bad_input(tmp_path):
