@@ -36,7 +36,7 @@ def _parsers():
     import shlex
 
     from haisor_bench.cli import COMMANDS, build_parser
-    from haisor_bench.cli.train_cmd import model_parser
+    from haisor_bench.bench.training import model_parser
     from haisor_bench.training import available_trainers, load_trainer
 
     top = build_parser()
@@ -56,7 +56,7 @@ def test_every_help_has_examples_that_parse_and_every_option_says_what_it_does()
     import argparse
 
     from haisor_bench.cli import build_parser
-    from haisor_bench.cli.train_cmd import model_parser
+    from haisor_bench.bench.training import model_parser
     from haisor_bench.training import load_trainer
 
     top = build_parser()

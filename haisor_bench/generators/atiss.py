@@ -116,14 +116,14 @@ def _mlp(n_in: int, n_out: int, hidden: int = 128) -> nn.Sequential:
 
 # -- sampling -------------------------------------------------------------------------
 class AtissGenerator(LearnedGenerator):
-    """``--gen atiss``: rooms sampled from the trained network, on floors of the designer's
-    distribution, furnished by retrieval."""
+    """``--gen atiss``: rooms sampled from the trained network on the floor plans of its
+    data, furnished by retrieval."""
 
     name = "atiss"
 
     def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None,
-                 temperature: float = 1.0, top_k: int = 10):
-        super().__init__(library, checkpoints, top_k)
+                 temperature: float = 1.0, top_k: int = 10, split: str | None = None):
+        super().__init__(library, checkpoints, top_k, split)
         self.temperature = temperature
 
     def build(self, data: dict) -> AtissNetwork:

@@ -28,12 +28,13 @@ from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.openings import sample_openings
 from haisor_bench.generators.stats import compare
-from haisor_bench.manifest import checkpoints_dir, read_checkpoint, write_checkpoint
+from haisor_bench.manifest import checkpoints_dir, read_checkpoint, read_manifest, write_checkpoint
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
 from haisor_bench.scene.model import Object, Room, Scene
 from haisor_bench.training import HELD_OUT_SEED, FitResult, TrainContext, Trainer, TrainFiles, refuse_held_out
+from haisor_bench.training.data import SPLITS, DataSettings, TrainingData
 
 SIZE_MAX = 3.0  # m: the largest furniture dimension a generator can produce
 FLOOR_RES = 32  # pixels of the floor image (19 cm in a bedroom: enough to see its shape)
@@ -209,31 +210,72 @@ def save_generator(path: Path, kind: str, room_type: str, config: dict, model: n
 
 # -- the scene source -------------------------------------------------------------------
 class LearnedGenerator:
-    """A scene source sampling a trained network: rooms on floors of the designer's
-    distribution, the network's boxes furnished by retrieval (top-k by Chamfer distance,
-    one picked at random: paper §7.1). Subclasses name themselves, build their network
-    from a checkpoint and sample a room's boxes.
+    """A scene source sampling a trained network on the floor plans of the data it was
+    trained on, the network's boxes furnished by retrieval (top-k by Chamfer distance, one
+    picked at random: paper §7.1). Subclasses name themselves, build their network from a
+    checkpoint and sample a room's boxes.
+
+    A network trained on designer rooms samples on floors of the designer's distribution,
+    with the designer's doors and windows on the bare floor. One trained on stored rooms
+    (its checkpoint's manifest entry names them: ``training.data``) samples scene ``i`` on
+    the floor plan of room ``i`` (modulo their number) of a split of them, the test split
+    unless told otherwise, with that room's doors and windows: as ATISS conditions on the
+    test set's floor plans. A checkpoint without a manifest entry counts as trained on
+    designer rooms.
 
     Args:
         library: the asset library that furnishes the boxes (default: bundled).
         checkpoints: a checkpoint file (``.pt``) or a folder of ``KIND-ROOM.pt`` files
             (default: the shipped ones).
+        split: the split whose floor plans a network trained on stored rooms samples on
+            (``train``, ``val``, ``test``; default: ``test``).
     """
 
     name: ClassVar[str]
 
-    def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10):
+    def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10,
+                 split: str | None = None):
         self.library = library or AssetLibrary.bundled()
         self.retriever = Retriever(self.library, top_k=top_k)
         self.checkpoints = Path(checkpoints) if checkpoints else None
+        if split is not None and split not in SPLITS:
+            raise InputError(f"{self.name}: {split!r} is not a split ({', '.join(SPLITS)})")
+        self.split = split
         self._networks: dict[str, nn.Module] = {}
+        self._plans: dict[str, tuple | None] = {}
+
+    def checkpoint(self, room_type: str) -> Path:
+        given = self.checkpoints
+        return given if given is not None and given.suffix == ".pt" else generator_checkpoint(self.name, room_type, given)
+
+    def checkpoint_files(self, room_types) -> list[Path]:
+        """The checkpoints the rooms of ``room_types`` come from, whose hashes a run records."""
+        return [self.checkpoint(room) for room in room_types]
+
+    def floor_plans(self, room_type: str) -> tuple | None:
+        """(stored source, the source indices of the split's rooms) whose floor plans the
+        room type's network samples on, or None for designer floors."""
+        if room_type not in self._plans:
+            from haisor_bench.generators import make_source
+
+            path = self.checkpoint(room_type)
+            settings = (read_manifest(path.parent).get(path.name, {}).get("data") or {}).get("settings")
+            if settings is None or settings.get("source") == "designer":
+                if self.split is not None:
+                    raise InputError(f"{path} was trained on designer rooms, whose floors are drawn by seed, not "
+                                     f"taken from a split: leave out @{self.split}")
+                self._plans[room_type] = None
+            else:
+                data = TrainingData(DataSettings(**settings), make_source(settings["source"], self.library),
+                                    ROOM_TYPES, log=lambda line: None)
+                split = self.split or "test"
+                self._plans[room_type] = (data.source, data.indices(room_type, split, what=f"{self.name} floor plans"))
+        return self._plans[room_type]
 
     def network(self, room_type: str) -> nn.Module:
         """The room type's network, loaded once."""
         if room_type not in self._networks:
-            given = self.checkpoints
-            path = given if given is not None and given.suffix == ".pt" \
-                else generator_checkpoint(self.name, room_type, given)
+            path = self.checkpoint(room_type)
             remedy = f" (make it with: python -m haisor_bench train {self.name} --room {room_type})"
 
             def build(data: dict) -> tuple[nn.Module, str]:
@@ -257,30 +299,49 @@ class LearnedGenerator:
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         rng = scene_rng(self.name, room_type, seed, index)
-        floor = sample_floor(room_type, rng, DesignerConfig())
+        plans = self.floor_plans(room_type)
+        if plans is None:
+            floor = sample_floor(room_type, rng, DesignerConfig())
+        else:
+            source, indices = plans
+            plan = source.scene(room_type, 0, indices[index % len(indices)])
+            floor = np.asarray(plan.room.floor, dtype=float)
         categories, boxes = self.sample(self.network(room_type), room_type, floor, rng)
         objects = decode_boxes(room_type, floor, categories, boxes)
         scene = furnish(f"{self.name}-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+        if plans is not None:
+            return replace(scene, openings=plan.openings)  # the plan's own doors and windows
         # The designer's doors and windows on the bare floor: the network never sees them.
         openings = sample_openings(scene.room, room_type, scene_rng(f"{self.name}:openings", room_type, seed, index))
         return replace(scene, openings=openings)
 
 
 def register_learned(cls: type[LearnedGenerator], description: str) -> type[LearnedGenerator]:
-    """``--gen NAME`` (the shipped checkpoints) and ``--gen NAME:CHECKPOINT``."""
-    GENERATORS.add(cls.name, lambda argument, library: cls(library, Path(argument) if argument else None),
-                   f"{description} ({cls.name}:CHECKPOINT for another)")
+    """``--gen NAME`` (the shipped checkpoints), ``--gen NAME:CHECKPOINT`` (a file or a
+    folder) and ``--gen NAME:CHECKPOINT@SPLIT`` (the floor plans of another split of the
+    stored rooms it was trained on)."""
+
+    def make(argument: str | None, library: AssetLibrary) -> LearnedGenerator:
+        path, split = argument, None
+        if argument and "@" in argument:
+            path, _, split = argument.rpartition("@")
+        return cls(library, Path(path) if path else None, split=split)
+
+    GENERATORS.add(cls.name, make, f"{description} ({cls.name}:CHECKPOINT[@SPLIT] for another)")
     return cls
 
 
 # -- the training recipe ------------------------------------------------------------------
-STATS_ROOMS = 40  # generated rooms compared with as many held-out designer rooms
+STATS_ROOMS = 40  # generated rooms compared with as many held-out rooms
+MIN_ROOMS = 20  # training rooms, at least
 
 
 class LearnedGeneratorTrainer(Trainer):
-    """Train a learned generator of one room type on designer rooms (the last twentieth
-    validate), save it, and measure what ships: rooms of the saved checkpoint against as
-    many held-out designer rooms (``gen-stats``' numbers)."""
+    """Train a learned generator of one room type on the rooms of ``--data``, save it, and
+    measure what ships: rooms of the saved checkpoint against as many rooms it never saw
+    (``gen-stats``' numbers). Designer: the seed's rooms, the last twentieth validating,
+    measured on held-out designer rooms; a stored source: its train split, its val split
+    validating, measured on the floor plans of its test split against the test rooms."""
 
     generator: ClassVar[type[LearnedGenerator]]
     train_config: ClassVar[type]
@@ -291,47 +352,74 @@ class LearnedGeneratorTrainer(Trainer):
     """``save(network, room type, path)``: the checkpoint."""
 
     def add_arguments(self, parser) -> None:
-        parser.description = f"Train {self.description} of one room type on designer rooms."
+        parser.description = f"Train {self.description} of one room type on the rooms of --data (designer by default)."
         parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the generator learns")
-        parser.add_argument("--scenes", type=int, default=4000, help="designer rooms to learn from (default: 4000)")
+        parser.add_argument("--scenes", type=int, default=4000,
+                            help="rooms to learn from (a stored source's train split: at most; default: 4000)")
         parser.add_argument("--epochs", type=int, default=self.train_config.epochs,
                             help="passes over the rooms (default: %(default)s)")
+        parser.add_argument("--stats-rooms", type=int, default=STATS_ROOMS, metavar="N",
+                            help="generated rooms the result is measured on (default: %(default)s)")
 
     def run(self, args, ctx: TrainContext) -> Path:
         kind = self.generator.name
-        if args.scenes < 20 or args.epochs < 1:
-            raise InputError(f"train {kind}: --scenes ≥ 20 and --epochs ≥ 1")
-        refuse_held_out(args.seed, f"train {kind}")
+        if args.scenes < MIN_ROOMS or args.epochs < 1 or args.stats_rooms < 1:
+            raise InputError(f"train {kind}: --scenes ≥ {MIN_ROOMS}, --epochs ≥ 1 and --stats-rooms ≥ 1")
+        if ctx.data.procedural:
+            refuse_held_out(args.seed, f"train {kind}")
         out = generator_checkpoint(kind, args.room, ctx.out)
-        scenes = ctx.scenes("designer", args.room, args.seed, list(range(args.scenes)), f"designer {args.room}s")
-        rooms = [encode_scene(s) for s in scenes]
-        n_val = max(2, args.scenes // 20)
+        train, val, reference, details = self.rooms(args, ctx)
         cfg = self.train_config(epochs=args.epochs, seed=args.seed)
         files = TrainFiles(out)
-        result = self.train(rooms[:-n_val], rooms[-n_val:], cfg, files=files, progress=ctx.progress, log=ctx.log)
+        result = self.train([encode_scene(s) for s in train], [encode_scene(s) for s in val], cfg, files=files,
+                            progress=ctx.progress, log=ctx.log)
         self.save(result.model, args.room, out)
+        data = ctx.data.entry(args.room, {"train": [s.id for s in train], "val": [s.id for s in val],
+                                          "test": [s.id for s in reference]}, **details)
+        ctx.record(out, args.seed, data, asdict(cfg), result, {})  # the generator reads its data from here
 
-        n = STATS_ROOMS
+        n = len(reference)
         generated = ctx.scenes(f"{kind}:{out}", args.room, HELD_OUT_SEED, list(range(n)), f"{kind} rooms")
-        reference = ctx.scenes("designer", args.room, HELD_OUT_SEED, list(range(n)), "designer rooms")
         stats = compare(generated, reference, ctx.library)
-        data = {"source": "designer", "seed": args.seed,
-                "rooms": f"indices 0..{args.scenes - 1} ({args.scenes} rooms; the last {n_val} validate)",
-                "measured_on": f"{n} rooms of seed {HELD_OUT_SEED} against designer rooms 0..{n - 1} of that seed"}
+        against = "designer" if ctx.data.procedural else "test_rooms"
         metrics = {"best_val_loss": result.best["val_loss"], "kl_category": stats["kl_category"],
-                   "generated": stats["generated"], "designer": stats["reference"]}
+                   "generated": stats["generated"], against: stats["reference"]}
         manifest = ctx.record(out, args.seed, data, asdict(cfg), result, metrics)
         files.state.unlink(missing_ok=True)
         g, r = stats["generated"], stats["reference"]
-        print(f"{kind} {args.room}s against designer rooms ({n} each): category KL {stats['kl_category']:.3f}; "
+        print(f"{kind} {args.room}s against {against.replace('_', ' ').replace('designer', 'designer rooms')} "
+              f"({n} each): category KL {stats['kl_category']:.3f}; "
               f"distinct {g['distinct_rooms']}/{n}; furnished {g['furnished_share']:.0%}; "
               + (f"with a bed {g['bedrooms_with_bed']:.0%}; " if g["bedrooms_with_bed"] is not None else "")
-              + f"collision {g['collision']:.2f} (designer {r['collision']:.2f}); free space {g['free_space']:.2f} "
-              f"({r['free_space']:.2f}); manipulation {_fmt(g['movable_manipulation'])} "
+              + f"collision {g['collision']:.2f} ({against.split('_')[0]} {r['collision']:.2f}); free space "
+              f"{g['free_space']:.2f} ({r['free_space']:.2f}); manipulation {_fmt(g['movable_manipulation'])} "
               f"({_fmt(r['movable_manipulation'])})")
         print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
               f"recorded in {manifest}")
         return out
+
+    @staticmethod
+    def rooms(args, ctx: TrainContext) -> tuple[list[Scene], list[Scene], list[Scene], dict]:
+        """The training rooms, the validation rooms, the rooms the result is compared with
+        (each generated room on the floor plan of its counterpart for a stored source) and
+        what the manifest says of them."""
+        n = args.stats_rooms
+        if ctx.data.procedural:
+            scenes = ctx.scenes("designer", args.room, args.seed, list(range(args.scenes)), f"designer {args.room}s")
+            n_val = max(2, args.scenes // 20)
+            reference = ctx.scenes("designer", args.room, HELD_OUT_SEED, list(range(n)), "designer rooms")
+            return scenes[:-n_val], scenes[-n_val:], reference, {
+                "seed": args.seed,
+                "description": f"indices 0..{args.scenes - 1} ({args.scenes} rooms; the last {n_val} validate)",
+                "measured_on": f"{n} rooms of seed {HELD_OUT_SEED} against designer rooms 0..{n - 1} of that seed"}
+        what = f"train {args.room} generator"
+        train = ctx.data.rooms(args.room, "train", args.scenes, needs=MIN_ROOMS, what=what)
+        val = ctx.data.rooms(args.room, "val", what=what)
+        reference = ctx.data.test_rooms(args.room, n, what=f"{what}'s measurement")
+        return train, val, reference, {
+            "description": f"the train split (at most {args.scenes} rooms); the val split validates",
+            "measured_on": f"{len(reference)} rooms generated on the floor plans of the test split's first "
+                           f"{len(reference)} rooms, against those rooms"}
 
 
 def _fmt(value) -> str:

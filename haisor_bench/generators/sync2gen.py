@@ -120,8 +120,8 @@ class Sync2GenVAE(nn.Module):
 
 
 class Sync2GenGenerator(LearnedGenerator):
-    """``--gen sync2gen``: rooms decoded from the prior, on floors of the designer's
-    distribution, furnished by retrieval."""
+    """``--gen sync2gen``: rooms decoded from the prior on the floor plans of its data,
+    furnished by retrieval."""
 
     name = "sync2gen"
 

@@ -32,6 +32,11 @@ from haisor_bench.training import (
     HELD_OUT_SEED, FitResult, Learner, TrainContext, Trainer, TrainFiles, fit_configs, refuse_held_out,
     register_trainer, warmup_then_cosine,
 )
+from haisor_bench.training.data import id_parity
+
+
+MIN_ROOMS = 10
+"""Training rooms of a half, at least."""
 
 
 @dataclass(frozen=True)
@@ -193,11 +198,12 @@ class RationalityTrainer(Trainer):
 
     def add_arguments(self, parser) -> None:
         parser.description = ("Train rationality regressor A (the reward) or B (the Accuracy metric) of one room "
-                              "type on its half of the designer rooms.")
+                              "type on its half of the rooms of --data (designer rooms by default).")
         parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the regressor scores")
         parser.add_argument("--half", required=True, choices=HALVES,
                             help="A: even-numbered source rooms (the reward); B: odd-numbered (the metric)")
-        parser.add_argument("--scenes", type=int, default=1000, help="source rooms of the half (default: 1000)")
+        parser.add_argument("--scenes", type=int, default=1000,
+                            help="source rooms of the half (a stored source's: at most; default: 1000)")
         parser.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="at most (default: %(default)s)")
         parser.add_argument("--res", type=int, default=RegressorConfig.resolution,
                             help="raster side (default: %(default)s)")
@@ -206,39 +212,32 @@ class RationalityTrainer(Trainer):
         parser.add_argument("--copies", type=int, default=TrainConfig.copies,
                             help="perturbed samples per room per epoch (default: %(default)s)")
         parser.add_argument("--held-out", type=int, default=200, metavar="N",
-                            help=f"held-out rooms (designer seed {HELD_OUT_SEED}) the result is measured on "
-                                 "(default: 200)")
+                            help=f"held-out rooms the result is measured on: designer seed {HELD_OUT_SEED}, or the "
+                                 "test split of a stored source (at most; default: 200)")
 
     def run(self, args, ctx: TrainContext) -> Path:
-        if args.scenes < 10 or args.epochs < 1 or args.res < 16 or args.width < 4 or args.copies < 1 \
+        if args.scenes < MIN_ROOMS or args.epochs < 1 or args.res < 16 or args.width < 4 or args.copies < 1 \
                 or args.held_out < 1:
-            raise InputError("train rationality: --scenes ≥ 10, --epochs ≥ 1, --res ≥ 16, --width ≥ 4, "
+            raise InputError(f"train rationality: --scenes ≥ {MIN_ROOMS}, --epochs ≥ 1, --res ≥ 16, --width ≥ 4, "
                              "--copies ≥ 1 and --held-out ≥ 1")
-        refuse_held_out(args.seed, "train rationality")
+        if ctx.data.procedural:
+            refuse_held_out(args.seed, "train rationality")
         out = checkpoint_path(args.room, args.half, ctx.out)
         config = RegressorConfig(resolution=args.res, width=args.width)
         cfg = TrainConfig(epochs=args.epochs, copies=args.copies, seed=args.seed)
 
-        # Half A takes the even-numbered designer rooms of the seed, half B the odd ones;
-        # the last tenth of the half validates (early stopping), the held-out seed measures.
         offset = HALVES.index(args.half)
-        indices = [2 * k + offset for k in range(args.scenes)]
-        n_val = max(2, args.scenes // 10)
-
-        def layouts(seed: int, rooms: list[int], desc: str) -> list[Layout]:
-            return [Layout(scene, ctx.library.parts) for scene in ctx.scenes("designer", args.room, seed, rooms, desc)]
-
-        rooms = layouts(args.seed, indices, f"designer {args.room}s, half {args.half}")
-        held_out = layouts(HELD_OUT_SEED, list(range(args.held_out)), "held-out rooms")
-        train = PerturbedRooms(rooms[:-n_val], args.room, args.res)
-        val = PerturbedRooms(rooms[-n_val:], args.room, args.res)
+        rooms, val_rooms, held_out_rooms, details = self.rooms(args, ctx)
+        layouts = lambda scenes: [Layout(scene, ctx.library.parts) for scene in scenes]  # noqa: E731
+        train = PerturbedRooms(layouts(rooms), args.room, args.res)
+        val = PerturbedRooms(layouts(val_rooms), args.room, args.res)
         files = TrainFiles(out)
         result = train_regressor(train, val, config, cfg, files=files, progress=ctx.progress, log=ctx.log)
         save_checkpoint(result.model, config, args.room, args.half, out)
 
         # Measure what ships: the saved checkpoint, on rooms and perturbations never seen.
         regressor = RationalityRegressor.load(out)
-        test = PerturbedRooms(held_out, args.room, args.res).fixed(copies=4, seed=HELD_OUT_SEED)
+        test = PerturbedRooms(layouts(held_out_rooms), args.room, args.res).fixed(copies=4, seed=HELD_OUT_SEED)
         scores = regressor.score_rasters(test.rasters)
         metrics = {f"held_out_{k}": v for k, v in evaluate(scores, test).items()}
         metrics.update({k: result.best[k] for k in ("val_mae", "val_spearman", "val_unperturbed_mean")})
@@ -248,11 +247,8 @@ class RationalityTrainer(Trainer):
             metrics["agreement_with_other_half"] = {
                 "spearman": float(spearmanr(scores, other_scores).statistic),
                 "mean_abs_difference": float(np.mean(np.abs(scores - other_scores)))}
-        data = {"source": "designer", "seed": args.seed,
-                "rooms": f"{'even' if offset == 0 else 'odd'} indices {indices[0]}..{indices[-1]} "
-                         f"({args.scenes} rooms; the last {n_val} validate)",
-                "held_out": f"designer seed {HELD_OUT_SEED}, rooms 0..{args.held_out - 1}, 4 perturbations each "
-                            "and the room itself"}
+        data = ctx.data.entry(args.room, {"train": [s.id for s in rooms], "val": [s.id for s in val_rooms],
+                                          "test": [s.id for s in held_out_rooms]}, half=args.half, **details)
         manifest = ctx.record(out, args.seed, data, {**asdict(config), **asdict(cfg)}, result, metrics)
         files.state.unlink(missing_ok=True)
         print(f"held-out {args.room}s: Spearman {metrics['held_out_spearman']:.3f}, "
@@ -264,3 +260,32 @@ class RationalityTrainer(Trainer):
         print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
               f"recorded in {manifest}")
         return out
+
+    @staticmethod
+    def rooms(args, ctx: TrainContext) -> tuple[list, list, list, dict]:
+        """The half's training rooms, the validation rooms, the held-out rooms and what the
+        manifest says of them. Designer: half A the even-numbered rooms of the seed, half B
+        the odd ones, the last tenth of the half validating, the held-out seed measuring.
+        A stored source: the train split's rooms of the half's id parity, the val split,
+        the test split."""
+        offset = HALVES.index(args.half)
+        if ctx.data.procedural:
+            indices = [2 * k + offset for k in range(args.scenes)]
+            n_val = max(2, args.scenes // 10)
+            rooms = ctx.scenes("designer", args.room, args.seed, indices, f"designer {args.room}s, half {args.half}")
+            held_out = ctx.scenes("designer", args.room, HELD_OUT_SEED, list(range(args.held_out)), "held-out rooms")
+            return rooms[:-n_val], rooms[-n_val:], held_out, {
+                "seed": args.seed,
+                "description": f"{'even' if offset == 0 else 'odd'} indices {indices[0]}..{indices[-1]} "
+                               f"({args.scenes} rooms; the last {n_val} validate)",
+                "held_out": f"designer seed {HELD_OUT_SEED}, rooms 0..{args.held_out - 1}, 4 perturbations each "
+                            "and the room itself"}
+        what = f"train rationality --half {args.half}"
+        rooms = ctx.data.rooms(args.room, "train", args.scenes, needs=MIN_ROOMS, what=what,
+                               select=lambda room_id: id_parity(room_id) == offset)
+        val = ctx.data.rooms(args.room, "val", what=what)
+        held_out = ctx.data.test_rooms(args.room, args.held_out, what=f"{what}'s measurement")
+        return rooms, val, held_out, {
+            "description": f"the train split's rooms of id parity {offset} (at most {args.scenes}); the val split "
+                           "validates",
+            "held_out": f"the test split's first {len(held_out)} rooms, 4 perturbations each and the room itself"}

@@ -37,6 +37,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from haisor_bench.errors import InputError
+from haisor_bench.manifest import read_manifest
 
 SPLITS = ("train", "val", "test")
 SPLIT_SHARES = (0.8, 0.1, 0.1)
@@ -75,6 +76,9 @@ class DataSettings:
             if path is not None and not Path(path).is_file():
                 raise InputError(f"{flag} {path}: no such file")
         resolve = lambda p: str(Path(p).resolve()) if p is not None else None  # noqa: E731
+        kind, _, path = source.partition(":")
+        if path:  # what a checkpoint records must mean the same from any folder
+            source = f"{kind}:{resolve(path)}"
         return cls(source, resolve(splits), resolve(invalid_rooms), resolve(blacklist))
 
 
@@ -276,7 +280,7 @@ class TrainingData:
         if room_type not in self._splits:
             split = split_rooms(self.source.stored_rooms(room_type), room_type, self.settings)
             if split.total == 0:
-                raise InputError(f"{self.source_word}: no {room_type} rooms to train on"
+                raise InputError(f"{self.source_word}: has no {room_type} rooms"
                                  + (f" ({split.summary(self.source_word)})" if split.skipped else ""))
             self._splits[room_type] = split
             self.log(split.summary(self.source_word))
@@ -325,11 +329,24 @@ class TrainingData:
                 "split": "file" if self.settings.splits else "hash",
                 **{f"{k}_sha256": file_sha256(v) for k, v in self.settings.files().items()}}
 
-    def entry(self, room_type: str, split: str, ids: Sequence[str], **details) -> dict:
-        """A manifest entry's ``data``: the dataset, the settings, which split and how many
-        rooms (with the hash of their ids), and the recipe's ``details``."""
+    def entry(self, room_type: str, parts: dict[str, Sequence[str]], **details) -> dict:
+        """A manifest entry's ``data``: the dataset, the settings, and for each part of the
+        training (``train``, ``val``, ``test``: the rooms it learned from, validated on and
+        was measured on) how many rooms and the hash of their ids, with the recipe's
+        ``details``."""
         return {"dataset": self.dataset(), "settings": asdict(self.settings), "room_type": room_type,
-                "split": split, "rooms": len(ids), "room_ids_sha256": ids_sha256(ids), **details}
+                **{name: {"rooms": len(ids), "room_ids_sha256": ids_sha256(ids)} for name, ids in parts.items()},
+                **details}
+
+    def require_same(self, checkpoint: Path, what: str) -> None:
+        """A model a training builds on (a generator, a regressor) must come from the same
+        data: its manifest entry's dataset, or designer rooms for a checkpoint without one."""
+        checkpoint = Path(checkpoint)
+        theirs = dataset_of(read_manifest(checkpoint.parent).get(checkpoint.name)) or {"source": PROCEDURAL}
+        ours = self.dataset()
+        if dataset_key(theirs) != dataset_key(ours):
+            raise InputError(f"{what} {checkpoint} was trained on {describe_dataset(theirs)}, not on this training's "
+                             f"{describe_dataset(ours)}: train it on --data {self.source_word} first")
 
     def _has(self, room_type: str) -> bool:
         try:
@@ -343,6 +360,15 @@ def dataset_of(entry: dict | None) -> dict | None:
     """The dataset a manifest entry records (None for an entry without one)."""
     data = (entry or {}).get("data")
     return data.get("dataset") if isinstance(data, dict) else None
+
+
+def dataset_key(dataset: dict | None) -> tuple:
+    """What makes two datasets the same data: the kind of source and, for stored rooms,
+    their ids, counts, split and lists, wherever the folder is."""
+    if dataset is None:
+        return ("unrecorded",)
+    kind = str(dataset.get("source", "")).partition(":")[0]
+    return (kind, *sorted((k, str(v)) for k, v in dataset.items() if k != "source"))
 
 
 def describe_dataset(dataset: dict | None) -> str:

@@ -3,8 +3,8 @@
 A recipe is a ``Trainer`` registered under the model's name, beside the model it trains:
 its data split, its training (a ``Learner`` for ``fit``), the held-out measurement of what
 it ships and the checkpoint's manifest entry. The command line gives it a ``TrainContext``:
-where to write, the asset library, and ``scenes`` to make scene-source rooms, in parallel
-on the command's executor.
+where to write, the asset library, ``scenes`` to make scene-source rooms, in parallel
+on the command's executor, and ``data``, the rooms of ``--data`` and their splits.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from haisor_bench import __version__
 from haisor_bench.errors import InputError
 from haisor_bench.manifest import file_sha256, record
 from haisor_bench.registry import Registry
+from haisor_bench.training.data import TrainingData
 from haisor_bench.training.loop import FitResult
 
 if TYPE_CHECKING:
@@ -42,6 +43,8 @@ class TrainContext:
     """``scenes(source, room, seed, indices, description)``: rooms of a scene source."""
     command: str
     """The command line, as the manifest records it."""
+    data: TrainingData
+    """The rooms the training takes (``--data``), split, and the record of them."""
     executor: Any = None
     """The command's executor (``haisor_bench.bench.executors``), for recipes that collect
     data in parallel."""
@@ -63,8 +66,9 @@ class TrainContext:
 
 class Trainer:
     """One model's recipe. ``add_arguments`` declares its options (the command line adds
-    ``--seed``, ``--out``, ``--workers``, ``--backend`` and ``--assets``); ``run`` trains,
-    measures, saves and records, and returns the checkpoint's path."""
+    ``--data`` and its lists, ``--seed``, ``--out``, ``--workers``, ``--backend`` and
+    ``--assets``); ``run`` trains, measures, saves and records, and returns the checkpoint's
+    path."""
 
     description: ClassVar[str] = ""
     examples: ClassVar[tuple[str, ...]] = ()

@@ -120,7 +120,9 @@ def test_train_command_end_to_end(tmp_path):
     manifest = json.loads((out / "manifest.json").read_text())
     entry = manifest["rationality-bedroom-B.pt"]
     assert entry["command"].startswith("python -m haisor_bench train rationality --room bedroom --half B")
-    assert entry["data"]["rooms"].startswith("odd indices 1..19")
+    assert entry["data"]["description"].startswith("odd indices 1..19")
+    assert entry["data"]["dataset"] == {"source": "designer"}
+    assert (entry["data"]["train"]["rooms"], entry["data"]["val"]["rooms"], entry["data"]["test"]["rooms"]) == (8, 2, 4)
     assert {"held_out_spearman", "held_out_mae", "held_out_unperturbed_mean", "val_mae"} <= set(entry["metrics"])
     assert (out / "rationality-bedroom-B.png").stat().st_size > 10_000
     assert not (out / "rationality-bedroom-B.train-state").exists()

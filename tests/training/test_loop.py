@@ -115,7 +115,7 @@ def test_a_state_file_of_other_settings_is_refused(tmp_path):
 
 
 def test_checkpoints_go_to_a_working_folder_by_default_and_every_model_is_listed(capsys):
-    from haisor_bench.cli.train_cmd import model_parser
+    from haisor_bench.bench.training import model_parser
     from haisor_bench.training import available_trainers, load_trainer
 
     assert {"rationality", "atiss", "sync2gen", "haisor"} <= set(available_trainers())

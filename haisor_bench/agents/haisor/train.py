@@ -2,9 +2,10 @@
 
 Each round of the loop (an "epoch") first collects experience, then makes gradient updates:
 
-- **Collection.** Several environments step together on rooms of the training pool (ATISS,
-  Sync2Gen and perturbed designer rooms of the agents' room seed, never a held-out seed),
-  with the kinematic proxy in the final reward. For the first ``imitation_steps`` steps
+- **Collection.** Several environments step together on rooms of the training pool (the
+  ATISS and Sync2Gen generators' rooms and the data's perturbed rooms, at the agents' room
+  seed: never a held-out seed, never a test split), with the kinematic proxy in the final
+  reward. For the first ``imitation_steps`` steps
   the demonstrator (the heuristic, found like any agent) acts, and its transitions are
   marked as demonstrations; afterwards the network acts ε-greedily, ε falling linearly.
   Every episode a round starts is finished in that round, so a round's end is a clean
@@ -38,13 +39,17 @@ from haisor_bench.agents.settings import make_agent, parse_agent_args
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
 from haisor_bench.errors import InputError
+from haisor_bench.generators.learned import generator_checkpoint
+from haisor_bench.manifest import file_sha256
 from haisor_bench.metrics import Rationality, compute_metrics, native_bfloat16
+from haisor_bench.metrics.rationality import checkpoint_path
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.training import Learner, TrainContext, Trainer, TrainFiles, fit_configs, register_trainer
 from haisor_bench.training.heldout import AGENT_ROOMS_SEED, refuse_held_out
 from haisor_bench.typed import dataclass_from_mapping
 
-SOURCES = ("atiss", "sync2gen", "perturbed:designer")
+GENERATORS = ("atiss", "sync2gen")
+"""The generators whose rooms HAISOR trains on, beside the data's perturbed rooms."""
 HEURISTIC_DEMONSTRATION = ("choice=deepest",)
 """The heuristic's settings as a demonstrator: its action a function of the state, so that
 Eq. 12 can reach 0. With the random choice its expected value is at least c wherever the
@@ -411,8 +416,9 @@ class HaisorTrainer(Trainer):
                 "train haisor --room livingroom --variant no-il --out assets/checkpoints")
 
     def add_arguments(self, parser) -> None:
-        parser.description = ("Train the HAISOR Q-network of one room type on ATISS, Sync2Gen and perturbed designer "
-                              "rooms, with prioritized replay and imitation of the heuristic.")
+        parser.description = ("Train the HAISOR Q-network of one room type on the rooms of the ATISS and Sync2Gen "
+                              "generators and the perturbed rooms of --data (designer by default), with prioritized "
+                              "replay and imitation of the heuristic.")
         parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the network acts in (one network per room type)")
         variants = sorted(v.variant.removeprefix("haisor-") for v in VARIANTS if v.variant != "haisor")
         parser.add_argument("--variant", default=None, choices=variants,
@@ -426,11 +432,18 @@ class HaisorTrainer(Trainer):
         parser.add_argument("--demonstrator-arg", action="append", default=None, metavar="KEY=VALUE",
                             help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
                                  f"{' '.join(HEURISTIC_DEMONSTRATION)}, its state-determined choice)")
+        parser.add_argument("--generators", type=Path, default=None, metavar="DIR",
+                            help="folder of the atiss-ROOM.pt and sync2gen-ROOM.pt whose rooms it trains on, trained "
+                                 "on the same --data (default: the shipped ones)")
+        parser.add_argument("--checkpoints", type=Path, default=None, metavar="DIR",
+                            help="folder of the reward's rationality regressor A, trained on the same --data "
+                                 "(default: the shipped ones)")
         parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                             help="any other field of the training config (HaisorTrainConfig), repeatable (default: none)")
 
     def run(self, args, ctx: TrainContext) -> Path:
-        refuse_held_out(args.seed, "train haisor")
+        if ctx.data.procedural:
+            refuse_held_out(args.seed, "train haisor")
         name = "haisor" if args.variant is None else f"haisor-{args.variant}"
         agent_cls = next(v for v in VARIANTS if v.variant == name and v.name == name)
         fields = {"env_steps": args.env_steps, "pool_rooms": args.pool, "seed": args.seed,
@@ -441,28 +454,23 @@ class HaisorTrainer(Trainer):
             raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round} and --pool ≥ 1")
         net_cfg = QNetConfig(hidden=128, part_hidden=32, gcn=name != "haisor-no-gcn")
         out = qnet_checkpoint(name, args.room, ctx.out)
-        n = cfg.pool_rooms + cfg.val_rooms
-        rooms = {source: ctx.scenes(source, args.room, AGENT_ROOMS_SEED, list(range(n)), f"{source} {args.room}s")
-                 for source in SOURCES}
-        pool = [s for source in SOURCES for s in rooms[source][: cfg.pool_rooms]]
-        val = [s for source in SOURCES for s in rooms[source][cfg.pool_rooms:]]
+        pool, val, details = self.rooms(args, ctx, cfg)
         demonstrator_args = args.demonstrator_arg
         if demonstrator_args is None:
             demonstrator_args = list(HEURISTIC_DEMONSTRATION) if args.demonstrator == "heuristic" else []
         demonstrator = make_agent(load_agent(args.demonstrator), parse_agent_args(demonstrator_args),
                                   "--demonstrator-arg")
         env_config = EnvConfig(manip="kinematic")
-        rationality = Rationality("A", bfloat16=native_bfloat16())
+        ctx.data.require_same(checkpoint_path(args.room, "A", args.checkpoints), "regressor A")
+        rationality = Rationality("A", args.checkpoints, bfloat16=native_bfloat16())
         files = TrainFiles(out)
         result = fit_configs(lambda: DQNLearner(pool, val, cfg, net_cfg, env_config, agent_cls.reward, demonstrator,
                                                 ctx.library, rationality, ctx.executor),
                              net_cfg, cfg, files=files, progress=ctx.progress, log=ctx.log)
         save_qnet(out, result.model, args.room, name, {"train_config": asdict(cfg)})
         best = result.best
-        data = {"sources": list(SOURCES), "seed": AGENT_ROOMS_SEED,
-                "demonstrator": {"agent": args.demonstrator, "settings": demonstrator_args},
-                "rooms": f"indices 0..{cfg.pool_rooms - 1} of each source ({len(pool)} rooms)",
-                "validation": f"indices {cfg.pool_rooms}..{n - 1} of each source ({len(val)} rooms)"}
+        data = ctx.data.entry(args.room, {"train": [s.id for s in pool], "val": [s.id for s in val]},
+                              demonstrator={"agent": args.demonstrator, "settings": demonstrator_args}, **details)
         metrics = {k: best[k] for k in best if k.startswith("val_")}
         manifest = ctx.record(out, args.seed, data, {"network": asdict(net_cfg), "training": asdict(cfg),
                                                       "reward": asdict(agent_cls.reward), "variant": name},
@@ -474,4 +482,39 @@ class HaisorTrainer(Trainer):
         print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
               f"recorded in {manifest}")
         return out
+
+    @staticmethod
+    def rooms(args, ctx: TrainContext, cfg: HaisorTrainConfig) -> tuple[list, list, dict]:
+        """The training pool and the validation rooms, with what the manifest says of them:
+        the generators' rooms (as the paper's) and the data's perturbed rooms, at the agents'
+        room seed. Designer data: ATISS, Sync2Gen and perturbed designer rooms. A stored
+        source: its generators' rooms on the floor plans of its train split (validation: of
+        its val split) and its perturbed train (val) rooms; never its test split."""
+        generators = {kind: generator_checkpoint(kind, args.room, args.generators) for kind in GENERATORS}
+        for kind, path in generators.items():
+            ctx.data.require_same(path, f"the {kind} generator")
+        if ctx.data.procedural:
+            specs = [f"{kind}:{args.generators}" if args.generators else kind for kind in GENERATORS]
+            specs.append("perturbed:designer")
+            n = cfg.pool_rooms + cfg.val_rooms
+            rooms = [ctx.scenes(spec, args.room, AGENT_ROOMS_SEED, list(range(n)), f"{spec} {args.room}s")
+                     for spec in specs]
+            pool = [s for made in rooms for s in made[:cfg.pool_rooms]]
+            val = [s for made in rooms for s in made[cfg.pool_rooms:]]
+            described = f"indices 0..{cfg.pool_rooms - 1} of each source; validation indices {cfg.pool_rooms}..{n - 1}"
+        else:
+            pool, val = [], []
+            for split, count, rooms in (("train", cfg.pool_rooms, pool), ("val", cfg.val_rooms, val)):
+                for kind, path in generators.items():
+                    spec = f"{kind}:{path}@{split}"
+                    rooms += ctx.scenes(spec, args.room, AGENT_ROOMS_SEED, list(range(count)),
+                                        f"{kind} {args.room}s ({split} floor plans)")
+                indices = ctx.data.indices(args.room, split, what="train haisor")[:count]
+                rooms += ctx.scenes(f"perturbed:{ctx.data.source_word}", args.room, AGENT_ROOMS_SEED, indices,
+                                    f"perturbed {split} {args.room}s")
+            specs = [*generators, f"perturbed:{ctx.data.source_word}"]
+            described = (f"{cfg.pool_rooms} rooms of each generator on the train split's floor plans and the first "
+                         f"{cfg.pool_rooms} train rooms perturbed; validation the same of the val split")
+        return pool, val, {"sources": specs, "seed": AGENT_ROOMS_SEED, "description": described,
+                           "generators": {kind: file_sha256(path) for kind, path in generators.items()}}
 
