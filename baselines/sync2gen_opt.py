@@ -3,6 +3,8 @@ translations, walked to with legal moves."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import torch
 from matplotlib.path import Path as PolygonPath
@@ -10,7 +12,7 @@ from torch.nn import functional as F
 
 from haisor_bench.agents.target import TargetLayoutAgent
 from haisor_bench.errors import InputError
-from haisor_bench.generators.learned import encode_scene, floor_image, generator_checkpoint
+from haisor_bench.generators.learned import encode_scene, floor_image
 from haisor_bench.generators.sync2gen import Sync2GenGenerator, Sync2GenTrainConfig
 from haisor_bench.raster.channels import WINDOW_HALF_EXTENT
 
@@ -47,6 +49,8 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         wall_weight: w_w, per m² of squared distance outside the floor.
         free_space_weight: w_f, per m² of the narrow-gap term.
         iterations: L-BFGS iterations at most.
+        checkpoint: a Sync2Gen checkpoint, or a folder of ``sync2gen-ROOM.pt`` files
+            (default: the shipped ones).
     """
 
     name = "sync2gen-opt"
@@ -54,23 +58,24 @@ class Sync2GenOptAgent(TargetLayoutAgent):
                    "0.1 m moves then walk to the optimised layout within the step budget")
 
     def __init__(self, prior_weight: float = 0.1, collision_weight: float = 100.0, wall_weight: float = 100.0,
-                 free_space_weight: float = 10.0, iterations: int = 100):
+                 free_space_weight: float = 10.0, iterations: int = 100, checkpoint: Path | None = None):
         if min(prior_weight, collision_weight, wall_weight, free_space_weight) < 0 or iterations < 1:
             raise InputError("agent 'sync2gen-opt': the weights must be ≥ 0 and iterations ≥ 1")
         self.prior_weight = prior_weight
         self.weights = (collision_weight, wall_weight, free_space_weight)
         self.iterations = iterations
+        self.checkpoint = checkpoint
         self._generator: Sync2GenGenerator | None = None
 
     def setup(self, rooms: tuple[str, ...]) -> None:
         """Load the Sync2Gen VAE of every room type before the first scene."""
-        self._generator = Sync2GenGenerator()
+        self._generator = Sync2GenGenerator(checkpoints=self.checkpoint)
         for room in rooms:
             self._generator.network(room)
 
     def checkpoints(self, rooms: tuple[str, ...]) -> list:
         """The VAE checkpoints it loads, whose hashes a run records."""
-        return [generator_checkpoint("sync2gen", room) for room in rooms]
+        return Sync2GenGenerator(checkpoints=self.checkpoint).checkpoint_files(rooms)
 
     def target_layout(self, env, rng: np.random.Generator) -> np.ndarray:
         return self.optimise(env)[0]
@@ -79,7 +84,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         """The optimised (x, z) of every object (the scene's own where L-BFGS diverges), and
         the objective E before and after."""
         if self._generator is None:
-            self._generator = Sync2GenGenerator(env.library)
+            self._generator = Sync2GenGenerator(env.library, self.checkpoint)
         net = self._generator.network(env.room)
         layout = env.geometry.layout
         room = encode_scene(env.scene)

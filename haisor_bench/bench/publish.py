@@ -28,6 +28,7 @@ from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_D
 from haisor_bench.metrics import table_metrics
 from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.training.data import dataset_key
 
 FEW_SCENES = 10
 """A cell with fewer scenes is marked: its interval says little."""
@@ -54,6 +55,8 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
+    runs = {run: json.loads((run / "config.json").read_text(encoding="utf-8")) for run in run_folders(paths)}
+    data = _data_of(runs, allow_mixed)
     out.mkdir(parents=True, exist_ok=True)
     table = cells(df)
     agents = ["input"] + [a for a in dict.fromkeys(df["agent"]) if a != "input"]
@@ -66,12 +69,11 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     figures = _bar_charts(table, agents, out / "figures")
     csv = out / "results.csv"
     df.to_csv(csv, index=False)
-    runs = {run: json.loads((run / "config.json").read_text(encoding="utf-8")) for run in run_folders(paths)}
 
     md = [f"# {title}", ""]
     if problems:
         md += ["**Mixed runs** (reported with --allow-mixed): " + "; ".join(problems), ""]
-    md += [_intro(df), ""]
+    md += [_intro(df), "", data, ""]
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
     notes = _agent_notes(runs)
@@ -160,6 +162,30 @@ def _failures(df: pd.DataFrame) -> str:
         scenes=("scene_id", "count"), failed=("status", lambda s: int((s == "failed").sum())),
         illegal_actions=("illegal_actions", lambda s: int(pd.to_numeric(s, errors="coerce").fillna(0).sum())))
     return _markdown(counts.reset_index(), ["generator", "room_type", "agent", "scenes", "failed", "illegal_actions"])
+
+
+def _data_of(runs: dict[Path, dict], allow_mixed: bool) -> str:
+    """What the runs' checkpoints were trained on, as the report's header says it. Runs
+    whose checkpoints come from different data are refused unless ``allow_mixed``."""
+    recorded = {run: config for run, config in runs.items() if "data" in config}
+    if not recorded:
+        return "What the models were trained on is not recorded: the runs predate that record."
+    keys = {run: frozenset(dataset_key(d) for d in config["data"].values()) for run, config in recorded.items()}
+    first = next(iter(recorded))
+    mixed = next((run for run in recorded if len(keys[run]) > 1), None)
+    other = next((run for run in recorded if keys[run] != keys[first]), None)
+    if mixed is not None or other is not None:
+        if not allow_mixed:
+            reason = (f"{mixed}: its checkpoints come from different data ({recorded[mixed]['trained_on']})"
+                      if mixed is not None else
+                      f"{first} has models trained on {recorded[first]['trained_on']}, {other} on "
+                      f"{recorded[other]['trained_on']}")
+            raise InputError(f"{reason}: a table compares models of one data set (--allow-mixed reports them anyway)")
+        return "**Mixed data** (reported with --allow-mixed): " + "; ".join(
+            f"`{run}` trained on {config['trained_on']}" for run, config in recorded.items())
+    missing = len(runs) - len(recorded)
+    return (f"Models trained on {recorded[first]['trained_on']}."
+            + (f" {missing} of the runs predate the record of their data." if missing else ""))
 
 
 def _agent_notes(runs: dict[Path, dict]) -> str:

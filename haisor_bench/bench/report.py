@@ -71,7 +71,8 @@ def _first_seen(rows):
     return lambda agent: order[agent]
 
 
-def write_report(rows: list[dict], path: Path, title: str) -> None:
+def write_report(rows: list[dict], path: Path, title: str, trained_on: str | None = None) -> None:
+    """A run's ``report.md``: its table, what its models were trained on and its failures."""
     scene_ids: dict[str, set] = {}
     for row in rows:
         scene_ids.setdefault(row["room_type"], set()).add(row["scene_id"])
@@ -81,7 +82,8 @@ def write_report(rows: list[dict], path: Path, title: str) -> None:
             f"Scenes: {scenes}; manipulation measured by: {manip}. Mean ± 95% confidence",
             "half-width (Student's t); movable manipulation averages the scenes that have movable",
             "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
-            "of the designer rooms than regressor A, which gives the agents' reward).", "", table1(rows), ""]
+            "of the training rooms than regressor A, which gives the agents' reward).", "",
+            *([f"Models trained on {trained_on}.", ""] if trained_on else []), table1(rows), ""]
     failures = failure_table(rows)
     if failures:
         text += ["Failed scenes (left out of the means; each row's `error` and the run's `errors/` say why):", "",

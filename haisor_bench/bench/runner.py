@@ -50,6 +50,7 @@ from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
 from haisor_bench.scene import scene_text
 from haisor_bench.scene.io import write_bytes_atomic, write_text_atomic
+from haisor_bench.training.data import checkpoint_dataset, trained_on
 from haisor_bench.training.state import torch_threads
 
 
@@ -117,12 +118,23 @@ class RunContext:
     def for_worker(arg: tuple[RunSpec, dict]) -> RunContext:
         return RunContext(*arg)
 
-    def checkpoints(self) -> dict[str, str]:
-        """SHA-256 of every checkpoint the run uses (the regressors' and the agent's), by file name."""
+    def checkpoint_paths(self) -> list[Path]:
+        """Every checkpoint the run uses: the scene source's (a learned generator's), the
+        regressors' and the agent's."""
         rooms = self.spec.task.rooms
         used = [self.accuracy] + ([self.reward_rationality] if self.spec.task.reward.rationality else [])
-        paths = [path for r in used for path in r.paths(rooms).values()] + agent_checkpoints(self.agent, rooms)
-        return {path.name: file_sha256(path) for path in paths}
+        source = getattr(self.source, "checkpoint_files", None)
+        return ((source(rooms) if callable(source) else []) + [path for r in used for path in r.paths(rooms).values()]
+                + agent_checkpoints(self.agent, rooms))
+
+    def checkpoints(self) -> dict[str, str]:
+        """SHA-256 of every checkpoint the run uses, by file name."""
+        return {path.name: file_sha256(path) for path in self.checkpoint_paths()}
+
+    def datasets(self) -> dict[str, dict | None]:
+        """The data every checkpoint the run uses was trained on (its manifest's record), by
+        file name."""
+        return {path.name: checkpoint_dataset(path) for path in self.checkpoint_paths()}
 
     def evaluate(self, scene, seed: int) -> dict:
         """The scene's metrics; one that is not a finite number (a diverged trial, a broken
@@ -271,11 +283,13 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
             if created and not any(out.iterdir()):
                 out.rmdir()
         else:  # the report of what is done
-            write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)")
+            write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)",
+                         trained_on=config["trained_on"])
         raise
     finally:
         bar.close()  # ends the bar's line, so that an error message starts its own
-    write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}")
+    write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}",
+                 trained_on=config["trained_on"])
     return out
 
 
@@ -328,6 +342,8 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "versions": _versions(),
         "machine": _machine(),
         "checkpoints": ctx.checkpoints(),
+        "data": ctx.datasets(),
+        "trained_on": trained_on(ctx.datasets()),
         **({"inputs_from": str(spec.inputs)} if spec.inputs is not None else {}),
         **({"agent_note": note} if (note := agent_note(ctx.agent)) else {}),
     }

@@ -124,6 +124,10 @@ def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume:
 
 def write_suite_report(suite: Suite, out: Path) -> None:
     text = [f"# Suite {suite.name}", ""]
+    described = {json.loads((d / "config.json").read_text(encoding="utf-8")).get("trained_on")
+                 for _, _, d in suite.runs(out) if (d / "config.json").is_file()} - {None}
+    if described:
+        text += [f"Models trained on {' / '.join(sorted(described))}.", ""]
     for task in suite.tasks:
         sources = [(run_dir, read_rows(run_dir)) for t, _, run_dir in suite.runs(out) if t.name == task.name]
         rooms = ", ".join(task.rooms)

@@ -382,3 +382,20 @@ def describe_dataset(dataset: dict | None) -> str:
            else "split by the SHA-256 of the room ids (80/10/10)")
     lists = [name for name in ("invalid_rooms", "blacklist") if dataset.get(f"{name}_sha256")]
     return f"{dataset['source']}: {counts}, {how}" + (f", with {' and '.join(lists)} lists" if lists else "")
+
+
+def checkpoint_dataset(path: str | Path) -> dict | None:
+    """The dataset the manifest beside a checkpoint records for it (None: no entry)."""
+    path = Path(path)
+    return dataset_of(read_manifest(path.parent).get(path.name))
+
+
+def trained_on(datasets: dict[str, dict | None]) -> str:
+    """What a run's checkpoints (file name → dataset) were trained on, in words: one
+    dataset, or each file's when they differ."""
+    keys = {dataset_key(d) for d in datasets.values()}
+    if not datasets:
+        return "no trained model"
+    if len(keys) == 1:
+        return describe_dataset(next(iter(datasets.values())))
+    return "mixed data: " + "; ".join(f"{name} on {describe_dataset(d)}" for name, d in sorted(datasets.items()))
