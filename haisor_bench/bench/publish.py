@@ -101,6 +101,29 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     return [report, page, csv, *figures]
 
 
+SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
+                "table3": "Table 3: ablations of HAISOR"}
+
+
+def write_suite_publication(paths, suite: str | None, out: Path | None, title: str | None = None,
+                            reference: str | None = None, allow_mixed: bool = False,
+                            second_tables: tuple[str, ...] = ()) -> list[Path]:
+    """``write_publication`` of the runs in ``paths`` as the suite ``suite`` (a name in
+    ``tasks/``, or None): its title, its agents' order, HAISOR as the reference."""
+    from haisor_bench.bench.results import load_results
+    from haisor_bench.bench.suites import load_suite
+
+    df = load_results(*paths)
+    if suite:
+        agents = load_suite(suite).agents
+        order = {agent: k for k, agent in enumerate(("input", *agents))}
+        df = df.iloc[sorted(range(len(df)), key=lambda k: order.get(df["agent"].iloc[k], len(order)))]
+        title = title or SUITE_TITLES.get(suite, suite)
+        reference = reference or ("haisor" if "haisor" in agents else None)
+    title = title or "Benchmark report: " + ", ".join(str(r) for r in paths)
+    return write_publication(df, paths, out, title, reference, allow_mixed, second_tables)
+
+
 def _intro(df: pd.DataFrame) -> str:
     manip = ", ".join(sorted(map(str, df["manip"].dropna().unique())))
     return (f"Mean [95% bootstrap interval] over the scenes of each cell; manipulation measured by {manip}; "

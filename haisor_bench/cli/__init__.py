@@ -16,8 +16,8 @@ from tqdm import tqdm
 
 from haisor_bench import __version__
 from haisor_bench.cli import (
-    agents_cmd, assets_cmd, export_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd, run_cmd, stats_cmd,
-    trace_cmd, train_cmd, validate_cmd,
+    agents_cmd, assets_cmd, export_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd,
+    reproduce_cmd, run_cmd, stats_cmd, trace_cmd, train_cmd, validate_cmd,
 )
 from haisor_bench.cli.common import examples
 from haisor_bench.errors import HaisorError, InputError
@@ -48,7 +48,10 @@ COMMANDS = [
      ["manip-trace scene.json --part dresser_0/link_1 --out trace.png"]),
     ("render", "draw scenes from above (or their 22-channel raster) as PNG", render_cmd,
      ["render scene.json --out scene.png", "render scene.json --channels --out raster.png"]),
-    ("train", "train a model the benchmark ships (rationality regressors, generators)", train_cmd,
+    ("reproduce", "the paper's protocol on one data set: split, train every model, Tables 1 and 3, reports",
+     reproduce_cmd, ["reproduce --data designer --budget tiny --out runs/reproduce-tiny",
+                     "reproduce --data 3dfront:front/ --budget small --out runs/front-small --ablations"]),
+    ("train", "train a model the benchmark ships (rationality regressors, generators, HAISOR)", train_cmd,
      ["train", "train haisor --room bedroom --out assets/checkpoints"]),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd,
      ["validate scenes/*.json"]),

@@ -5,13 +5,9 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from haisor_bench.bench.publish import write_publication
-from haisor_bench.bench.results import load_results
-from haisor_bench.bench.suites import available_suites, load_suite
+from haisor_bench.bench.publish import write_suite_publication
+from haisor_bench.bench.suites import available_suites
 from haisor_bench.metrics import second_tables
-
-SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
-                "table3": "Table 3: ablations of HAISOR"}
 
 
 def configure(parser) -> None:
@@ -25,7 +21,8 @@ def configure(parser) -> None:
                         help="the agent every other is compared with, scene by scene (default: the last "
                              "agent, or haisor in a suite)")
     parser.add_argument("--allow-mixed", action="store_true",
-                        help="report runs that differ in scenes, step budget or manipulation fidelity, saying so")
+                        help="report runs that differ in scenes, step budget, manipulation fidelity or the data "
+                             "their models were trained on, saying so")
     parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
     parser.add_argument("--metrics", action="append", choices=second_tables(), default=[],
                         help="add a second table: another benchmark's scene metrics, or doors and windows; "
@@ -33,20 +30,13 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
-    df = load_results(*args.runs)
-    title, reference = args.title, args.reference
-    if args.suite:
-        suite = load_suite(args.suite)
-        order = {agent: k for k, agent in enumerate(("input", *suite.agents))}
-        df = df.iloc[sorted(range(len(df)), key=lambda k: order.get(df["agent"].iloc[k], len(order)))]
-        title = title or SUITE_TITLES.get(args.suite, args.suite)
-        reference = reference or ("haisor" if "haisor" in suite.agents else None)
-    title = title or "Benchmark report: " + ", ".join(str(r) for r in args.runs)
+    options = dict(title=args.title, reference=args.reference, allow_mixed=args.allow_mixed,
+                   second_tables=tuple(args.metrics))
     if args.out is not None:
-        written = write_publication(df, args.runs, args.out, title, reference, args.allow_mixed, tuple(args.metrics))
+        written = write_suite_publication(args.runs, args.suite, args.out, **options)
         print("wrote " + ", ".join(str(p) for p in written[:3]) + f" and {len(written) - 3} figures")
         return 0
     with tempfile.TemporaryDirectory() as folder:
-        write_publication(df, args.runs, Path(folder), title, reference, args.allow_mixed, tuple(args.metrics))
+        write_suite_publication(args.runs, args.suite, Path(folder), **options)
         print((Path(folder) / "report.md").read_text(encoding="utf-8"))
     return 0
