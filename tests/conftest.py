@@ -100,3 +100,30 @@ def make_scene(floor, objects, room_type="bedroom", scene_id="test"):
 
 RECT = [(0, 0), (4, 0), (4, 3), (0, 3)]
 L_SHAPE = [(0, 0), (5, 0), (5, 2), (2, 2), (2, 4), (0, 4)]
+
+
+FRONT_SEED = 5150
+"""The designer seed of the tests' 3D-FRONT-format corpus: no model trains or is measured on it."""
+
+
+def make_front_corpus(folder: Path, rooms_per_type: int, seed: int = FRONT_SEED) -> Path:
+    """Designer rooms written as 3D-FRONT houses (``export --format 3dfront``) and imported
+    again (``import-3dfront``): a corpus in the data set's own layout; returns the folder of
+    the imported rooms (``--data 3dfront:DIR``)."""
+    for room in ("bedroom", "livingroom"):
+        done = cli("gen", "--gen", "designer", "--room", room, "-n", rooms_per_type, "--seed", seed,
+                   "--out", folder / "scenes")
+        assert done.returncode == 0, done.stderr
+    done = cli("export", folder / "scenes", "--format", "3dfront", "--out", folder / "raw")
+    assert done.returncode == 0, done.stderr
+    raw = folder / "raw"
+    done = cli("import-3dfront", raw / "3D-FRONT", "--future-dir", raw / "3D-FUTURE-model",
+               "--model-info", raw / "3D-FUTURE-model" / "model_info.json", "--out", folder / "front")
+    assert done.returncode == 0, done.stderr
+    return folder / "front"
+
+
+@pytest.fixture(scope="session")
+def front_corpus(tmp_path_factory) -> Path:
+    """40 bedrooms and 40 living rooms in 3D-FRONT's layout, imported."""
+    return make_front_corpus(tmp_path_factory.mktemp("front-corpus"), 40)

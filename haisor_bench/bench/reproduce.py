@@ -232,10 +232,11 @@ class Reproduction:
             if self.budget.rooms is not None and split.total > self.budget.rooms:
                 split = _cut(split, self.budget.rooms)
             lines.append(split.summary(self.settings.source))
-            short = [f"{split.count(name)} {name}" for name in SPLITS if split.count(name) < self.budget.needs[name]]
-            if short:
-                raise InputError(f"{self.settings.source}: {plural(room)}: {', '.join(short)} rooms, the {self.budget.name} "
-                                 f"budget needs {', '.join(f'{n} {s}' for s, n in self.budget.needs.items())}")
+            if any(split.count(name) < self.budget.needs[name] for name in SPLITS):
+                has = ", ".join(f"{split.count(name)} {name}" for name in SPLITS)
+                needs = ", ".join(f"{self.budget.needs[name]} {name}" for name in SPLITS)
+                raise InputError(f"{self.settings.source} has {has} {plural(room)}; the {self.budget.name} budget "
+                                 f"needs at least {needs}")
             splits.append(split)
         write_split_file(self.split_file, splits)
         write_text_atomic(self.out / "split.txt", "\n".join(lines) + "\n")
