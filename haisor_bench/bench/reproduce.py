@@ -89,12 +89,11 @@ BUDGETS = {
                 "sync2gen-opt": {"iterations": 5}}),
     "small": Budget(
         "small", rooms=200, needs={"train": 100, "val": 5, "test": 10},
-        rationality={"scenes": 80, "epochs": 15, "copies": 8, "held-out": 20},
-        generators={"scenes": 200, "epochs": 60, "stats-rooms": 20},
-        haisor={"env-steps": 6000, "pool": 30, "set": {"steps_per_round": 500, "updates_per_round": 150,
-                                                       "val_rooms": 4, "imitation_steps": 2000,
-                                                       "epsilon_steps": 3000}},
-        table_scenes={"table1": 10, "table3": 10}, env={"steps": 80, "manip": "physics"}),
+        rationality={"scenes": 80, "epochs": 40, "copies": 16, "held-out": 20},
+        generators={"scenes": 200, "epochs": 2000, "stats-rooms": 20},
+        haisor={"env-steps": 20000, "pool": 50, "set": {"val_rooms": 4, "imitation_steps": 6000,
+                                                        "epsilon_steps": 10000}},
+        table_scenes={"table1": 20, "table3": 20}, env={"steps": 80, "manip": "physics"}),
     "paper": Budget(
         "paper", rooms=None, needs={"train": 1000, "val": 20, "test": 50},
         rationality={}, generators={}, haisor={"set": {"threads": 1}},
@@ -156,7 +155,8 @@ class Reproduction:
         return record
 
     def _settings(self) -> dict:
-        return {"data": asdict(self.settings), "budget": self.budget.name, "ablations": self.ablations}
+        """What a folder's reproduction is of (``--ablations`` may be added to it later)."""
+        return {"data": asdict(self.settings), "budget": self.budget.name}
 
     def _done(self, step: Step, record: dict) -> bool:
         kept = record["steps"].get(step.name)
@@ -251,6 +251,8 @@ class Reproduction:
         data's and ``upstream`` (the folders of the models it builds on)."""
         budget = {"rationality": self.budget.rationality, "haisor": self.budget.haisor}.get(
             model, self.budget.generators)
+        if named.get("--variant") == "no-il":  # it imitates nothing, whatever the budget's imitation
+            budget = {**budget, "set": {k: v for k, v in budget.get("set", {}).items() if k != "imitation_steps"}}
         label = " ".join(["train", model, "--room", room, *(f"{k} {v}" for k, v in named.items())])
         argv = ["--room", room, *[x for kv in named.items() for x in kv], *upstream, *_flags(budget),
                 *self._data_options(), "--out", str(self.checkpoints), "--workers", str(self.workers),

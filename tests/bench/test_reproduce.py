@@ -26,7 +26,7 @@ def _reproduce(data, out, *extra):
 @pytest.fixture(scope="module")
 def designer_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce") / "designer"
-    done = _reproduce("designer", out)
+    done = _reproduce("designer", out, "--ablations")
     assert done.returncode == 0, done.stderr[-3000:]
     return out
 
@@ -43,23 +43,29 @@ def _steps(out):
     return json.loads((out / "reproduce.json").read_text())["steps"]
 
 
-def test_designer_rooms_end_to_end(designer_run):
-    report = (designer_run / "reports" / "table1" / "report.md").read_text()
-    assert "Models trained on designer rooms." in report
-    assert report.count("| Original (input) |") == 2  # one table per generator
+def test_designer_rooms_end_to_end_with_the_ablations(designer_run):
+    reports = {name: (designer_run / "reports" / name / "report.md").read_text() for name in ("table1", "table3")}
+    assert all("Models trained on designer rooms." in text for text in reports.values())
+    assert reports["table1"].count("| Original (input) |") == 2  # one table per generator
+    assert "| haisor-no-rationality |" in reports["table3"] and "| haisor-pure-mcts |" in reports["table3"]
     steps = _steps(designer_run)
+    rooms = ("bedroom", "livingroom")
+    variants = ["", " --variant no-il", " --variant no-gcn", " --variant no-free-space", " --variant no-manipulation",
+                " --variant no-collision", " --variant no-rationality"]
     assert [name for name in steps if name.startswith("train")] == [
-        f"train {model} --room {room}{half}" for model, halves in (("rationality", (" --half A", " --half B")),)
-        for room in ("bedroom", "livingroom") for half in halves] + [
-        f"train {kind} --room {room}" for room in ("bedroom", "livingroom") for kind in ("atiss", "sync2gen")] + [
-        f"train haisor --room {room}" for room in ("bedroom", "livingroom")]
+        f"train rationality --room {room} --half {half}" for room in rooms for half in "AB"] + [
+        f"train {kind} --room {room}" for room in rooms for kind in ("atiss", "sync2gen")] + [
+        f"train haisor --room {room}{variant}" for room in rooms for variant in variants]
+    assert [name for name in steps if not name.startswith("train")] == [
+        "split", "suite table1", "report table1", "suite table3", "report table3"]
     manifest = read_manifest(designer_run / "checkpoints")
-    assert len(manifest) == 10 and all(dataset_of(e) == {"source": "designer"} for e in manifest.values())
-    # Every stage is done: started again, each is skipped and the report is as it was.
-    again = _reproduce("designer", designer_run)
+    assert len(manifest) == 22 and all(dataset_of(e) == {"source": "designer"} for e in manifest.values())
+    assert manifest["haisor-no-il-bedroom.pt"]["config"]["training"]["imitation_steps"] == 0
+    # Every stage is done: started again, each is skipped and the reports are as they were.
+    again = _reproduce("designer", designer_run, "--ablations")
     assert again.returncode == 0, again.stderr
     assert again.stderr.count("done, skipped") == len(steps)
-    assert (designer_run / "reports" / "table1" / "report.md").read_text() == report
+    assert (designer_run / "reports" / "table1" / "report.md").read_text() == reports["table1"]
 
 
 def test_a_3dfront_corpus_end_to_end(front_run, front_corpus):

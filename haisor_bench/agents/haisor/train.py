@@ -452,6 +452,8 @@ class HaisorTrainer(Trainer):
         cfg = dataclass_from_mapping(HaisorTrainConfig, fields, "train haisor --set")
         if cfg.env_steps < cfg.steps_per_round or cfg.pool_rooms < 1:
             raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round} and --pool ≥ 1")
+        if name == "haisor-no-il" and cfg.imitation_steps:
+            raise InputError("train haisor --variant no-il trains without imitation: leave out --set imitation_steps")
         net_cfg = QNetConfig(hidden=128, part_hidden=32, gcn=name != "haisor-no-gcn")
         out = qnet_checkpoint(name, args.room, ctx.out)
         pool, val, details = self.rooms(args, ctx, cfg)
