@@ -33,6 +33,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
+from haisor_bench.bench.executors import make_executor
 from haisor_bench.bench.publish import write_suite_publication
 from haisor_bench.bench.runner import read_rows
 from haisor_bench.bench.suites import load_suite, run_suite
@@ -43,9 +44,7 @@ from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.io import write_text_atomic
-from haisor_bench.training.data import (
-    SPLITS, DataSettings, TrainingData, plural, split_rooms, write_split_file,
-)
+from haisor_bench.training.data import SPLITS, DataSettings, Split, TrainingData, plural, write_split_file
 
 RECORD = "reproduce.json"
 RECORD_FORMAT = "haisor-reproduce/1"
@@ -204,12 +203,11 @@ class Reproduction:
                                           lambda upstream=upstream: self._data_files() + upstream,
                                           ["--generators", str(self.checkpoints), "--checkpoints",
                                            str(self.checkpoints)]))
-        suites = ["table1"] + (["table3"] if self.ablations else [])
         trained = [p for step in out for p in step.outputs if p.suffix == ".pt"]
-        for name in suites:
-            suite = self._suite_step(name, trained)
-            out += [suite, self._report_step(name, suite.outputs)]
-        return out
+        variant_files = [p for p in trained if any(p.name.startswith(f"haisor-{v}-") for v in TABLE3_TRAINED)]
+        suites = [self._suite_step("table1", [p for p in trained if p not in variant_files])]
+        suites += [self._suite_step("table3", trained)] if self.ablations else []
+        return out + suites + [self._report_step(suite) for suite in suites]
 
     def _data_files(self) -> list[Path]:
         return [] if self.settings.procedural else [self.split_file]
@@ -279,8 +277,6 @@ class Reproduction:
         folder = self.out / name
 
         def run() -> None:
-            from haisor_bench.bench.executors import make_executor
-
             executor = make_executor(self.backend, self.workers, self.address)
             run_suite(suite, folder, executor, resume=(folder / "suite.json").exists(), show_progress=self.progress,
                       command=self.command, checkpoints=str(self.checkpoints))
@@ -291,17 +287,17 @@ class Reproduction:
         return Step(name, f"suite {name}", {"suite": suite.to_dict()}, lambda: self._data_files() + trained,
                     [d / "results.jsonl" for _, _, d in suite.runs(folder)], run)
 
-    def _report_step(self, name: str, results: list[Path]) -> Step:
+    def _report_step(self, suite: Step) -> Step:
+        """The report of a suite's step, from the results it wrote."""
+        name = suite.stage
         folder = self.out / "reports" / name
-        return Step("reports", f"report {name}", {"suite": name}, lambda: results,
+        return Step("reports", f"report {name}", {"suite": name}, lambda: suite.outputs,
                     [folder / "report.md", folder / "results.csv"],
                     lambda: write_suite_publication([self.out / name], name, folder))
 
 
-def _cut(split, rooms: int):
+def _cut(split: Split, rooms: int) -> Split:
     """The split with at most ``rooms`` rooms, each split keeping its share (its first rooms)."""
-    from haisor_bench.training.data import Split
-
     keep = {name: math.ceil(split.count(name) * rooms / split.total) for name in SPLITS}
     while sum(keep.values()) > rooms:
         keep[max(keep, key=keep.get)] -= 1

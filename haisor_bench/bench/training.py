@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import sys
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
@@ -75,17 +76,10 @@ def train_model(name: str, argv: list[str], command: list[str] | None = None, pr
     def scenes(spec, room, seed, indices, desc):
         return make_scenes(spec, room, seed, indices, library, executor, desc, progress=progress)
 
+    log = log or (lambda line: print(line, file=sys.stderr))
     settings = DataSettings.from_options(options.data, options.splits, options.invalid_rooms, options.blacklist)
-    extra = {} if log is None else {"log": log}
     ctx = TrainContext(out=options.out, library=library, scenes=scenes,
                        command=shlex.join(command or ["python", "-m", "haisor_bench", "train", name, *argv]),
-                       data=TrainingData(settings, make_source(settings.source, library), ROOM_TYPES, scenes,
-                                         log=log or _stderr),
-                       executor=executor, progress=progress, **extra)
+                       data=TrainingData(settings, make_source(settings.source, library), ROOM_TYPES, scenes, log=log),
+                       executor=executor, progress=progress, log=log)
     return trainer.run(options, ctx)
-
-
-def _stderr(line: str) -> None:
-    import sys
-
-    print(line, file=sys.stderr)

@@ -37,7 +37,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from haisor_bench.errors import InputError
-from haisor_bench.manifest import read_manifest
+from haisor_bench.manifest import file_sha256, read_manifest
+from haisor_bench.training.heldout import refuse_test_split
 
 SPLITS = ("train", "val", "test")
 SPLIT_SHARES = (0.8, 0.1, 0.1)
@@ -237,10 +238,6 @@ def ids_sha256(ids: Iterable[str]) -> str:
     return hashlib.sha256("".join(f"{i}\n" for i in sorted(ids)).encode("utf-8")).hexdigest()
 
 
-def file_sha256(path: str | Path | None) -> str | None:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
-
-
 class TrainingData:
     """The data of a training: its source and, for a stored source, each room type's split.
 
@@ -280,7 +277,7 @@ class TrainingData:
         if room_type not in self._splits:
             split = split_rooms(self.source.stored_rooms(room_type), room_type, self.settings)
             if split.total == 0:
-                raise InputError(f"{self.source_word}: has no {room_type} rooms"
+                raise InputError(f"{self.source_word} has no {room_type} rooms"
                                  + (f" ({split.summary(self.source_word)})" if split.skipped else ""))
             self._splits[room_type] = split
             self.log(split.summary(self.source_word))
@@ -289,9 +286,8 @@ class TrainingData:
     def indices(self, room_type: str, name: str, needs: int = 1, what: str = "training",
                 select: Callable[[str], bool] | None = None) -> list[int]:
         """Source indices of the split ``name``'s rooms (those whose id ``select`` keeps); at
-        least ``needs`` of them, or one line naming how many there are. The test split is
-        refused to every training but its measurement (``name="test"`` with ``what`` saying
-        so is the one use)."""
+        least ``needs`` of them, or one line naming how many there are. A training reaches
+        the test split only through ``test_rooms``, its measurement."""
         if name not in SPLITS:
             raise ValueError(f"unknown split {name!r}")
         split = self.split(room_type)
@@ -304,8 +300,7 @@ class TrainingData:
     def rooms(self, room_type: str, name: str, limit: int | None = None, needs: int = 1, what: str = "training",
               select: Callable[[str], bool] | None = None) -> list:
         """The first ``limit`` rooms of a train or val split (``indices``), as scenes."""
-        if name == "test":
-            raise InputError(f"{what}: the test split of {self.source_word} is held out; no training takes its rooms")
+        refuse_test_split(name, self.source_word, what)
         chosen = self.indices(room_type, name, needs, what, select)[:limit]
         return self.scenes(self.source_word, room_type, 0, chosen, f"{self.source_word} {plural(room_type)} ({name})")
 
@@ -327,7 +322,7 @@ class TrainingData:
         counts = {room_type: self.split(room_type).total for room_type in room_types if self._has(room_type)}
         return {"source": self.source_word, "rooms_sha256": ids_sha256(every), "rooms": counts,
                 "split": "file" if self.settings.splits else "hash",
-                **{f"{k}_sha256": file_sha256(v) for k, v in self.settings.files().items()}}
+                **{f"{k}_sha256": file_sha256(v) if v else None for k, v in self.settings.files().items()}}
 
     def entry(self, room_type: str, parts: dict[str, Sequence[str]], **details) -> dict:
         """A manifest entry's ``data``: the dataset, the settings, and for each part of the

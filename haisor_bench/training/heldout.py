@@ -1,5 +1,6 @@
-"""The seeds of the rooms the shipped models are measured on, in one place: no training
-may use them, and every quality figure of a manifest comes from them."""
+"""What no training may learn from, in one place: the designer seeds the shipped models are
+measured on (every quality figure of a manifest comes from them) and, for a source of stored
+rooms, its test split (``training.data``)."""
 
 from __future__ import annotations
 
@@ -25,3 +26,10 @@ def refuse_held_out(seed: int, what: str = "training") -> None:
     if seed in HELD_OUT_SEEDS:
         raise InputError(f"{what}: seed {seed} is held out for measuring the models "
                          f"({', '.join(map(str, HELD_OUT_SEEDS))}); choose another --seed")
+
+
+def refuse_test_split(split: str, source: str, what: str = "training") -> None:
+    """A stored source's test split is what its models are measured on and its tables are
+    generated on: no training takes its rooms."""
+    if split == "test":
+        raise InputError(f"{what}: the test split of {source} is held out; no training takes its rooms")

@@ -57,7 +57,7 @@ def test_designer_rooms_end_to_end_with_the_ablations(designer_run):
         f"train {kind} --room {room}" for room in rooms for kind in ("atiss", "sync2gen")] + [
         f"train haisor --room {room}{variant}" for room in rooms for variant in variants]
     assert [name for name in steps if not name.startswith("train")] == [
-        "split", "suite table1", "report table1", "suite table3", "report table3"]
+        "split", "suite table1", "suite table3", "report table1", "report table3"]
     manifest = read_manifest(designer_run / "checkpoints")
     assert len(manifest) == 22 and all(dataset_of(e) == {"source": "designer"} for e in manifest.values())
     assert manifest["haisor-no-il-bedroom.pt"]["config"]["training"]["imitation_steps"] == 0
@@ -162,3 +162,27 @@ def test_killed_at_random_moments_it_ends_as_an_uninterrupted_run(front_corpus, 
             pd.testing.assert_frame_equal(a, b)
         else:
             assert _tables(ours, out) == _tables(theirs, front_run)
+
+
+def test_a_generator_reads_its_floor_plans_from_its_data(front_run, front_corpus, tmp_path):
+    # The generator's manifest entry names its data; a split of it gives the floor plans.
+    done = cli("gen", "--gen", f"atiss:{front_run / 'checkpoints'}@train", "--room", "bedroom", "-n", "2",
+               "--out", tmp_path / "train")
+    assert done.returncode == 0, done.stderr
+    split = read_split_file(front_run / "split.csv")
+    train = [load_scene(front_corpus / f"{room_id}.json") for room_id, name in split.items()
+             if name == "train" and "Bedroom" in room_id][:2]
+    made = sorted(map(load_scene, (tmp_path / "train").glob("*.json")), key=lambda s: s.id)
+    assert [np.allclose(s.room.floor, t.room.floor, atol=1e-4) for s, t in zip(made, train)] == [True, True]
+    # A room type its data has lost is one line.
+    bedrooms_only = tmp_path / "bedrooms"
+    bedrooms_only.mkdir()
+    for path in front_corpus.glob("*Bedroom*.json"):
+        shutil.copy(path, bedrooms_only)
+    checkpoints = tmp_path / "checkpoints"
+    shutil.copytree(front_run / "checkpoints", checkpoints)
+    manifest = json.loads((checkpoints / "manifest.json").read_text())
+    manifest["atiss-livingroom.pt"]["data"]["settings"]["source"] = f"3dfront:{bedrooms_only}"
+    (checkpoints / "manifest.json").write_text(json.dumps(manifest))
+    done = cli("gen", "--gen", f"atiss:{checkpoints}", "--room", "livingroom", "-n", "1", "--out", tmp_path / "l")
+    assert done.returncode == 2 and "has no livingroom rooms" in done.stderr
