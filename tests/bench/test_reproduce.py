@@ -71,6 +71,8 @@ def test_designer_rooms_end_to_end_with_the_ablations(designer_run):
 def test_a_3dfront_corpus_end_to_end(front_run, front_corpus):
     report = (front_run / "reports" / "table1" / "report.md").read_text()
     assert f"Models trained on 3dfront:{front_corpus}: 40 bedrooms, 40 living rooms, split by file" in report
+    for own in (front_run / "table1" / "report.md", front_run / "table1" / "atiss-bedroom" / "sa" / "report.md"):
+        assert f"Models trained on 3dfront:{front_corpus}: 40 bedrooms" in own.read_text()  # the suite's, a run's
     split = read_split_file(front_run / "split.csv")
     assert len(split) == 80 and set(split.values()) == {"train", "val", "test"}
     manifest = read_manifest(front_run / "checkpoints")
