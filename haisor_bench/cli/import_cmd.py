@@ -27,7 +27,8 @@ def configure(parser) -> None:
                              "each room came from, and every room left out with its reason)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the furniture retrieval (default: 0)")
     parser.add_argument("--boxes", action="store_true",
-                        help="keep plain boxes instead of furnishing them with library models")
+                        help="keep plain boxes instead of furnishing them with library models by retrieval (an "
+                             "object whose model id is a library model's, as in an export, keeps that model)")
     parser.add_argument("--filters", choices=("atiss", "none"), default="atiss",
                         help="atiss: leave out the rooms ATISS's data preparation leaves out, each counted with its "
                              "reason; none: keep every room with a floor and furniture, leaving out only what cannot "

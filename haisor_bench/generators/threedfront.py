@@ -196,6 +196,10 @@ def import_house(path: Path, future_dir: Path, model_info: dict[str, str], retri
         except _Skip as skip:
             report.skipped.append((name, str(skip)))
             continue
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError) as exc:  # arrays of the wrong shape
+            report.skipped.append((name, "malformed room"))
+            report.warnings.append(f"{name}: skipped, malformed ({type(exc).__name__}: {exc})")
+            continue
         if seen_rooms is not None:
             seen_rooms.add(instance)
         rng = np.random.default_rng([seed, room_index, _stable_hash(house_id)])

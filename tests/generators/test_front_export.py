@@ -138,3 +138,14 @@ def test_atiss_lists_and_limits(rooms, library, tmp_path):
         assert f"1 {reason}" in done.stdout, done.stdout
     done = _import(tmp_path / "front", tmp_path / "none", "--filters", "none", "--blacklist", blacklist)
     assert done.returncode == 2 and "leave out --filters none" in done.stderr
+
+
+def test_a_malformed_room_is_counted_not_fatal(rooms, library, tmp_path):
+    export_3dfront(rooms[:2], tmp_path / "front", library)
+    house = next((tmp_path / "front" / "3D-FRONT").glob("*.json"))
+    data = json.loads(house.read_text())
+    data["mesh"][0]["xyz"] = data["mesh"][0]["xyz"][:-1]  # no longer (x, y, z) triples
+    house.write_text(json.dumps(data))
+    done = _import(tmp_path / "front", tmp_path / "out")
+    assert done.returncode == 0, done.stderr
+    assert "imported 1 rooms from 2 houses, skipped 1: 1 malformed room" in done.stdout
