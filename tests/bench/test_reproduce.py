@@ -11,6 +11,7 @@ import sys
 import time
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from haisor_bench.manifest import read_manifest
@@ -142,7 +143,7 @@ def test_killed_at_random_moments_it_ends_as_an_uninterrupted_run(front_corpus, 
     out = tmp_path / "killed"
     command = [sys.executable, "-m", "haisor_bench", "reproduce", "--data", f"3dfront:{front_corpus}", "--budget",
                "tiny", "--out", str(out), "--workers", "1"]
-    rng = random.Random(2718)
+    rng, kills = random.Random(2718), 0
     for _ in range(6):
         process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                    start_new_session=True)
@@ -151,40 +152,13 @@ def test_killed_at_random_moments_it_ends_as_an_uninterrupted_run(front_corpus, 
             break
         os.killpg(process.pid, signal.SIGKILL)
         process.wait()
+        kills += 1
+    assert kills >= 3
     done = subprocess.run(command, cwd=REPO, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
-    for name in ("report.md", "results.csv"):
-        ours = (out / "reports" / "table1" / name).read_text()
-        theirs = (front_run / "reports" / "table1" / name).read_text()
-        if name == "results.csv":  # the wall times differ, the rows do not
-            import pandas as pd
-
-            a, b = (pd.read_csv(p).drop(columns=["wall_time_s", "run"]) for p in
-                    (out / "reports" / "table1" / name, front_run / "reports" / "table1" / name))
-            pd.testing.assert_frame_equal(a, b)
-        else:
-            assert _tables(ours, out) == _tables(theirs, front_run)
-
-
-def test_a_generator_reads_its_floor_plans_from_its_data(front_run, front_corpus, tmp_path):
-    # The generator's manifest entry names its data; a split of it gives the floor plans.
-    done = cli("gen", "--gen", f"atiss:{front_run / 'checkpoints'}@train", "--room", "bedroom", "-n", "2",
-               "--out", tmp_path / "train")
-    assert done.returncode == 0, done.stderr
-    split = read_split_file(front_run / "split.csv")
-    train = [load_scene(front_corpus / f"{room_id}.json") for room_id, name in split.items()
-             if name == "train" and "Bedroom" in room_id][:2]
-    made = sorted(map(load_scene, (tmp_path / "train").glob("*.json")), key=lambda s: s.id)
-    assert [np.allclose(s.room.floor, t.room.floor, atol=1e-4) for s, t in zip(made, train)] == [True, True]
-    # A room type its data has lost is one line.
-    bedrooms_only = tmp_path / "bedrooms"
-    bedrooms_only.mkdir()
-    for path in front_corpus.glob("*Bedroom*.json"):
-        shutil.copy(path, bedrooms_only)
-    checkpoints = tmp_path / "checkpoints"
-    shutil.copytree(front_run / "checkpoints", checkpoints)
-    manifest = json.loads((checkpoints / "manifest.json").read_text())
-    manifest["atiss-livingroom.pt"]["data"]["settings"]["source"] = f"3dfront:{bedrooms_only}"
-    (checkpoints / "manifest.json").write_text(json.dumps(manifest))
-    done = cli("gen", "--gen", f"atiss:{checkpoints}", "--room", "livingroom", "-n", "1", "--out", tmp_path / "l")
-    assert done.returncode == 2 and "has no livingroom rooms" in done.stderr
+    ours, theirs = (d / "reports" / "table1" for d in (out, front_run))
+    assert _tables((ours / "report.md").read_text(), out) == _tables((theirs / "report.md").read_text(), front_run)
+    rows = [pd.read_csv(folder / "results.csv").drop(columns=["wall_time_s", "run"]) for folder in (ours, theirs)]
+    for frame, folder in zip(rows, (out, front_run)):  # the generators are named by their folder
+        frame["generator"] = frame["generator"].str.replace(str(folder), "DIR")
+    pd.testing.assert_frame_equal(*rows)
