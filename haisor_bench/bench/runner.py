@@ -331,6 +331,7 @@ def _previous_config(out: Path) -> dict:
 
 def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
     library = ctx.library
+    datasets = ctx.datasets()
     return {
         "task": replace(spec.task, agent=ctx.settings).to_dict(),  # the agent's settings as typed
         "agent": spec.agent,
@@ -342,8 +343,8 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "versions": _versions(),
         "machine": _machine(),
         "checkpoints": ctx.checkpoints(),
-        "data": ctx.datasets(),
-        "trained_on": trained_on(ctx.datasets()),
+        "data": datasets,
+        "trained_on": trained_on(datasets),
         **({"inputs_from": str(spec.inputs)} if spec.inputs is not None else {}),
         **({"agent_note": note} if (note := agent_note(ctx.agent)) else {}),
     }

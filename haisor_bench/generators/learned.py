@@ -381,18 +381,18 @@ class LearnedGeneratorTrainer(Trainer):
         n = len(reference)
         generated = ctx.scenes(f"{kind}:{out}", args.room, HELD_OUT_SEED, list(range(n)), f"{kind} rooms")
         stats = compare(generated, reference, ctx.library)
-        against = "designer" if ctx.data.procedural else "test_rooms"
+        against, short, described = (("designer", "designer", "designer rooms") if ctx.data.procedural
+                                      else ("test_rooms", "test", "its test rooms"))
         metrics = {"best_val_loss": result.best["val_loss"], "kl_category": stats["kl_category"],
                    "generated": stats["generated"], against: stats["reference"]}
         manifest = ctx.record(out, args.seed, data, asdict(cfg), result, metrics)
         files.state.unlink(missing_ok=True)
         g, r = stats["generated"], stats["reference"]
-        print(f"{kind} {args.room}s against {against.replace('_', ' ').replace('designer', 'designer rooms')} "
-              f"({n} each): category KL {stats['kl_category']:.3f}; "
+        print(f"{kind} {args.room}s against {described} ({n} each): category KL {stats['kl_category']:.3f}; "
               f"distinct {g['distinct_rooms']}/{n}; furnished {g['furnished_share']:.0%}; "
               + (f"with a bed {g['bedrooms_with_bed']:.0%}; " if g["bedrooms_with_bed"] is not None else "")
-              + f"collision {g['collision']:.2f} ({against.split('_')[0]} {r['collision']:.2f}); free space "
-              f"{g['free_space']:.2f} ({r['free_space']:.2f}); manipulation {_fmt(g['movable_manipulation'])} "
+              + f"collision {g['collision']:.2f} ({short} {r['collision']:.2f}); free space {g['free_space']:.2f} "
+              f"({r['free_space']:.2f}); manipulation {_fmt(g['movable_manipulation'])} "
               f"({_fmt(r['movable_manipulation'])})")
         print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB), {files.curves}, {files.history}; "
               f"recorded in {manifest}")

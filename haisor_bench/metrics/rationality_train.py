@@ -201,7 +201,8 @@ class RationalityTrainer(Trainer):
                               "type on its half of the rooms of --data (designer rooms by default).")
         parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="the room type the regressor scores")
         parser.add_argument("--half", required=True, choices=HALVES,
-                            help="A: even-numbered source rooms (the reward); B: odd-numbered (the metric)")
+                            help="A: even-numbered designer rooms, or stored rooms of even id parity (the reward); "
+                                 "B: the odd ones (the metric)")
         parser.add_argument("--scenes", type=int, default=1000,
                             help="source rooms of the half (a stored source's: at most; default: 1000)")
         parser.add_argument("--epochs", type=int, default=TrainConfig.epochs, help="at most (default: %(default)s)")
@@ -228,7 +229,10 @@ class RationalityTrainer(Trainer):
 
         offset = HALVES.index(args.half)
         rooms, val_rooms, held_out_rooms, details = self.rooms(args, ctx)
-        layouts = lambda scenes: [Layout(scene, ctx.library.parts) for scene in scenes]  # noqa: E731
+
+        def layouts(scenes) -> list[Layout]:
+            return [Layout(scene, ctx.library.parts) for scene in scenes]
+
         train = PerturbedRooms(layouts(rooms), args.room, args.res)
         val = PerturbedRooms(layouts(val_rooms), args.room, args.res)
         files = TrainFiles(out)

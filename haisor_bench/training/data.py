@@ -260,6 +260,7 @@ class TrainingData:
         self.settings, self.source, self.room_types, self.scenes, self.log = settings, source, tuple(room_types), \
             scenes, log
         self._splits: dict[str, Split] = {}
+        self._dataset: dict | None = None
 
     @property
     def procedural(self) -> bool:
@@ -317,12 +318,14 @@ class TrainingData:
         the splits and the split's and lists' hashes."""
         if self.procedural:
             return {"source": PROCEDURAL}
-        room_types = sorted(self.room_types)
-        every = [room.id for room_type in room_types for room in self.source.stored_rooms(room_type)]
-        counts = {room_type: self.split(room_type).total for room_type in room_types if self._has(room_type)}
-        return {"source": self.source_word, "rooms_sha256": ids_sha256(every), "rooms": counts,
-                "split": "file" if self.settings.splits else "hash",
-                **{f"{k}_sha256": file_sha256(v) if v else None for k, v in self.settings.files().items()}}
+        if self._dataset is None:
+            room_types = sorted(self.room_types)
+            every = [room.id for room_type in room_types for room in self.source.stored_rooms(room_type)]
+            counts = {room_type: self.split(room_type).total for room_type in room_types if self._has(room_type)}
+            self._dataset = {"source": self.source_word, "rooms_sha256": ids_sha256(every), "rooms": counts,
+                             "split": "file" if self.settings.splits else "hash",
+                             **{f"{k}_sha256": file_sha256(v) if v else None for k, v in self.settings.files().items()}}
+        return dict(self._dataset)
 
     def entry(self, room_type: str, parts: dict[str, Sequence[str]], **details) -> dict:
         """A manifest entry's ``data``: the dataset, the settings, and for each part of the
