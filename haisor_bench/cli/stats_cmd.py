@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option, print_json, progress
+from haisor_bench.bench.executors import make_executor
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, print_json
 from haisor_bench.errors import InputError
 from haisor_bench.generators import GENERATORS, make_source
+from haisor_bench.generators.batch import make_scenes
+from haisor_bench.generators.learned import LearnedGenerator, training_rooms
 from haisor_bench.generators.stats import compare
+from haisor_bench.metrics import Rationality
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.training import HELD_OUT_SEED
 
@@ -14,8 +18,11 @@ ROWS = [("objects per room", "objects_per_room", "{:.1f}"), ("distinct rooms", "
         ("distinct category sets", "distinct_category_sets", "{:d}"),
         ("furnished share", "furnished_share", "{:.0%}"), ("bedrooms with a bed", "bedrooms_with_bed", "{:.0%}"),
         ("collision (mean)", "collision", "{:.2f}"), ("rooms with a collision", "rooms_with_collision", "{:.0%}"),
+        ("rooms with an object across a wall", "rooms_across_wall", "{:.0%}"),
+        ("near-copies of a training room", "near_copies", "{:.0%}"),
         ("free space (mean)", "free_space", "{:.3f}"),
-        ("movable manipulation (kinematic)", "movable_manipulation", "{:.3f}")]
+        ("movable manipulation (kinematic)", "movable_manipulation", "{:.3f}"),
+        ("accuracy (regressor B)", "accuracy", "{:.1f}")]
 
 
 def configure(parser) -> None:
@@ -27,18 +34,31 @@ def configure(parser) -> None:
                         help="rooms of each source (default: 40)")
     parser.add_argument("--seed", type=int, default=HELD_OUT_SEED,
                         help=f"seed of both sources' rooms (default: {HELD_OUT_SEED}, the held-out rooms)")
+    parser.add_argument("--no-near-copies", action="store_true",
+                        help="skip the search of a learned generator's training rooms for near-copies (it makes "
+                             "those rooms again: minutes for thousands of designer rooms)")
+    parser.add_argument("--workers", type=int, default=2, help="parallel workers making rooms (default: 2)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_assets_option(parser)
+    add_checkpoints_option(parser)
 
 
 def run(args) -> int:
-    if args.scenes < 1:
-        raise InputError(f"gen-stats: --scenes must be at least 1, not {args.scenes}")
+    if args.scenes < 1 or args.workers < 1:
+        raise InputError("gen-stats: --scenes and --workers must be at least 1")
     library = AssetLibrary(args.assets)
-    sources = {name: make_source(name, library) for name in (args.gen, args.ref)}
-    rooms = {name: [source.scene(args.room, args.seed, i) for i in progress(range(args.scenes), f"{name} {args.room}s")]
-             for name, source in sources.items()}
-    result = compare(rooms[args.gen], rooms[args.ref], library)
+    executor = make_executor("local", args.workers)
+    rooms = {name: make_scenes(name, args.room, args.seed, range(args.scenes), library, executor, f"{name} {args.room}s")
+             for name in (args.gen, args.ref)}
+    training = None
+    generator = make_source(args.gen, library)
+    if isinstance(generator, LearnedGenerator) and not args.no_near_copies:
+        learned_from = training_rooms(generator, args.room)
+        if learned_from is not None:
+            source, seed, indices = learned_from
+            training = make_scenes(source, args.room, seed, indices, library, executor,
+                                   f"{args.gen}'s training rooms")
+    result = compare(rooms[args.gen], rooms[args.ref], library, Rationality("B", args.checkpoints), training)
     if args.json:
         print_json(result)
         return 0
@@ -47,7 +67,7 @@ def run(args) -> int:
     width = max(len(label) for label, _, _ in ROWS)
     print(f"  {'':{width}s}  {args.gen:>12s}  {args.ref:>12s}")
     for label, key, fmt in ROWS:
-        cells = [result[side][key] for side in ("generated", "reference")]
+        cells = [result[side].get(key) for side in ("generated", "reference")]
         if all(c is None for c in cells):
             continue
         print(f"  {label:{width}s}  " + "  ".join(f"{'n/a' if c is None else fmt.format(c):>12s}" for c in cells))

@@ -29,6 +29,8 @@ from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.openings import sample_openings
 from haisor_bench.generators.stats import compare
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, read_manifest, write_checkpoint
+from haisor_bench.metrics import Rationality
+from haisor_bench.metrics.rationality import checkpoint_path
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
@@ -380,7 +382,7 @@ class LearnedGeneratorTrainer(Trainer):
 
         n = len(reference)
         generated = ctx.scenes(f"{kind}:{out}", args.room, HELD_OUT_SEED, list(range(n)), f"{kind} rooms")
-        stats = compare(generated, reference, ctx.library)
+        stats = compare(generated, reference, ctx.library, accuracy_regressors(args.room, ctx), training=train)
         against, short, described = (("designer", "designer", "designer rooms") if ctx.data.procedural
                                       else ("test_rooms", "test", "its test rooms"))
         metrics = {"best_val_loss": result.best["val_loss"], "kl_category": stats["kl_category"],
@@ -422,6 +424,37 @@ class LearnedGeneratorTrainer(Trainer):
                            f"{len(reference)} rooms, against those rooms"}
 
 
+def accuracy_regressors(room_type: str, ctx: TrainContext) -> Rationality | None:
+    """The regressors B that score a generator's rooms in its measurement: those beside it
+    when trained on its data, else the shipped ones for designer data, else none."""
+    beside = checkpoint_path(room_type, "B", ctx.out)
+    if beside.is_file():
+        try:
+            ctx.data.require_same(beside, "regressor B")
+            return Rationality("B", ctx.out)
+        except InputError:
+            pass
+    return Rationality("B") if ctx.data.procedural else None
+
+
+def training_rooms(generator: LearnedGenerator, room_type: str) -> tuple[str, int, list[int]] | None:
+    """(source, seed, indices) of the rooms the room type's network learned from, as its
+    manifest entry records them (its first ``train.rooms`` rooms of the seed, or of the
+    train split of its stored data); None without a record."""
+    path = generator.checkpoint(room_type)
+    data = read_manifest(path.parent).get(path.name, {}).get("data") or {}
+    if "train" not in data:
+        return None
+    count = data["train"]["rooms"]
+    settings = DataSettings(**data["settings"])
+    if settings.procedural:
+        return settings.source, data["seed"], list(range(count))
+    from haisor_bench.generators import make_source
+
+    stored = TrainingData(settings, make_source(settings.source, generator.library), ROOM_TYPES, log=lambda line: None)
+    return settings.source, 0, stored.indices(room_type, "train")[:count]
+
+
 def _fmt(value) -> str:
     return "n/a" if value is None else f"{value:.2f}"
 
@@ -434,4 +467,4 @@ def _wrap(angle: float) -> float:
 
 __all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "LearnedGenerator",
            "LearnedGeneratorTrainer", "MixtureOfLogistics", "RoomArrays", "decode_boxes", "encode_scene", "floor_image",
-           "furnish", "generator_checkpoint", "register_learned", "save_generator", "transformed"]
+           "furnish", "generator_checkpoint", "register_learned", "save_generator", "training_rooms", "transformed"]

@@ -3,16 +3,20 @@ statistics the learned generators are held to."""
 
 from __future__ import annotations
 
-from collections import Counter
+import math
+from collections import Counter, defaultdict
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.metrics import compute_metrics
+from haisor_bench.metrics import Rationality, compute_metrics
 from haisor_bench.scene.categories import CATEGORIES
 from haisor_bench.scene.model import Scene
 
 BEDS = ("double_bed", "single_bed")
+NEAR_COPY_DISTANCE = 0.1  # m: an object this close to its match, relative to the floors' centres
+NEAR_COPY_YAW = 0.1  # rad
 
 
 def category_frequencies(scenes: list[Scene]) -> np.ndarray:
@@ -38,10 +42,12 @@ def layout_key(scene: Scene) -> tuple:
                         for o in scene.objects))
 
 
-def source_stats(scenes: list[Scene], library: AssetLibrary) -> dict:
+def source_stats(scenes: list[Scene], library: AssetLibrary, rationality: Rationality | None = None) -> dict:
     """Per-source numbers: objects per room, distinct rooms, furnished share, bedrooms
-    with a bed, and the mean benchmark metrics (kinematic manipulation)."""
-    metrics = [compute_metrics(s, manip="kinematic", library=library, accuracy=False) for s in scenes]
+    with a bed, the share of rooms with an object across a wall, and the mean benchmark
+    metrics (kinematic manipulation; accuracy by ``rationality``'s regressors B, or none)."""
+    metrics = [compute_metrics(s, manip="kinematic", library=library, accuracy=rationality is not None,
+                               rationality=rationality) for s in scenes]
     objects = [o for s in scenes for o in s.objects]
     manip = [m["movable_manipulation"] for m in metrics if m["movable_manipulation"] is not None]
     bedrooms = [s for s in scenes if s.room_type == "bedroom"]
@@ -55,12 +61,60 @@ def source_stats(scenes: list[Scene], library: AssetLibrary) -> dict:
         if bedrooms else None,
         "collision": float(np.mean([m["collision"] for m in metrics])),
         "rooms_with_collision": float(np.mean([m["collision"] > 0 for m in metrics])),
+        "rooms_across_wall": float(np.mean([m["n_wall"] > 0 for m in metrics])),
         "free_space": float(np.mean([m["free_space"] for m in metrics])),
         "movable_manipulation": float(np.mean(manip)) if manip else None,
+        "accuracy": float(np.mean([m["accuracy"] for m in metrics])) if rationality is not None else None,
     }
 
 
-def compare(generated: list[Scene], reference: list[Scene], library: AssetLibrary) -> dict:
-    """Statistics of both sources and the KL divergence of their category frequencies."""
-    return {"kl_category": kl_divergence(category_frequencies(reference), category_frequencies(generated)),
-            "generated": source_stats(generated, library), "reference": source_stats(reference, library)}
+def compare(generated: list[Scene], reference: list[Scene], library: AssetLibrary,
+            rationality: Rationality | None = None, training: list[Scene] | None = None) -> dict:
+    """Statistics of both sources and the KL divergence of their category frequencies;
+    with ``training`` (the generator's training rooms) the share of generated rooms that
+    are near-copies of one of them."""
+    out = {"kl_category": kl_divergence(category_frequencies(reference), category_frequencies(generated)),
+           "generated": source_stats(generated, library, rationality),
+           "reference": source_stats(reference, library, rationality)}
+    if training is not None:
+        out["generated"]["near_copies"] = near_copy_share(generated, training)
+    return out
+
+
+def _placement(scene: Scene) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
+    """(sorted categories, (n, 2) positions relative to the floor's bounding-box centre,
+    (n,) yaws), the objects in category order."""
+    floor = np.asarray(scene.room.vertices)
+    center = (floor.min(axis=0) + floor.max(axis=0)) / 2
+    objects = sorted(scene.objects, key=lambda o: o.category)
+    positions = np.array([[o.position[0] - center[0], o.position[2] - center[1]] for o in objects]).reshape(-1, 2)
+    return tuple(o.category for o in objects), positions, np.array([o.yaw for o in objects])
+
+
+def is_near_copy(a: tuple, b: tuple) -> bool:
+    """Whether two placements (``_placement``) have the same categories and a one-to-one
+    match of their objects, each within ``NEAR_COPY_DISTANCE`` and ``NEAR_COPY_YAW``."""
+    (cats, pa, ya), (cats_b, pb, yb) = a, b
+    if cats != cats_b:
+        return False
+    for category in set(cats):
+        mine = [k for k, c in enumerate(cats) if c == category]
+        near = np.linalg.norm(pa[mine][:, None] - pb[mine][None], axis=-1) <= NEAR_COPY_DISTANCE
+        turn = np.abs(np.vectorize(lambda t: math.remainder(t, 2 * math.pi))(ya[mine][:, None] - yb[mine][None]))
+        ok = near & (turn <= NEAR_COPY_YAW)
+        rows, cols = linear_sum_assignment(~ok)
+        if not ok[rows, cols].all():
+            return False
+    return True
+
+
+def near_copy_share(generated: list[Scene], training: list[Scene]) -> float:
+    """The share of ``generated`` rooms that are near-copies of one of the ``training``
+    rooms (``is_near_copy``), every training room with the same categories searched."""
+    by_categories: dict[tuple, list] = defaultdict(list)
+    for room in training:
+        placement = _placement(room)
+        by_categories[placement[0]].append(placement)
+    copies = sum(any(is_near_copy(mine, theirs) for theirs in by_categories.get(mine[0], ()))
+                 for mine in map(_placement, generated))
+    return copies / len(generated) if generated else 0.0

@@ -1,6 +1,7 @@
 """The learned generators: room encoding, the mixture distribution, training end to end,
 sampling, and the shipped checkpoints."""
 
+import json
 import math
 
 import numpy as np
@@ -80,6 +81,13 @@ def test_train_tiny_and_generate(kind, tmp_path):
     assert run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "2", "--out", again).returncode == 0
     for f in sorted(again.iterdir()):  # scene i depends only on (generator, room, seed, i)
         assert f.read_text() == (scenes / f.name).read_text()
+    generated = json.loads((out / "manifest.json").read_text())[f"{kind}-bedroom.pt"]["metrics"]["generated"]
+    assert 0 <= generated["near_copies"] <= 1 and 0 <= generated["accuracy"] <= 100
+    # gen-stats finds the training rooms from the manifest and searches them for near-copies.
+    done = run_cli("gen-stats", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--workers", "1")
+    assert done.returncode == 0, done.stderr
+    for row in ("rooms with an object across a wall", "near-copies of a training room", "accuracy (regressor B)"):
+        assert row in done.stdout
 
 
 def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
