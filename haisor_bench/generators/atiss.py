@@ -46,6 +46,10 @@ class AtissConfig:
     embedding: int = 64
     """width of the category embedding; every attribute gets 2 × 32 Fourier features."""
     max_objects: int = 24
+    floor_resolution: int = FLOOR_RES
+    """pixels of the floor image's side."""
+    floor_encoder: str = "cnn"
+    """``cnn`` (three strided convolutions) or ``resnet18`` (ATISS's)."""
 
 
 class AtissNetwork(nn.Module):
@@ -53,7 +57,7 @@ class AtissNetwork(nn.Module):
         super().__init__()
         self.cfg = cfg
         d = cfg.d_model
-        self.floor = FloorEncoder(d)
+        self.floor = FloorEncoder(d, cfg.floor_resolution, cfg.floor_encoder)
         self.category = nn.Embedding(N_CATEGORIES, cfg.embedding)
         self.fourier = FourierFeatures()
         f = self.fourier.dim
@@ -137,7 +141,7 @@ class AtissGenerator(LearnedGenerator):
 def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.random.Generator,
                 temperature: float = 1.0) -> tuple[list[int], np.ndarray]:
     """Objects (category indices, (n, 6) normalised boxes) for a floor, drawn with ``rng``."""
-    mask_image = torch.from_numpy(floor_image(floor, room_type))[None]
+    mask_image = torch.from_numpy(floor_image(floor, room_type, net.cfg.floor_resolution))[None]
     categories: list[int] = []
     boxes = np.zeros((0, ATTRIBUTES), dtype=np.float32)
     for _ in range(net.cfg.max_objects):
@@ -176,14 +180,14 @@ class AtissTrainConfig:
     threads: int = 2
 
 
-def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool):
+def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool, resolution: int = FLOOR_RES):
     """One training example per room: a random subset of its objects as the context and
-    one of the rest (or the end token) as the target."""
+    one of the rest (or the end token) as the target; floor images of ``resolution``²."""
     b = len(rooms)
     counts = np.array([len(r.categories) for r in rooms])
     given_counts = np.array([int(rng.integers(n + 1)) for n in counts])
     n_max = int(given_counts.max())  # pad to the longest context, not the largest room
-    floors = np.zeros((b, FLOOR_RES, FLOOR_RES), dtype=np.float32)
+    floors = np.zeros((b, resolution, resolution), dtype=np.float32)
     categories = np.zeros((b, n_max), dtype=np.int64)
     boxes = np.zeros((b, n_max, ATTRIBUTES), dtype=np.float32)
     mask = np.zeros((b, n_max), dtype=bool)
@@ -192,7 +196,7 @@ def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool)
     for i, (room, k) in enumerate(zip(rooms, given_counts)):
         if augment:
             room = transformed(room, int(rng.integers(4)), bool(rng.integers(2)))
-        floors[i] = floor_image(room.floor, room.room_type)
+        floors[i] = floor_image(room.floor, room.room_type, resolution)
         n = len(room.categories)
         order = rng.permutation(n)
         given = order[:k]
@@ -217,7 +221,9 @@ class AtissLearner(Learner):
         self.epochs, self.val_every = cfg.epochs, cfg.val_every
         self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
         self.steps_per_epoch = max(1, len(train) // cfg.batch_size)
-        self.val_batches = [make_batch(val[i:i + 256], np.random.default_rng(cfg.seed + 1 + i), augment=False)
+        self.resolution = net_cfg.floor_resolution
+        self.val_batches = [make_batch(val[i:i + 256], np.random.default_rng(cfg.seed + 1 + i), augment=False,
+                                       resolution=self.resolution)
                             for i in range(0, len(val), 256)]
         self.title = "atiss: negative log-likelihood"
 
@@ -229,7 +235,8 @@ class AtissLearner(Learner):
 
     def training_step(self, epoch: int, step: int, rng: np.random.Generator):
         size = self.cfg.batch_size
-        batch = make_batch([self.train[i] for i in self.order[step * size:(step + 1) * size]], rng, augment=True)
+        batch = make_batch([self.train[i] for i in self.order[step * size:(step + 1) * size]], rng, augment=True,
+                           resolution=self.resolution)
         loss = self.model.loss(*batch)
         return loss["total"], {"category": loss["category"].item(), "attributes": loss["attributes"].item()}
 

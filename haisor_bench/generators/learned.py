@@ -31,6 +31,7 @@ from haisor_bench.generators.stats import compare
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, read_manifest, write_checkpoint
 from haisor_bench.metrics import Rationality
 from haisor_bench.metrics.rationality import checkpoint_path
+from haisor_bench.metrics.resnet import ResNet18
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
@@ -185,18 +186,28 @@ class FourierFeatures(nn.Module):
 
 
 class FloorEncoder(nn.Module):
-    """A small CNN over the floor image: (B, 32, 32) → (B, out)."""
+    """The floor image (B, R, R) → (B, out): a small CNN (``cnn``: three stride-2 convolutions
+    with group norm) or ResNet-18 of base width ``width`` (``resnet18``, ATISS's feature
+    extractor)."""
 
-    def __init__(self, out: int):
+    def __init__(self, out: int, resolution: int = FLOOR_RES, kind: str = "cnn", width: int = 16):
         super().__init__()
-        layers, c_in = [], 1
-        for c_out in (16, 32, 64):  # 32² → 16² → 8² → 4²
-            layers += [nn.Conv2d(c_in, c_out, 3, 2, 1), nn.GroupNorm(8, c_out), nn.ReLU(inplace=True)]
-            c_in = c_out
-        self.conv = nn.Sequential(*layers)
-        self.head = nn.Linear(c_in * 16, out)
+        if kind == "resnet18":
+            self.net = ResNet18(1, width, outputs=out)
+        elif kind == "cnn":
+            layers, c_in = [], 1
+            for c_out in (16, 32, 64):  # R² → (R/8)²
+                layers += [nn.Conv2d(c_in, c_out, 3, 2, 1), nn.GroupNorm(8, c_out), nn.ReLU(inplace=True)]
+                c_in = c_out
+            self.conv = nn.Sequential(*layers)
+            self.head = nn.Linear(c_in * (resolution // 8) ** 2, out)
+        else:
+            raise ValueError(f"unknown floor encoder {kind!r} (cnn or resnet18)")
+        self.kind = kind
 
     def forward(self, mask: torch.Tensor) -> torch.Tensor:
+        if self.kind == "resnet18":
+            return self.net(mask.unsqueeze(1))
         return self.head(self.conv(mask.unsqueeze(1)).flatten(1))
 
 

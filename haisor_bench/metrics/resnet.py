@@ -1,5 +1,6 @@
 """ResNet-18 (He et al. 2016: BasicBlock, [2, 2, 2, 2]) in plain torch, with a stem for
-any number of input channels and a configurable base width; one sigmoid-ready logit out."""
+any number of input channels and a configurable base width; one sigmoid-ready logit out,
+or a feature vector (a generator's floor encoder)."""
 
 from __future__ import annotations
 
@@ -28,9 +29,10 @@ class BasicBlock(nn.Module):
 
 class ResNet18(nn.Module):
     """7×7/2 convolution and 3×3/2 max-pool stem, four stages of two basic blocks
-    (width, 2·width, 4·width, 8·width), global average pooling, one linear logit."""
+    (width, 2·width, 4·width, 8·width), global average pooling, a linear layer to one logit
+    (``outputs=1``) or to ``outputs`` features."""
 
-    def __init__(self, in_channels: int, width: int = 64):
+    def __init__(self, in_channels: int, width: int = 64, outputs: int = 1):
         super().__init__()
         self.stem = nn.Sequential(nn.Conv2d(in_channels, width, 7, 2, 3, bias=False), nn.BatchNorm2d(width),
                                   nn.ReLU(inplace=True), nn.MaxPool2d(3, 2, 1))
@@ -41,7 +43,7 @@ class ResNet18(nn.Module):
                 blocks.append(BasicBlock(c_in, c_out, 2 if stage > 0 and k == 0 else 1))
                 c_in = c_out
         self.blocks = nn.Sequential(*blocks)
-        self.head = nn.Linear(c_in, 1)
+        self.head = nn.Linear(c_in, outputs)
         for m in self.modules():
             if isinstance(m, nn.Conv2d):
                 nn.init.kaiming_normal_(m.weight, mode="fan_out", nonlinearity="relu")
@@ -49,8 +51,9 @@ class ResNet18(nn.Module):
             nn.init.zeros_(block.bn2.weight)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """(B, C, H, W) → (B,) logits."""
-        return self.head(self.blocks(self.stem(x)).mean(dim=(2, 3))).squeeze(1)
+        """(B, C, H, W) → (B,) logits, or (B, outputs) features."""
+        out = self.head(self.blocks(self.stem(x)).mean(dim=(2, 3)))
+        return out.squeeze(1) if out.shape[1] == 1 else out
 
 
 def fold_batchnorm(model: nn.Module) -> nn.Module:

@@ -1,5 +1,6 @@
-"""``train ... --data designer`` gives the same checkpoint, byte for byte, as the command did
-before trainings took their rooms from ``--data``: one tiny recipe of each model."""
+"""``train ... --data designer`` gives the checkpoint of the command without ``--data``, byte
+for byte, and the weights the command gave before trainings took their rooms from ``--data``:
+one tiny recipe of each model."""
 
 import hashlib
 
@@ -17,15 +18,25 @@ RECIPES = {
                "updates_per_round=2", "--set", "val_rooms=1", "--set", "parallel_envs=2", "--set",
                "imitation_steps=20"],
 }
-BEFORE = {  # SHA-256 of each recipe's checkpoint as the code before --data made it
-    "rationality": "618a0511b87a0c898889a6b1aaa1f4fa43410c99cc1436a5c46beae0623ce321",
-    "atiss": "52384caffe38225851d4bc1e867b0e8891d5c0a1cd9f770dc741009a880dbd1c",
-    "sync2gen": "6ba40ab89bbd3e863955b4a6fa50672815099ade291ffe1a419f6d2f2bedf282",
-    "haisor": "560f41c06ced427abd4c0ee9231fae5cce1a9c59196825347f1a41a4a1d041de",
+BEFORE = {  # SHA-256 of each recipe's weights (``weights_sha256``) as the code before --data made them
+    "rationality": "15f375a65908ba8aa90e31b532d03c57a83ec40d7a66f251e048bdbf445b002a",
+    "atiss": "15d48e3581ad36d0ad4215f734e6444857393c7430d15aef11ad1d14f6bd010e",
+    "sync2gen": "fe5b09080d13990f736c5bc2e89678527206d58e68b2cb5c0f66448f4c9c66b9",
+    "haisor": "04b0d4632fdfd9a40a15a0bcc721e2337fa4a2272fdc694dee4b6ec52f1bd320",
 }
 MEASURED_ON = ("2.13.0+cpu", "AVX512")
 """Torch and the CPU kernels it picked where ``BEFORE`` was measured: float sums round alike
-only on the same kernels, so elsewhere the test compares with the command without --data."""
+only on the same kernels."""
+
+
+def weights_sha256(path) -> str:
+    """SHA-256 of a checkpoint's tensors, name and bytes, in their order (the file's other
+    records, such as its config, may gain fields)."""
+    digest = hashlib.sha256()
+    for name, tensor in torch.load(path, map_location="cpu", weights_only=True)["state_dict"].items():
+        digest.update(name.encode())
+        digest.update(tensor.contiguous().view(-1).view(torch.uint8).numpy().tobytes())
+    return digest.hexdigest()
 
 
 @pytest.mark.parametrize("model", sorted(RECIPES))
@@ -34,8 +45,9 @@ def test_designer_data_gives_the_checkpoint_of_before(model, tmp_path):
         done = cli("train", model, *RECIPES[model], "--workers", "1", "--out", folder, *extra)
         assert done.returncode == 0, done.stderr
         (path,) = folder.glob("*.pt")
-        return hashlib.sha256(path.read_bytes()).hexdigest()
+        return path
 
-    ours = checkpoint(tmp_path / "data", "--data", "designer")
-    here = (torch.__version__, torch.backends.cpu.get_cpu_capability())
-    assert ours == (BEFORE[model] if here == MEASURED_ON else checkpoint(tmp_path / "plain"))
+    ours, plain = checkpoint(tmp_path / "data", "--data", "designer"), checkpoint(tmp_path / "plain")
+    assert ours.read_bytes() == plain.read_bytes()
+    if (torch.__version__, torch.backends.cpu.get_cpu_capability()) == MEASURED_ON:
+        assert weights_sha256(ours) == BEFORE[model]
