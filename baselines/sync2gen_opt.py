@@ -12,7 +12,7 @@ from torch.nn import functional as F
 
 from haisor_bench.agents.target import TargetLayoutAgent
 from haisor_bench.errors import InputError
-from haisor_bench.generators.learned import encode_scene, floor_image
+from haisor_bench.generators.learned import encode_scene
 from haisor_bench.generators.sync2gen import Sync2GenGenerator, Sync2GenTrainConfig
 from haisor_bench.raster.channels import WINDOW_HALF_EXTENT
 
@@ -90,7 +90,7 @@ class Sync2GenOptAgent(TargetLayoutAgent):
         room = encode_scene(env.scene)
         slots, slot_of = _slots(net.layout, room)
         slots = torch.from_numpy(slots)
-        floor = torch.from_numpy(floor_image(room.floor, room.room_type))[None]
+        floor = net.floor.inputs([room.floor], room.room_type)
         with torch.no_grad():
             z0 = net.encode(slots[None], floor)[0][0]
         objects = np.flatnonzero(slot_of >= 0)

@@ -27,6 +27,18 @@ class Text(str):
     """A value typed on the command line, to be parsed into its setting's type."""
 
 
+def parse_pairs(pairs: list[str] | None, option: str) -> dict[str, Text]:
+    """``["KEY=VALUE", ...]`` from the command line's ``option`` as a dict (the last of a
+    repeated key wins)."""
+    out = {}
+    for pair in pairs or []:
+        key, sep, value = pair.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"{option} {pair!r}: expected KEY=VALUE")
+        out[key.strip()] = Text(value)
+    return out
+
+
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
 _NONE = ("none", "null")

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from haisor_bench.errors import InputError
-from haisor_bench.typed import Text, coerce, to_plain
+from haisor_bench.typed import coerce, parse_pairs, to_plain
 
 
 @dataclass(frozen=True)
@@ -66,15 +66,8 @@ def agent_settings(cls: type) -> dict[str, Setting]:
 
 
 def parse_agent_args(pairs: list[str] | None) -> dict[str, str]:
-    """``["KEY=VALUE", ...]`` from the command line as a dict (the last of a repeated key
-    wins)."""
-    out = {}
-    for pair in pairs or []:
-        key, sep, value = pair.partition("=")
-        if not sep or not key.strip():
-            raise InputError(f"--agent-arg {pair!r}: expected KEY=VALUE")
-        out[key.strip()] = Text(value)
-    return out
+    """``["KEY=VALUE", ...]`` of ``--agent-arg`` as a dict (the last of a repeated key wins)."""
+    return parse_pairs(pairs, "--agent-arg")
 
 
 def resolve_settings(cls: type, values: Mapping[str, Any] | None, label: str | None = None) -> dict[str, Any]:

@@ -136,12 +136,12 @@ class RunContext:
         file name."""
         return {path.name: checkpoint_dataset(path) for path in self.checkpoint_paths()}
 
-    def evaluate(self, scene, seed: int) -> dict:
+    def evaluate(self, scene) -> dict:
         """The scene's metrics; one that is not a finite number (a diverged trial, a broken
         checkpoint) fails the evaluation rather than writing NaN into the results."""
         task = self.spec.task
         values = compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
-                                 seed=seed, library=self.library, rationality=self.accuracy, physics=task.physics,
+                                 library=self.library, rationality=self.accuracy, physics=task.physics,
                                  trial=task.trial, suite=tuple(METRIC_SUITES))
         bad = [name for name, value in _metrics(values).items()
                if isinstance(value, float) and not math.isfinite(value)]
@@ -184,7 +184,7 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
         before, input_row = known, dict(known)
     else:
         try:
-            before = ctx.evaluate(scene, seed)
+            before = ctx.evaluate(scene)
             input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0,
                          "wall_time_s": 0.0}
         except Exception as exc:  # noqa: BLE001
@@ -199,7 +199,7 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "episode", exc, files)]
     try:
-        after = ctx.evaluate(after_scene, seed)
+        after = ctx.evaluate(after_scene)
     except Exception as exc:  # noqa: BLE001
         return [input_row, _failed(common, ctx.agent_name, "evaluation", exc, files)]
     if ctx.spec.images:

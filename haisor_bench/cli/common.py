@@ -36,7 +36,8 @@ def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
                              f"fast proxy (kinematic) or none (default: {env.manip})")
     parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING,
                         default=default(env.free_space_sampling),
-                        help=f"one random point per grid cell, or the cell centres (default: {env.free_space_sampling})")
+                        help=f"random points in every grid cell (eight draws from the floor's seed, averaged), or "
+                             f"the cell centres (default: {env.free_space_sampling})")
 
 
 def add_assets_option(parser) -> None:

@@ -15,7 +15,6 @@ def configure(parser) -> None:
     parser.add_argument("scene", type=Path, metavar="SCENE.json", help="a haisor-scene/1 file")
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_env_options(parser, steps=False)
-    parser.add_argument("--seed", type=int, default=0, help="seed of the free-space sampling (default: 0)")
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
     parser.add_argument("--suite", choices=list(METRIC_SUITES), default="haisor",
                         help="whose metrics: this suite's, or PhyScene's or SceneEval's scene metrics, "
@@ -28,7 +27,7 @@ def run(args) -> int:
     library = AssetLibrary(args.assets)
     scene = load_scene(args.scene, asset_ids=library.ids)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
-                              seed=args.seed, library=library, accuracy=not args.no_accuracy,
+                              library=library, accuracy=not args.no_accuracy,
                               rationality=Rationality("B", args.checkpoints), suite=args.suite)
     if args.json:
         print_json(metrics)

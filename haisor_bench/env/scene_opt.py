@@ -134,7 +134,6 @@ class SceneOptEnv(gym.Env):
         if len(scene.objects) > self.config.max_objects:
             raise InputError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
                              f"for {self.config.max_objects} (EnvConfig.max_objects)")
-        self._grid_seed = int(self.np_random.integers(2**31))
         self._rebuild(scene)
         self.steps = 0
         self._collisions = self.geometry.collision
@@ -307,8 +306,7 @@ class SceneOptEnv(gym.Env):
         """The geometry and graphs of ``scene`` (at reset, and after an object turns or is
         removed: objects otherwise only translate, which the geometry follows itself)."""
         self._scene = scene
-        self.geometry = SceneGeometry.from_scene(scene, self.library.parts, self.config.free_space_sampling,
-                                                 self._grid_seed)
+        self.geometry = SceneGeometry.from_scene(scene, self.library.parts, self.config.free_space_sampling)
         self._graphs = GraphBuilder(self.geometry.layout)
 
     def _collision_potential(self) -> float:

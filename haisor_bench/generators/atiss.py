@@ -2,9 +2,9 @@
 rooms.
 
 An autoregressive transformer over the *unordered set* of the objects placed so far,
-conditioned on the floor plan (a small CNN over the floor image gives the first token). A
-learned query token reads the set; from its output the next object's category is
-predicted (or the end token), then, each conditioned on what came before, its x and z,
+conditioned on the floor plan (its encoding, ``AtissConfig.floor_encoder``, is the first
+token). A learned query token reads the set; from its output the next object's category
+is predicted (or the end token), then, each conditioned on what came before, its x and z,
 its width, height and depth, and its orientation, every continuous attribute a mixture of
 discretised logistics. Training shows the network a random subset of a room's objects, in random
 order, and asks for one of the others (or the end when none is left), as ATISS does.
@@ -25,8 +25,8 @@ from torch.nn import functional as F
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators.learned import (
-    ATTRIBUTES, FLOOR_RES, FloorEncoder, FourierFeatures, LearnedGenerator, LearnedGeneratorTrainer,
-    MixtureOfLogistics, RoomArrays, floor_image, register_learned, save_generator, transformed,
+    ATTRIBUTES, FLOOR_RES, FloorEncoder, FloorEncoding, FourierFeatures, LearnedGenerator,
+    LearnedGeneratorTrainer, MixtureOfLogistics, RoomArrays, register_learned, save_generator, transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
 from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
@@ -43,13 +43,18 @@ class AtissConfig:
     feedforward: int = 256
     dropout: float = 0.1
     mixtures: int = 10
+    bins: int = 256
+    """bins of every attribute's discretised logistics over [-1, 1] (PixelCNN++'s 256)."""
+    log_scale_min: float = -7.0
+    """the logistics' smallest log scale."""
     embedding: int = 64
     """width of the category embedding; every attribute gets 2 × 32 Fourier features."""
     max_objects: int = 24
     floor_resolution: int = FLOOR_RES
     """pixels of the floor image's side."""
-    floor_encoder: str = "cnn"
-    """``cnn`` (three strided convolutions) or ``resnet18`` (ATISS's)."""
+    floor_encoder: FloorEncoding = "cnn"
+    """``cnn`` (three strided convolutions), ``resnet18`` (ATISS's) or ``walls`` (a PointNet
+    over the floor polygon's walls): see ``FloorEncoder``."""
 
 
 class AtissNetwork(nn.Module):
@@ -67,19 +72,20 @@ class AtissNetwork(nn.Module):
                                            norm_first=True)
         self.encoder = nn.TransformerEncoder(layer, cfg.layers, enable_nested_tensor=False)
         self.norm = nn.LayerNorm(d)
-        self.mol = MixtureOfLogistics(cfg.mixtures)
+        self.mol = MixtureOfLogistics(cfg.mixtures, cfg.bins, cfg.log_scale_min)
         m = self.mol.n_params
         e = cfg.embedding
         self.head_category = nn.Linear(d, N_CATEGORIES + 1)
         # One head per attribute, x, z, w, h, d, yaw in turn, each given the ones before.
         self.heads = nn.ModuleList(_mlp(d + e + k * f, m) for k in range(ATTRIBUTES))
 
-    def context(self, floor: torch.Tensor, categories: torch.Tensor, boxes: torch.Tensor,
+    def context(self, floor: tuple[torch.Tensor, ...], categories: torch.Tensor, boxes: torch.Tensor,
                 mask: torch.Tensor) -> torch.Tensor:
-        """The query's output (B, d) for rooms with objects ``categories`` (B, n), ``boxes``
-        (B, n, 6), ``mask`` (B, n) true where an object is present."""
+        """The query's output (B, d) for rooms on ``floor`` (``FloorEncoder.inputs``) with
+        objects ``categories`` (B, n), ``boxes`` (B, n, 6), ``mask`` (B, n) true where an
+        object is present."""
         b, n = categories.shape
-        tokens = [self.floor(floor).unsqueeze(1)]
+        tokens = [self.floor(*floor).unsqueeze(1)]
         if n:
             features = torch.cat([self.category(categories),
                                   self.fourier(boxes).flatten(2)], dim=-1)
@@ -124,6 +130,7 @@ class AtissGenerator(LearnedGenerator):
     data, furnished by retrieval."""
 
     name = "atiss"
+    family = "atiss"
 
     def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None,
                  temperature: float = 1.0, top_k: int = 10, split: str | None = None):
@@ -141,12 +148,12 @@ class AtissGenerator(LearnedGenerator):
 def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.random.Generator,
                 temperature: float = 1.0) -> tuple[list[int], np.ndarray]:
     """Objects (category indices, (n, 6) normalised boxes) for a floor, drawn with ``rng``."""
-    mask_image = torch.from_numpy(floor_image(floor, room_type, net.cfg.floor_resolution))[None]
+    floor_inputs = net.floor.inputs([floor], room_type)
     categories: list[int] = []
     boxes = np.zeros((0, ATTRIBUTES), dtype=np.float32)
     for _ in range(net.cfg.max_objects):
         cats = torch.tensor([categories], dtype=torch.long).reshape(1, -1)
-        context = net.context(mask_image, cats, torch.from_numpy(boxes)[None],
+        context = net.context(floor_inputs, cats, torch.from_numpy(boxes)[None],
                               torch.ones(1, len(categories), dtype=torch.bool))
         logits = net.head_category(context)[0].double().numpy() / temperature
         p = np.exp(logits - logits.max())
@@ -163,7 +170,15 @@ def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.ra
     return categories, boxes
 
 
+class AtissSmallGenerator(AtissGenerator):
+    """``--gen atiss-small``: the first shipped ATISS networks (``ATISS_SMALL``), which the
+    reports published before the fidelity networks were made from."""
+
+    name = "atiss-small"
+
+
 register_learned(AtissGenerator, "ATISS-style autoregressive transformer trained on designer rooms")
+register_learned(AtissSmallGenerator, "the first, small ATISS-style networks (d_model 128, a CNN over a 32² floor)")
 
 
 # -- training -------------------------------------------------------------------------
@@ -180,23 +195,23 @@ class AtissTrainConfig:
     threads: int = 2
 
 
-def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool, resolution: int = FLOOR_RES):
+def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool, floor: FloorEncoder):
     """One training example per room: a random subset of its objects as the context and
-    one of the rest (or the end token) as the target; floor images of ``resolution``²."""
+    one of the rest (or the end token) as the target; the floors as ``floor`` reads them."""
     b = len(rooms)
     counts = np.array([len(r.categories) for r in rooms])
     given_counts = np.array([int(rng.integers(n + 1)) for n in counts])
     n_max = int(given_counts.max())  # pad to the longest context, not the largest room
-    floors = np.zeros((b, resolution, resolution), dtype=np.float32)
     categories = np.zeros((b, n_max), dtype=np.int64)
     boxes = np.zeros((b, n_max, ATTRIBUTES), dtype=np.float32)
     mask = np.zeros((b, n_max), dtype=bool)
     next_category = np.full(b, END, dtype=np.int64)
     next_box = np.zeros((b, ATTRIBUTES), dtype=np.float32)
+    floor_plans = []
     for i, (room, k) in enumerate(zip(rooms, given_counts)):
         if augment:
             room = transformed(room, int(rng.integers(4)), bool(rng.integers(2)))
-        floors[i] = floor_image(room.floor, room.room_type, resolution)
+        floor_plans.append(room.floor)
         n = len(room.categories)
         order = rng.permutation(n)
         given = order[:k]
@@ -206,7 +221,8 @@ def make_batch(rooms: list[RoomArrays], rng: np.random.Generator, augment: bool,
         if k < n:
             next_category[i] = room.categories[order[k]]
             next_box[i] = room.boxes[order[k]]
-    return tuple(torch.from_numpy(a) for a in (floors, categories, boxes, mask, next_category, next_box))
+    floors = floor.inputs(floor_plans, rooms[0].room_type)
+    return (floors, *(torch.from_numpy(a) for a in (categories, boxes, mask, next_category, next_box)))
 
 
 class AtissLearner(Learner):
@@ -221,9 +237,8 @@ class AtissLearner(Learner):
         self.epochs, self.val_every = cfg.epochs, cfg.val_every
         self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
         self.steps_per_epoch = max(1, len(train) // cfg.batch_size)
-        self.resolution = net_cfg.floor_resolution
         self.val_batches = [make_batch(val[i:i + 256], np.random.default_rng(cfg.seed + 1 + i), augment=False,
-                                       resolution=self.resolution)
+                                       floor=self.model.floor)
                             for i in range(0, len(val), 256)]
         self.title = "atiss: negative log-likelihood"
 
@@ -236,13 +251,13 @@ class AtissLearner(Learner):
     def training_step(self, epoch: int, step: int, rng: np.random.Generator):
         size = self.cfg.batch_size
         batch = make_batch([self.train[i] for i in self.order[step * size:(step + 1) * size]], rng, augment=True,
-                           resolution=self.resolution)
+                           floor=self.model.floor)
         loss = self.model.loss(*batch)
         return loss["total"], {"category": loss["category"].item(), "attributes": loss["attributes"].item()}
 
     def validate(self, epoch: int) -> dict[str, float]:
         parts = [self.model.loss(*batch) for batch in self.val_batches]
-        weights = [len(batch[0]) for batch in self.val_batches]
+        weights = [len(batch[1]) for batch in self.val_batches]
         category = float(np.average([p["category"].item() for p in parts], weights=weights))
         attributes = float(np.average([p["attributes"].item() for p in parts], weights=weights))
         return {"val_category": category, "val_attributes": attributes, "val_loss": category + attributes}
@@ -250,15 +265,22 @@ class AtissLearner(Learner):
 
 def train_atiss(train: list[RoomArrays], val: list[RoomArrays], cfg: AtissTrainConfig = AtissTrainConfig(),
                 net_cfg: AtissConfig = AtissConfig(), files: TrainFiles | None = None, state_path: Path | None = None,
-                progress: bool = False, log=print) -> FitResult:
+                progress: bool = False, log=print, **measuring) -> FitResult:
     """Train the network with the shared loop; resumes from its state file (saved at every
-    validation)."""
+    validation). ``measuring``: ``fit``'s ``measure`` and ``measure_every``."""
     return fit_configs(lambda: AtissLearner(train, val, cfg, net_cfg), net_cfg, cfg, files=files,
-                       state_path=state_path, progress=progress, log=log)
+                       state_path=state_path, progress=progress, log=log, **measuring)
 
 
 def save_atiss(net: AtissNetwork, room_type: str, path: Path) -> None:
     save_generator(path, "atiss", room_type, asdict(net.cfg), net, {})
+
+
+ATISS_SMALL = AtissConfig(d_model=128, layers=4, heads=8, feedforward=256, dropout=0.1, mixtures=10, bins=256,
+                          log_scale_min=-7.0, embedding=64, max_objects=24, floor_resolution=32, floor_encoder="cnn")
+"""The first shipped networks' size (``--gen atiss-small``)."""
+ATISS_SMALL_TRAINING = AtissTrainConfig(epochs=400, batch_size=128, learning_rate=3e-4, weight_decay=1e-2,
+                                        val_fraction=0.05, val_every=10)
 
 
 @register_trainer("atiss")
@@ -266,6 +288,16 @@ class AtissTrainer(LearnedGeneratorTrainer):
     description = "the ATISS-style autoregressive transformer (--gen atiss)"
     examples = ("train atiss --room bedroom", "train atiss --room livingroom --out assets/checkpoints")
     generator = AtissGenerator
-    train_config = AtissTrainConfig
+    network = AtissConfig()
+    train_config = AtissTrainConfig()
     train = staticmethod(train_atiss)
     save = staticmethod(save_atiss)
+
+
+@register_trainer("atiss-small")
+class AtissSmallTrainer(AtissTrainer):
+    description = "the first, small ATISS-style networks (--gen atiss-small)"
+    examples = ("train atiss-small --room bedroom",)
+    generator = AtissSmallGenerator
+    network = ATISS_SMALL
+    train_config = ATISS_SMALL_TRAINING

@@ -15,7 +15,7 @@ import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar, Literal, get_args
 
 import numpy as np
 import torch
@@ -38,6 +38,7 @@ from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
 from haisor_bench.scene.model import Object, Room, Scene
 from haisor_bench.training import HELD_OUT_SEED, FitResult, TrainContext, Trainer, TrainFiles, refuse_held_out
 from haisor_bench.training.data import SPLITS, DataSettings, TrainingData
+from haisor_bench.typed import dataclass_from_mapping, parse_pairs
 
 SIZE_MAX = 3.0  # m: the largest furniture dimension a generator can produce
 FLOOR_RES = 32  # pixels of the floor image (19 cm in a bedroom: enough to see its shape)
@@ -127,11 +128,16 @@ def furnish(scene_id: str, room_type: str, floor: np.ndarray, boxes: list[tuple]
 # -- the mixture of discretised logistics (PixelCNN++, as ATISS) ----------------------
 class MixtureOfLogistics:
     """K logistics over [-1, 1] discretised into ``bins`` bins: parameters (…, 3K) are
-    mixture logits, means and log scales."""
+    mixture logits, means and log scales, the log scales at least ``log_scale_min``.
 
-    def __init__(self, components: int = 10, bins: int = 256):
+    The bins bound how precisely the likelihood can ask for a value: 256 bins over a bedroom's
+    6.2 m window are 2.4 cm wide, wider than the 1 cm a wardrobe keeps from its wall.
+    """
+
+    def __init__(self, components: int = 10, bins: int = 256, log_scale_min: float = -7.0):
         self.k = components
         self.bins = bins
+        self.log_scale_min = log_scale_min
 
     @property
     def n_params(self) -> int:
@@ -139,7 +145,7 @@ class MixtureOfLogistics:
 
     def split(self, params: torch.Tensor):
         logits, means, log_scales = params.split(self.k, dim=-1)
-        return logits, torch.tanh(means), log_scales.clamp(min=-7.0)
+        return logits, torch.tanh(means), log_scales.clamp(min=self.log_scale_min)
 
     def log_prob(self, params: torch.Tensor, x: torch.Tensor) -> torch.Tensor:
         """Log probability of the bin of ``x`` (…,)."""
@@ -185,12 +191,30 @@ class FourierFeatures(nn.Module):
         return torch.cat([angles.sin(), angles.cos()], dim=-1)
 
 
-class FloorEncoder(nn.Module):
-    """The floor image (B, R, R) → (B, out): a small CNN (``cnn``: three stride-2 convolutions
-    with group norm) or ResNet-18 of base width ``width`` (``resnet18``, ATISS's feature
-    extractor)."""
+def floor_walls(floor: np.ndarray, room_type: str) -> np.ndarray:
+    """(V, 4) float32: the floor polygon's walls as (x0, z0, x1, z1) in the boxes' frame."""
+    center = (floor.min(axis=0) + floor.max(axis=0)) / 2
+    corners = (np.asarray(floor, dtype=float) - center) / WINDOW_HALF_EXTENT[room_type]
+    return np.concatenate([corners, np.roll(corners, -1, axis=0)], axis=1).astype(np.float32)
 
-    def __init__(self, out: int, resolution: int = FLOOR_RES, kind: str = "cnn", width: int = 16):
+
+FloorEncoding = Literal["cnn", "resnet18", "walls"]
+FLOOR_ENCODERS: tuple[str, ...] = get_args(FloorEncoding)
+
+
+class FloorEncoder(nn.Module):
+    r"""The floor plan → (B, out), read as an image of ``resolution``² pixels by a small CNN
+    (``cnn``: three stride-2 convolutions with group norm) or by ResNet-18 of base width
+    ``width`` (``resnet18``, ATISS's feature extractor), or read as its walls (``walls``):
+    a PointNet over the walls' Fourier-encoded end points, max-pooled,
+
+    .. math::
+        \mathbf{f} = W_o \max_{w \in \text{walls}} \mathrm{MLP}(\gamma(x_0, z_0, x_1, z_1)),
+
+    which sees where a wall is to the centimetre where a pixel of the image is 19 cm wide.
+    ``inputs`` turns floor polygons into what ``forward`` takes."""
+
+    def __init__(self, out: int, resolution: int = FLOOR_RES, kind: FloorEncoding = "cnn", width: int = 16):
         super().__init__()
         if kind == "resnet18":
             self.net = ResNet18(1, width, outputs=out)
@@ -201,14 +225,37 @@ class FloorEncoder(nn.Module):
                 c_in = c_out
             self.conv = nn.Sequential(*layers)
             self.head = nn.Linear(c_in * (resolution // 8) ** 2, out)
+        elif kind == "walls":
+            self.fourier = FourierFeatures()
+            hidden = 8 * width
+            self.point = nn.Sequential(nn.Linear(4 * self.fourier.dim, hidden), nn.ReLU(inplace=True),
+                                       nn.Linear(hidden, hidden), nn.ReLU(inplace=True))
+            self.head = nn.Linear(hidden, out)
         else:
-            raise ValueError(f"unknown floor encoder {kind!r} (cnn or resnet18)")
-        self.kind = kind
+            raise ValueError(f"unknown floor encoder {kind!r} ({', '.join(FLOOR_ENCODERS)})")
+        self.kind, self.resolution = kind, resolution
 
-    def forward(self, mask: torch.Tensor) -> torch.Tensor:
+    def inputs(self, floors: list[np.ndarray], room_type: str) -> tuple[torch.Tensor, ...]:
+        """What ``forward`` takes for a batch of floor polygons: the images (B, R, R), or
+        the walls (B, V, 4) padded to the most walls with their mask (B, V)."""
+        if self.kind != "walls":
+            return (torch.from_numpy(np.stack([floor_image(f, room_type, self.resolution) for f in floors])),)
+        walls = [floor_walls(f, room_type) for f in floors]
+        padded = np.zeros((len(walls), max(len(w) for w in walls), 4), dtype=np.float32)
+        mask = np.zeros(padded.shape[:2], dtype=bool)
+        for i, w in enumerate(walls):
+            padded[i, :len(w)], mask[i, :len(w)] = w, True
+        return torch.from_numpy(padded), torch.from_numpy(mask)
+
+    def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
+        if self.kind == "walls":
+            walls, mask = inputs
+            points = self.point(self.fourier(walls).flatten(2))
+            return self.head(points.masked_fill(~mask.unsqueeze(-1), float("-inf")).amax(dim=1))
+        (image,) = inputs
         if self.kind == "resnet18":
-            return self.net(mask.unsqueeze(1))
-        return self.head(self.conv(mask.unsqueeze(1)).flatten(1))
+            return self.net(image.unsqueeze(1))
+        return self.head(self.conv(image.unsqueeze(1)).flatten(1))
 
 
 # -- checkpoints -----------------------------------------------------------------------
@@ -245,6 +292,10 @@ class LearnedGenerator:
     """
 
     name: ClassVar[str]
+    family: ClassVar[str]
+    """The network family: its checkpoint format ``haisor-FAMILY/1``, and the name that
+    seeds its rooms and numbers them, so that the sizes of one family (``atiss`` and
+    ``atiss-small``) sample the same rooms from the same weights."""
 
     def __init__(self, library: AssetLibrary | None = None, checkpoints: Path | None = None, top_k: int = 10,
                  split: str | None = None):
@@ -296,7 +347,7 @@ class LearnedGenerator:
                 net.load_state_dict(data["state_dict"])
                 return net.eval(), data["room_type"]
 
-            net, trained_on = read_checkpoint(path, f"haisor-{self.name}/1", f"{self.name} checkpoint", remedy, build)
+            net, trained_on = read_checkpoint(path, f"haisor-{self.family}/1", f"{self.name} checkpoint", remedy, build)
             if trained_on != room_type:
                 raise InputError(f"{path} generates {trained_on}s, not {room_type}s")
             self._networks[room_type] = net
@@ -311,7 +362,7 @@ class LearnedGenerator:
         raise NotImplementedError
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
-        rng = scene_rng(self.name, room_type, seed, index)
+        rng = scene_rng(self.family, room_type, seed, index)
         plans = self.floor_plans(room_type)
         if plans is None:
             floor = sample_floor(room_type, rng, DesignerConfig())
@@ -319,14 +370,21 @@ class LearnedGenerator:
             source, indices = plans
             plan = source.scene(room_type, 0, indices[index % len(indices)])
             floor = np.asarray(plan.room.floor, dtype=float)
-        categories, boxes = self.sample(self.network(room_type), room_type, floor, rng)
-        objects = decode_boxes(room_type, floor, categories, boxes)
-        scene = furnish(f"{self.name}-{room_type}-{seed}-{index:05d}", room_type, floor, objects, self.retriever, rng)
+        scene = self.furnished(self.network(room_type), room_type, floor,
+                               f"{self.family}-{room_type}-{seed}-{index:05d}", rng)
         if plans is not None:
             return replace(scene, openings=plan.openings)  # the plan's own doors and windows
         # The designer's doors and windows on the bare floor: the network never sees them.
-        openings = sample_openings(scene.room, room_type, scene_rng(f"{self.name}:openings", room_type, seed, index))
+        openings = sample_openings(scene.room, room_type, scene_rng(f"{self.family}:openings", room_type, seed, index))
         return replace(scene, openings=openings)
+
+
+    def furnished(self, net: nn.Module, room_type: str, floor: np.ndarray, scene_id: str,
+                  rng: np.random.Generator) -> Scene:
+        """A room sampled from ``net`` on ``floor``, its boxes furnished, without openings."""
+        categories, boxes = self.sample(net, room_type, floor, rng)
+        objects = decode_boxes(room_type, floor, categories, boxes)
+        return furnish(scene_id, room_type, floor, objects, self.retriever, rng)
 
 
 def register_learned(cls: type[LearnedGenerator], description: str) -> type[LearnedGenerator]:
@@ -357,10 +415,13 @@ class LearnedGeneratorTrainer(Trainer):
     validating, measured on the floor plans of its test split against the test rooms."""
 
     generator: ClassVar[type[LearnedGenerator]]
-    train_config: ClassVar[type]
-    """The training config dataclass (with ``epochs`` and ``seed``)."""
+    network: ClassVar[Any]
+    """The network's config (a dataclass)."""
+    train_config: ClassVar[Any]
+    """The training config (a dataclass with ``epochs`` and ``seed``): the defaults."""
     train: ClassVar[Callable[..., FitResult]]
-    """``train(rooms, validation rooms, config, files=, progress=, log=)`` on the shared loop."""
+    """``train(rooms, validation rooms, config, network config, files=, progress=, log=[, measure=,
+    measure_every=])`` on the shared loop."""
     save: ClassVar[Callable[[nn.Module, str, Path], None]]
     """``save(network, room type, path)``: the checkpoint."""
 
@@ -373,19 +434,42 @@ class LearnedGeneratorTrainer(Trainer):
                             help="passes over the rooms (default: %(default)s)")
         parser.add_argument("--stats-rooms", type=int, default=STATS_ROOMS, metavar="N",
                             help="generated rooms the result is measured on (default: %(default)s)")
+        parser.add_argument("--net", action="append", default=[], metavar="KEY=VALUE",
+                            help=f"a field of the network's config ({type(self.network).__name__}), repeatable "
+                                 "(default: the shipped networks')")
+        parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                            help=f"a field of the training config ({type(self.train_config).__name__}) other than "
+                                 "epochs and seed, repeatable (default: none)")
+        parser.add_argument("--measure-every", type=int, default=0, metavar="K",
+                            help="also measure the network's rooms (category KL, collision, rooms across a wall, "
+                                 "accuracy) every K validations during training, into the history and its curves "
+                                 "(default: 0, at the end only)")
 
     def run(self, args, ctx: TrainContext) -> Path:
         kind = self.generator.name
-        if args.scenes < MIN_ROOMS or args.epochs < 1 or args.stats_rooms < 1:
-            raise InputError(f"train {kind}: --scenes ≥ {MIN_ROOMS}, --epochs ≥ 1 and --stats-rooms ≥ 1")
+        if args.scenes < MIN_ROOMS or args.epochs < 1 or args.stats_rooms < 1 or args.measure_every < 0:
+            raise InputError(f"train {kind}: --scenes ≥ {MIN_ROOMS}, --epochs ≥ 1, --stats-rooms ≥ 1 and "
+                             "--measure-every ≥ 0")
         if ctx.data.procedural:
             refuse_held_out(args.seed, f"train {kind}")
         out = generator_checkpoint(kind, args.room, ctx.out)
+        fields = parse_pairs(args.set, "--set")
+        if {"epochs", "seed"} & set(fields):
+            raise InputError(f"train {kind}: give --epochs and --seed as themselves, not with --set")
+        cfg = dataclass_from_mapping(type(self.train_config), {**asdict(self.train_config), **fields,
+                                                               "epochs": args.epochs, "seed": args.seed},
+                                     f"train {kind} --set")
+        network = dataclass_from_mapping(type(self.network), {**asdict(self.network), **parse_pairs(args.net, "--net")},
+                                         f"train {kind} --net")
         train, val, reference, details = self.rooms(args, ctx)
-        cfg = self.train_config(epochs=args.epochs, seed=args.seed)
         files = TrainFiles(out)
-        result = self.train([encode_scene(s) for s in train], [encode_scene(s) for s in val], cfg, files=files,
-                            progress=ctx.progress, log=ctx.log)
+        regressors = accuracy_regressors(args.room, ctx)
+        during = {}
+        if args.measure_every:
+            measure = measurement(self.generator(ctx.library), args.room, reference, ctx.library, regressors)
+            during = {"measure": measure, "measure_every": args.measure_every}
+        result = self.train([encode_scene(s) for s in train], [encode_scene(s) for s in val], cfg, network,
+                            files=files, progress=ctx.progress, log=ctx.log, **during)
         self.save(result.model, args.room, out)
         data = ctx.data.entry(args.room, {"train": [s.id for s in train], "val": [s.id for s in val],
                                           "test": [s.id for s in reference]}, **details)
@@ -393,7 +477,7 @@ class LearnedGeneratorTrainer(Trainer):
 
         n = len(reference)
         generated = ctx.scenes(f"{kind}:{out}", args.room, HELD_OUT_SEED, list(range(n)), f"{kind} rooms")
-        stats = compare(generated, reference, ctx.library, accuracy_regressors(args.room, ctx), training=train)
+        stats = compare(generated, reference, ctx.library, regressors, training=train)
         against, short, described = (("designer", "designer", "designer rooms") if ctx.data.procedural
                                       else ("test_rooms", "test", "its test rooms"))
         metrics = {"best_val_loss": result.best["val_loss"], "kl_category": stats["kl_category"],
@@ -433,6 +517,28 @@ class LearnedGeneratorTrainer(Trainer):
             "description": f"the train split (at most {args.scenes} rooms); the val split validates",
             "measured_on": f"{len(reference)} rooms generated on the floor plans of the test split's first "
                            f"{len(reference)} rooms, against those rooms"}
+
+
+def measurement(generator: LearnedGenerator, room_type: str, reference: list[Scene], library: AssetLibrary,
+                regressors: Rationality | None) -> Callable[[nn.Module], dict[str, float]]:
+    """A training's measurement of its network: one room sampled on the floor plan (with
+    the doors and windows) of every ``reference`` room, each from a seed of its own, against
+    the reference rooms: category KL, collision, the share of rooms across a wall and the
+    accuracy (without regressors: none)."""
+
+    def measure(net: nn.Module) -> dict[str, float]:
+        generated = [replace(generator.furnished(net, room_type, np.asarray(plan.room.floor, dtype=float),
+                                                 f"{generator.name}-{room_type}-measure-{i:05d}",
+                                                 scene_rng(f"{generator.name}:measure", room_type, HELD_OUT_SEED, i)),
+                             openings=plan.openings)
+                     for i, plan in enumerate(reference)]
+        stats = compare(generated, reference, library, regressors)
+        g = stats["generated"]
+        numbers = {"kl_category": stats["kl_category"], "collision": g["collision"],
+                   "across_wall": g["rooms_across_wall"]}
+        return numbers if g["accuracy"] is None else {**numbers, "accuracy": g["accuracy"]}
+
+    return measure
 
 
 def accuracy_regressors(room_type: str, ctx: TrainContext) -> Rationality | None:
@@ -476,6 +582,7 @@ def _wrap(angle: float) -> float:
     return math.pi if wrapped == -math.pi else wrapped
 
 
-__all__ = ["ATTRIBUTES", "FLOOR_RES", "SIZE_MAX", "FloorEncoder", "FourierFeatures", "LearnedGenerator",
-           "LearnedGeneratorTrainer", "MixtureOfLogistics", "RoomArrays", "decode_boxes", "encode_scene", "floor_image",
-           "furnish", "generator_checkpoint", "register_learned", "save_generator", "training_rooms", "transformed"]
+__all__ = ["ATTRIBUTES", "FLOOR_ENCODERS", "FLOOR_RES", "FloorEncoder", "FloorEncoding", "FourierFeatures",
+           "LearnedGenerator", "LearnedGeneratorTrainer", "MixtureOfLogistics", "RoomArrays", "SIZE_MAX",
+           "decode_boxes", "encode_scene", "floor_image", "floor_walls", "furnish", "generator_checkpoint",
+           "register_learned", "save_generator", "training_rooms", "transformed"]

@@ -24,8 +24,8 @@ from torch import nn
 from torch.nn import functional as F
 
 from haisor_bench.generators.learned import (
-    FloorEncoder, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, floor_image, register_learned, save_generator,
-    transformed,
+    FloorEncoder, FloorEncoding, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, register_learned,
+    save_generator, transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
 from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
@@ -78,6 +78,15 @@ class Sync2GenConfig:
     hidden: int = 512
     floor_features: int = 64
     max_slots: int = 8
+    floor_encoder: FloorEncoding = "cnn"
+    """how the floor plan is read: see ``FloorEncoder``."""
+    uncertainty: bool = False
+    """the decoder also gives every attribute a standard deviation, and the attributes' term
+    is their Gaussian negative log-likelihood (Sync2Gen's uncertainty-aware VAE) instead of
+    the squared error."""
+
+
+LOG_SIGMA_MIN = -7.0  # the smallest log standard deviation of a decoded attribute
 
 
 class Sync2GenVAE(nn.Module):
@@ -88,33 +97,48 @@ class Sync2GenVAE(nn.Module):
         self.layout = layout
         self.cfg = cfg
         n = layout.n_slots * SLOT_FEATURES
-        self.floor = FloorEncoder(cfg.floor_features)
+        self.outputs = SLOT_FEATURES + (SLOT_FEATURES - 1 if cfg.uncertainty else 0)  # per slot
+        self.floor = FloorEncoder(cfg.floor_features, kind=cfg.floor_encoder)
         self.encoder = nn.Sequential(nn.Linear(n + cfg.floor_features, cfg.hidden), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden, cfg.hidden // 2), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden // 2, 2 * cfg.latent))
         self.decoder = nn.Sequential(nn.Linear(cfg.latent + cfg.floor_features, cfg.hidden // 2), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden // 2, cfg.hidden), nn.ReLU(inplace=True),
-                                     nn.Linear(cfg.hidden, n))
+                                     nn.Linear(cfg.hidden, layout.n_slots * self.outputs))
 
-    def encode(self, slots: torch.Tensor, floor: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(mean, log variance) of the posterior of (B, n_slots, 8) vectors."""
-        h = self.encoder(torch.cat([slots.flatten(1), self.floor(floor)], dim=-1))
+    def encode(self, slots: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor]:
+        """(mean, log variance) of the posterior of (B, n_slots, 8) vectors on ``floor``
+        (``FloorEncoder.inputs``)."""
+        h = self.encoder(torch.cat([slots.flatten(1), self.floor(*floor)], dim=-1))
         return h.chunk(2, dim=-1)
 
-    def decode(self, z: torch.Tensor, floor: torch.Tensor) -> torch.Tensor:
+    def decode(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> torch.Tensor:
         """(B, n_slots, 8): existence logits, then attributes."""
-        return self.decoder(torch.cat([z, self.floor(floor)], dim=-1)).view(len(z), self.layout.n_slots, SLOT_FEATURES)
+        return self.decode_with_uncertainty(z, floor)[0]
 
-    def loss(self, slots: torch.Tensor, floor: torch.Tensor,
+    def decode_with_uncertainty(self, z: torch.Tensor,
+                                floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """``decode``'s (B, n_slots, 8) and the attributes' log standard deviations
+        (B, n_slots, 7), or None without ``uncertainty``."""
+        out = self.decoder(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), self.layout.n_slots, self.outputs)
+        if not self.cfg.uncertainty:
+            return out, None
+        return out[..., :SLOT_FEATURES], out[..., SLOT_FEATURES:].clamp(min=LOG_SIGMA_MIN)
+
+    def loss(self, slots: torch.Tensor, floor: tuple[torch.Tensor, ...],
              generator: torch.Generator | None = None) -> dict[str, torch.Tensor]:
-        """Per-room means of the existence cross-entropy, the squared attribute error of
-        the slots that exist, and the KL divergence of the posterior from N(0, I)."""
+        """Per-room means of the existence cross-entropy, the attribute error of the slots
+        that exist (squared, or with ``uncertainty`` the Gaussian negative log-likelihood
+        without its constant), and the KL divergence of the posterior from N(0, I)."""
         mean, log_var = self.encode(slots, floor)
         z = mean + torch.randn(mean.shape, generator=generator) * torch.exp(0.5 * log_var)
-        out = self.decode(z, floor)
+        out, log_sigma = self.decode_with_uncertainty(z, floor)
         exists = slots[..., 0]
         existence = F.binary_cross_entropy_with_logits(out[..., 0], exists, reduction="sum") / len(slots)
-        attributes = ((out[..., 1:] - slots[..., 1:]) ** 2).sum(-1).mul(exists).sum() / len(slots)
+        error = (out[..., 1:] - slots[..., 1:]) ** 2
+        if log_sigma is not None:
+            error = 0.5 * error * torch.exp(-2 * log_sigma) + log_sigma
+        attributes = error.sum(-1).mul(exists).sum() / len(slots)
         kl = (-0.5 * (1 + log_var - mean ** 2 - log_var.exp())).sum() / len(slots)
         return {"existence": existence, "attributes": attributes, "kl": kl}
 
@@ -124,6 +148,7 @@ class Sync2GenGenerator(LearnedGenerator):
     furnished by retrieval."""
 
     name = "sync2gen"
+    family = "sync2gen"
 
     def build(self, data: dict) -> Sync2GenVAE:
         return Sync2GenVAE(SlotLayout(data["slot_counts"]), Sync2GenConfig(**data["config"]))
@@ -136,12 +161,20 @@ class Sync2GenGenerator(LearnedGenerator):
 def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator):
     """(categories, boxes) decoded from a latent drawn from the prior with ``rng``."""
     z = torch.from_numpy(rng.standard_normal((1, net.cfg.latent)).astype(np.float32))
-    out = net.decode(z, torch.from_numpy(floor_image(floor, room_type))[None])[0].numpy().copy()
+    out = net.decode(z, net.floor.inputs([floor], room_type))[0].numpy().copy()
     out[:, 0] = 1.0 / (1.0 + np.exp(-out[:, 0]))
     return net.layout.devectorize(out)
 
 
+class Sync2GenSmallGenerator(Sync2GenGenerator):
+    """``--gen sync2gen-small``: the first shipped Sync2Gen networks (``SYNC2GEN_SMALL``),
+    which the reports published before the fidelity networks were made from."""
+
+    name = "sync2gen-small"
+
+
 register_learned(Sync2GenGenerator, "Sync2Gen-style VAE over fixed object slots trained on designer rooms")
+register_learned(Sync2GenSmallGenerator, "the first, small Sync2Gen-style VAEs (a CNN over a 32² floor)")
 
 
 # -- training -------------------------------------------------------------------------
@@ -160,16 +193,17 @@ class Sync2GenTrainConfig:
     kl_warmup: float = 0.3
     """share of the epochs over which the KL weight grows from 0 to ``kl_weight``."""
     val_every: int = 10
+    augment: bool = True
+    """turn (by quarter turns) and mirror every training room at random."""
     seed: int = 0
     threads: int = 2
 
 
-def _batch(layout: SlotLayout, rooms: list[RoomArrays], rng: np.random.Generator | None):
+def _batch(layout: SlotLayout, floor: FloorEncoder, rooms: list[RoomArrays], rng: np.random.Generator | None):
     if rng is not None:
         rooms = [transformed(r, int(rng.integers(4)), bool(rng.integers(2))) for r in rooms]
     slots = np.stack([layout.vectorize(r) for r in rooms])
-    floors = np.stack([floor_image(r.floor, r.room_type) for r in rooms])
-    return torch.from_numpy(slots), torch.from_numpy(floors)
+    return torch.from_numpy(slots), floor.inputs([r.floor for r in rooms], rooms[0].room_type)
 
 
 class Sync2GenLearner(Learner):
@@ -187,7 +221,7 @@ class Sync2GenLearner(Learner):
         self.epochs, self.val_every = cfg.epochs, cfg.val_every
         self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
         self.steps_per_epoch = max(1, len(train) // cfg.batch_size)
-        self.val_batch = _batch(self.layout, val, None)
+        self.val_batch = _batch(self.layout, self.model.floor, val, None)
         self.title = "sync2gen: loss terms"
 
     def objective(self, loss: dict[str, torch.Tensor], beta: float) -> torch.Tensor:
@@ -206,7 +240,8 @@ class Sync2GenLearner(Learner):
 
     def training_step(self, epoch: int, step: int, rng: np.random.Generator):
         size = self.cfg.batch_size
-        slots, floors = _batch(self.layout, [self.train[i] for i in self.order[step * size:(step + 1) * size]], rng)
+        rooms = [self.train[i] for i in self.order[step * size:(step + 1) * size]]
+        slots, floors = _batch(self.layout, self.model.floor, rooms, rng if self.cfg.augment else None)
         loss = self.model.loss(slots, floors, self.noise)
         return self.objective(loss, self.beta), {k: loss[k].item() for k in ("existence", "attributes", "kl")}
 
@@ -228,14 +263,22 @@ class Sync2GenLearner(Learner):
 
 def train_sync2gen(train: list[RoomArrays], val: list[RoomArrays], cfg: Sync2GenTrainConfig = Sync2GenTrainConfig(),
                    net_cfg: Sync2GenConfig = Sync2GenConfig(), files: TrainFiles | None = None,
-                   state_path: Path | None = None, progress: bool = False, log=print) -> FitResult:
-    """Train the VAE with the shared loop; resumes from its state file."""
+                   state_path: Path | None = None, progress: bool = False, log=print, **measuring) -> FitResult:
+    """Train the VAE with the shared loop; resumes from its state file. ``measuring``:
+    ``fit``'s ``measure`` and ``measure_every``."""
     return fit_configs(lambda: Sync2GenLearner(train, val, cfg, net_cfg), net_cfg, cfg, files=files,
-                       state_path=state_path, progress=progress, log=log)
+                       state_path=state_path, progress=progress, log=log, **measuring)
 
 
 def save_sync2gen(net: Sync2GenVAE, room_type: str, path: Path) -> None:
     save_generator(path, "sync2gen", room_type, asdict(net.cfg), net, {"slot_counts": net.layout.counts})
+
+
+SYNC2GEN_SMALL = Sync2GenConfig(latent=64, hidden=512, floor_features=64, max_slots=8, floor_encoder="cnn")
+"""The first shipped networks' size (``--gen sync2gen-small``)."""
+SYNC2GEN_SMALL_TRAINING = Sync2GenTrainConfig(epochs=300, batch_size=128, learning_rate=1e-3, weight_decay=1e-4,
+                                              existence_weight=10.0, attribute_weight=10.0, kl_weight=1.0,
+                                              kl_warmup=0.3, val_every=10)
 
 
 @register_trainer("sync2gen")
@@ -243,6 +286,16 @@ class Sync2GenTrainer(LearnedGeneratorTrainer):
     description = "the Sync2Gen-style slot VAE (--gen sync2gen)"
     examples = ("train sync2gen --room bedroom", "train sync2gen --room livingroom --out assets/checkpoints")
     generator = Sync2GenGenerator
-    train_config = Sync2GenTrainConfig
+    network = Sync2GenConfig()
+    train_config = Sync2GenTrainConfig()
     train = staticmethod(train_sync2gen)
     save = staticmethod(save_sync2gen)
+
+
+@register_trainer("sync2gen-small")
+class Sync2GenSmallTrainer(Sync2GenTrainer):
+    description = "the first, small Sync2Gen-style VAEs (--gen sync2gen-small)"
+    examples = ("train sync2gen-small --room bedroom",)
+    generator = Sync2GenSmallGenerator
+    network = SYNC2GEN_SMALL
+    train_config = SYNC2GEN_SMALL_TRAINING

@@ -1,14 +1,20 @@
 """Free space for human activity (paper §5.1, Fig. 5; DESIGN.md).
 
-The floor's bounding box is cut into 30 × 30 cells with one point each (uniform random
-from the seed, or the cell centre). A cell is valid when its point is inside the floor and
-the human footprint ellipse centred there, at yaw 0 or at yaw π/2, lies inside the floor
-and overlaps no part whose bottom is below 1.80 m. The largest 8-connected component of
-valid cells is ``A_free``; ``free_space = A_free / (A_floor − Σ_i A_i)``.
+The floor's bounding box is cut into 30 × 30 cells with one point each (uniform random,
+or the cell centre). A cell is valid when its point is inside the floor and the human
+footprint ellipse centred there, at yaw 0 or at yaw π/2, lies inside the floor and
+overlaps no part whose bottom is below 1.80 m. The largest 8-connected component of valid
+cells is ``A_free``; ``free_space = A_free / (A_floor − Σ_i A_i)``.
+
+Random sampling draws the points ``FREE_SPACE_DRAWS`` times and averages ``A_free`` over
+the draws: one draw's value moves with the points by as much as the effects the tables
+compare. The draws' seed comes from the floor polygon, so a scene has one value in every
+command and at every step of an episode, and two rooms on one floor plan share their points.
 """
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 from typing import Literal, get_args
 
@@ -22,6 +28,7 @@ from haisor_bench.geometry.kernels import ellipse_hits_convex, ellipse_inside_po
 FreeSpaceSampling = Literal["random", "center"]
 FREE_SPACE_SAMPLING: tuple[str, ...] = get_args(FreeSpaceSampling)
 GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
+FREE_SPACE_DRAWS = 8  # random samplings averaged (one draw's standard deviation over √8: README, Free space)
 HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
 HUMAN_DEPTH = 0.55  # m
 HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person
@@ -30,30 +37,41 @@ EIGHT_CONNECTED = np.ones((3, 3), dtype=int)  # ndimage.label's structure for 8-
 
 @dataclass(frozen=True)
 class Grid:
-    """The sampling grid of a floor."""
+    """The sampling grid of a floor: ``draws`` sets of one point per cell."""
 
     x0: float
     z0: float
     dx: float
     dz: float
-    points: np.ndarray  # (cells, cells, 2): the sample point of cell (i along x, j along z)
-    stand: np.ndarray  # (2, cells, cells): the ellipse at yaw 0 / π/2 fits inside the floor
+    points: np.ndarray  # (draws, cells, cells, 2): the sample point of cell (i along x, j along z)
+    stand: np.ndarray  # (draws, 2, cells, cells): the ellipse at yaw 0 / π/2 fits inside the floor
 
     @property
     def cell_area(self) -> float:
         return self.dx * self.dz
 
+    @property
+    def draws(self) -> int:
+        return self.points.shape[0]
 
-def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: int = 0,
-              cells: int = GRID_CELLS) -> Grid:
-    """Grid over the floor's bounding box. Random sampling draws one uniform point per cell
-    from ``np.random.default_rng(seed).random((cells, cells, 2))``."""
+
+def floor_seed(floor: np.ndarray) -> int:
+    """The seed of a floor's sample points: from its vertices to the millimetre."""
+    vertices = np.round(np.asarray(floor, dtype=float), 3) + 0.0  # + 0.0: −0.0 and 0.0 alike
+    return int.from_bytes(hashlib.sha256(vertices.astype("<f8").tobytes()).digest()[:8], "little")
+
+
+def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: int | None = None,
+              cells: int = GRID_CELLS, draws: int = FREE_SPACE_DRAWS) -> Grid:
+    """Grid over the floor's bounding box. Random sampling draws ``draws`` uniform points
+    per cell from ``np.random.default_rng(seed).random((draws, cells, cells, 2))``, the seed
+    by default the floor's (``floor_seed``); the cell centres are one draw."""
     lo, hi = floor.min(axis=0), floor.max(axis=0)
     dx, dz = (hi - lo) / cells
     if sampling == "center":
-        offsets = np.full((cells, cells, 2), 0.5)
+        offsets = np.full((1, cells, cells, 2), 0.5)
     elif sampling == "random":
-        offsets = np.random.default_rng(seed).random((cells, cells, 2))
+        offsets = np.random.default_rng(floor_seed(floor) if seed is None else seed).random((draws, cells, cells, 2))
     else:
         raise InputError(f"unknown free-space sampling {sampling!r} (random or center)")
     i, j = np.meshgrid(np.arange(cells), np.arange(cells), indexing="ij")
@@ -65,22 +83,24 @@ def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: i
 
 @njit(cache=True)
 def _stand_mask(points, floor, a, b):
-    n = points.shape[0]
-    out = np.zeros((2, n, n), dtype=np.bool_)
+    draws, n = points.shape[0], points.shape[1]
+    out = np.zeros((draws, 2, n, n), dtype=np.bool_)
     nf = floor.shape[0]
-    for i in range(n):
-        for j in range(n):
-            px, pz = points[i, j, 0], points[i, j, 1]
-            out[0, i, j] = ellipse_inside_polygon(px, pz, a, b, 1.0, 0.0, floor, nf)
-            out[1, i, j] = ellipse_inside_polygon(px, pz, a, b, 0.0, 1.0, floor, nf)
+    for d in range(draws):
+        for i in range(n):
+            for j in range(n):
+                px, pz = points[d, i, j, 0], points[d, i, j, 1]
+                out[d, 0, i, j] = ellipse_inside_polygon(px, pz, a, b, 1.0, 0.0, floor, nf)
+                out[d, 1, i, j] = ellipse_inside_polygon(px, pz, a, b, 0.0, 1.0, floor, nf)
     return out
 
 
 @njit(cache=True)
 def stamp_blocked(counts, points, x0, z0, dx, dz, a, b, rows, poly, part_y, max_bottom, sign):
-    """Add ``sign`` to ``counts[k, i, j]`` for every cell whose ellipse (k = 0: long axis
-    along x, k = 1: along z) overlaps one of the parts in ``rows`` lower than ``max_bottom``."""
-    n = counts.shape[1]
+    """Add ``sign`` to ``counts[d, k, i, j]`` for every cell of every draw d whose ellipse
+    (k = 0: long axis along x, k = 1: along z) overlaps one of the parts in ``rows`` lower
+    than ``max_bottom``."""
+    draws, n = counts.shape[0], counts.shape[2]
     for r in range(rows.shape[0]):
         p = rows[r]
         if part_y[p, 0] >= max_bottom:
@@ -91,21 +111,23 @@ def stamp_blocked(counts, points, x0, z0, dx, dz, a, b, rows, poly, part_y, max_
         i1 = min(n - 1, int(np.floor((xmax - x0) / dx)))
         j0 = max(0, int(np.floor((zmin - z0) / dz)))
         j1 = min(n - 1, int(np.floor((zmax - z0) / dz)))
-        for i in range(i0, i1 + 1):
-            for j in range(j0, j1 + 1):
-                px, pz = points[i, j, 0], points[i, j, 1]
-                if ellipse_hits_convex(px, pz, a, b, 1.0, 0.0, poly[p], 4):
-                    counts[0, i, j] += sign
-                if ellipse_hits_convex(px, pz, a, b, 0.0, 1.0, poly[p], 4):
-                    counts[1, i, j] += sign
+        for d in range(draws):
+            for i in range(i0, i1 + 1):
+                for j in range(j0, j1 + 1):
+                    px, pz = points[d, i, j, 0], points[d, i, j, 1]
+                    if ellipse_hits_convex(px, pz, a, b, 1.0, 0.0, poly[p], 4):
+                        counts[d, 0, i, j] += sign
+                    if ellipse_hits_convex(px, pz, a, b, 0.0, 1.0, poly[p], 4):
+                        counts[d, 1, i, j] += sign
 
 
 def valid_cells(grid: Grid, counts: np.ndarray) -> np.ndarray:
-    return (grid.stand[0] & (counts[0] == 0)) | (grid.stand[1] & (counts[1] == 0))
+    """(draws, cells, cells) whether a person can stand at each cell's point."""
+    return (grid.stand[:, 0] & (counts[:, 0] == 0)) | (grid.stand[:, 1] & (counts[:, 1] == 0))
 
 
 def largest_component(valid: np.ndarray) -> int:
-    """Cell count of the largest 8-connected component."""
+    """Cell count of the largest 8-connected component of one draw's (cells, cells) cells."""
     labels, n = ndimage.label(valid, structure=EIGHT_CONNECTED)
     if n == 0:
         return 0

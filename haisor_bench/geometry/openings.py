@@ -152,7 +152,8 @@ def _prism_volumes(footprint, y0, y1, part_poly, part_y):
 
 
 def entrance_cells(grid: Grid, room: Room, openings: tuple[Opening, ...]) -> np.ndarray:
-    """(cells, cells) the grid cells whose point lies within ``ENTRY_DEPTH`` in front of a door."""
+    """(draws, cells, cells) the grid cells whose point lies within ``ENTRY_DEPTH`` in front
+    of a door."""
     return in_entrance(grid.points, room, openings)
 
 
@@ -172,29 +173,33 @@ def in_entrance(points: np.ndarray, room: Room, openings: tuple[Opening, ...]) -
 
 
 def entrance_component(valid: np.ndarray, entry: np.ndarray) -> np.ndarray:
-    """The valid cells 8-connected to a valid entry cell."""
-    labels, _ = ndimage.label(valid, structure=EIGHT_CONNECTED)
-    reached = np.unique(labels[entry & valid])
-    return np.isin(labels, reached[reached > 0])
+    """The valid cells 8-connected to a valid entry cell, draw by draw: (draws, cells, cells)."""
+    out = np.zeros_like(valid)
+    for d, (draw_valid, draw_entry) in enumerate(zip(valid, entry)):
+        labels, _ = ndimage.label(draw_valid, structure=EIGHT_CONNECTED)
+        reached = np.unique(labels[draw_entry & draw_valid])
+        out[d] = np.isin(labels, reached[reached > 0])
+    return out
 
 
-def reached_objects(layout: Layout, grid: Grid, component: np.ndarray) -> tuple[int, int]:
-    """(objects with an openable part whose standing point the entrance reaches, objects
-    with an openable part). A standing point is reached when its cell or one of the 8
-    around it is in ``component``: an invalid cell under the point only means the grid's
-    sample in it is blocked, and a person walks into it from a reached neighbour."""
-    n = component.shape[0]
-    reached, owners = set(), set()
+def reached_objects(layout: Layout, grid: Grid, component: np.ndarray) -> tuple[float, int]:
+    """(objects with an openable part whose standing point the entrance reaches, the mean
+    over the draws of ``component`` (draws, cells, cells); objects with an openable part). A
+    standing point is reached when its cell or one of the 8 around it is in the draw's
+    component: an invalid cell under the point only means the grid's sample in it is
+    blocked, and a person walks into it from a reached neighbour."""
+    n = component.shape[1]
+    reached: dict[int, np.ndarray] = {}  # per object, the draws that reach it
     for k, part in enumerate(layout.parts):
         if not openable(part):
             continue
         i = int(layout.part_owner[k])
-        owners.add(i)
+        object_reached = reached.setdefault(i, np.zeros(len(component), dtype=bool))
         _, _, handle, normal = part_world_frame(layout, k)
         root, _ = standing_pose(handle, normal)
         ci = int(math.floor((root[0] - grid.x0) / grid.dx))
         cj = int(math.floor((root[1] - grid.z0) / grid.dz))
-        if -1 <= ci <= n and -1 <= cj <= n and component[max(ci - 1, 0):ci + 2, max(cj - 1, 0):cj + 2].any():
-            reached.add(i)
-    return len(reached), len(owners)
+        if -1 <= ci <= n and -1 <= cj <= n:
+            object_reached |= component[:, max(ci - 1, 0):ci + 2, max(cj - 1, 0):cj + 2].any(axis=(1, 2))
+    return float(sum(r.mean() for r in reached.values())), len(reached)
 

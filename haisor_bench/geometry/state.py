@@ -37,7 +37,7 @@ class SceneGeometry:
         rows = np.arange(n, dtype=np.int64)
         self.inter = np.zeros((n, n))
         self.outside = np.zeros(n)
-        self._counts = np.zeros((2,) + grid.points.shape[:2], dtype=np.int32)
+        self._counts = np.zeros((grid.draws, 2) + grid.points.shape[1:3], dtype=np.int32)
         self._update_rows(rows)
         self._stamped_poly = layout.part_poly.copy()  # the footprints ``counts`` holds
         self._stamp(rows, self._stamped_poly, +1)
@@ -46,7 +46,10 @@ class SceneGeometry:
         self._free_area: float | None = None  # cached until the next move
 
     @classmethod
-    def from_scene(cls, scene, parts_of, sampling: FreeSpaceSampling = "random", seed: int = 0) -> SceneGeometry:
+    def from_scene(cls, scene, parts_of, sampling: FreeSpaceSampling = "random",
+                   seed: int | None = None) -> SceneGeometry:
+        """The scene's geometry; the free-space points drawn from ``seed``, by default the
+        floor's (``freespace.floor_seed``)."""
         layout = Layout(scene, parts_of)
         return cls(layout, make_grid(layout.floor, sampling, seed))
 
@@ -127,13 +130,15 @@ class SceneGeometry:
 
     # -- free space ---------------------------------------------------------------------
     def valid_cells(self) -> np.ndarray:
+        """(draws, cells, cells): ``freespace.valid_cells``."""
         return valid_cells(self.grid, self.counts)
 
     @property
     def free_area(self) -> float:
-        """``A_free`` in m²."""
+        """``A_free`` in m², the mean over the grid's draws."""
         if self._free_area is None:
-            self._free_area = largest_component(self.valid_cells()) * self.grid.cell_area
+            cells = np.mean([largest_component(draw) for draw in self.valid_cells()])
+            self._free_area = float(cells) * self.grid.cell_area
         return self._free_area
 
     @property
@@ -149,8 +154,8 @@ class SceneGeometry:
 
     @property
     def counts(self) -> np.ndarray:
-        """(2, gx, gz) per grid point, how many parts block a person there standing square
-        on and turned (``freespace.stamp_blocked``)."""
+        """(draws, 2, gx, gz) per grid point, how many parts block a person there standing
+        square on and turned (``freespace.stamp_blocked``)."""
         self._restamp()
         return self._counts
 

@@ -63,7 +63,8 @@ def _entrance_free_space(x: MetricInputs) -> float | None:
     if x.entrance is None:
         return None
     lay = x.geometry.layout
-    return free_space_ratio(int(x.entrance.sum()) * x.geometry.grid.cell_area, lay.floor_area,
+    cells = float(x.entrance.sum()) / len(x.entrance)  # the mean over the grid's draws
+    return free_space_ratio(cells * x.geometry.grid.cell_area, lay.floor_area,
                             lay.object_footprint_area())
 
 
@@ -122,7 +123,7 @@ def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = N
 
 
 def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_sampling: FreeSpaceSampling = "random",
-                    seed: int = 0, library: AssetLibrary | None = None, accuracy: bool = True,
+                    library: AssetLibrary | None = None, accuracy: bool = True,
                     rationality: Rationality | None = None, physics: PhysicsConfig = PhysicsConfig(),
                     trial: TrialConfig = TrialConfig(), suite: str | tuple[str, ...] = "haisor") -> dict[str, Any]:
     """Every metric of one scene of a metric suite or of several.
@@ -131,9 +132,9 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         manip: fidelity of movable manipulation: "kinematic" (the swept-volume proxy, the
             default of this function, which search calls thousands of times), "physics"
             (SAPIEN, the reference the commands default to) or "none" (null).
-        free_space_sampling: one random point per grid cell ("random", from ``seed``) or
-            the cell centres ("center").
-        seed: seed of the free-space sampling.
+        free_space_sampling: random points in every grid cell (``FREE_SPACE_DRAWS`` draws
+            from the floor's seed, averaged: ``geometry.freespace``) or the cell centres
+            ("center").
         library: the asset library the scene's assets come from (default: bundled).
         accuracy: score rationality (False: null).
         rationality: the regressors B that give the accuracy (default: the shipped ones,
@@ -156,7 +157,7 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
     library = library or AssetLibrary.bundled()
-    geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, seed)
+    geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling)
     layout = geo.layout
     ours = "haisor" in suites
     trials = manipulation_trials(layout, manip, scene, library, physics, trial) if ours else []

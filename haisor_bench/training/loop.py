@@ -12,7 +12,10 @@ train and how. ``fit`` does the rest, the same way for every model:
 5. validation every ``val_every`` epochs and at the last one, in eval mode without
    gradients; the best validated weights (lowest ``monitor``) are kept;
 6. early stopping after ``patience`` epochs without a better validation;
-7. after every validation: the state file, the history CSV and the loss-curve PNG.
+7. after every validation: the state file, the history CSV and the loss-curve PNG;
+8. optionally, every few validations, a measurement of the validated network (a generator's
+   rooms, say) beside its losses in the history: it reads the network and changes nothing,
+   and its time is not counted as training time.
 
 An interrupted run started again with the same settings resumes after its last
 validation and ends with the same weights as an uninterrupted one.
@@ -135,7 +138,8 @@ class _Best:
 
 def fit(make_learner: Callable[[], Learner], *, seed: int, settings: dict, threads: int = 2,
         files: TrainFiles | None = None, state_path: Path | None = None, progress: bool = True,
-        log: Callable[[str], None] = print) -> FitResult:
+        log: Callable[[str], None] = print, measure: Callable[[nn.Module], dict[str, float]] | None = None,
+        measure_every: int = 1) -> FitResult:
     """Train the learner ``make_learner()`` builds (after seeding) and return it with the
     best validated weights loaded.
 
@@ -148,6 +152,9 @@ def fit(make_learner: Callable[[], Learner], *, seed: int, settings: dict, threa
         state_path: the state file alone (for callers that keep no curves).
         progress: a progress bar on stderr.
         log: receives one line per validation, and "resuming after epoch N …".
+        measure: numbers of the network in eval mode, added to the history row of every
+            ``measure_every``-th validation and of the last; deterministic, so that a resumed
+            run's history equals an uninterrupted one's.
     """
     state_path = files.state if files is not None else state_path
     with torch_threads(threads):
@@ -191,8 +198,15 @@ def fit(make_learner: Callable[[], Learner], *, seed: int, settings: dict, threa
                 model.eval()
                 with torch.inference_mode():
                     validation = learner.validate(epoch)
+                seconds = round(time.perf_counter() - t0, 1)
+                if measure is not None and (len(history) % measure_every == measure_every - 1
+                                            or epoch + 1 == learner.epochs):
+                    started = time.perf_counter()
+                    with torch.inference_mode():
+                        validation.update(measure(model))
+                    t0 += time.perf_counter() - started  # training time leaves the measurement out
                 row = {"epoch": epoch + 1, **{f"train_{k}": float(np.mean([n[k] for n in logs])) for k in logs[0]},
-                       **validation, "seconds": round(time.perf_counter() - t0, 1)}
+                       **validation, "seconds": seconds}
                 logs = []
                 history.append(row)
                 score = -row[learner.monitor] if learner.maximize else row[learner.monitor]
@@ -245,17 +259,17 @@ def plot_curves(history: list[dict], best_epoch: int, title: str, path: Path) ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    epochs = [row["epoch"] for row in history]
-    keys = [k for k in history[0] if k not in ("epoch", "seconds")]
+    keys = [k for k in dict.fromkeys(k for row in history for k in row) if k not in ("epoch", "seconds")]
     losses = [k for k in keys if k.startswith("train_") or k == "val_loss" or f"train_{k[4:]}" in keys]
     panels = [losses] + [[k] for k in keys if k not in losses]
     cols = min(4, len(panels))
     rows = -(-len(panels) // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols if cols > 1 else 5, 2.7 * rows), squeeze=False)
     for ax, group in zip(axes.flat, panels):
-        for key in group:
-            ax.plot(epochs, [row.get(key, math.nan) for row in history], label=key.replace("_", " "),
-                    ls="--" if key.startswith("val_") and key in losses else "-", marker="." if len(epochs) < 30 else "")
+        for key in group:  # a measurement's numbers are in some rows only
+            points = [(row["epoch"], row[key]) for row in history if key in row]
+            ax.plot(*zip(*points), label=key.replace("_", " "), ls="--" if key.startswith("val_") and key in losses
+                    else "-", marker="." if len(points) < 30 else "")
         ax.axvline(best_epoch, color="#7f7f7f", ls=":", lw=1)
         ax.set_xlabel("epoch")
         if group is losses:

@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 import torch
 
-from haisor_bench.generators.learned import MixtureOfLogistics, decode_boxes, encode_scene, floor_image, transformed
+from haisor_bench.generators.learned import (
+    FloorEncoder, MixtureOfLogistics, decode_boxes, encode_scene, floor_image, floor_walls, transformed,
+)
 from tests.conftest import make_scene, run_cli
 
 
@@ -50,6 +52,24 @@ def test_turning_a_room_turns_its_objects_with_it():
     assert not np.array_equal(a, b) and any(np.array_equal(np.rot90(a, k), b) for k in (1, 3))
 
 
+def test_the_walls_encoder_reads_the_polygon_exactly_and_in_any_order():
+    rectangle = np.array([(0, 0), (3.4, 0), (3.4, 2.9), (0, 2.9)])
+    walls = floor_walls(rectangle, "bedroom")
+    # Centred on the bounding box, over the bedroom window's half extent (3.1 m).
+    assert np.allclose(walls[0], [-1.7 / 3.1, -1.45 / 3.1, 1.7 / 3.1, -1.45 / 3.1])
+    assert np.allclose(walls[1, :2], walls[0, 2:])
+    torch.manual_seed(0)
+    encoder = FloorEncoder(16, kind="walls").eval()
+    l_shape = np.array([(0, 0), (4, 0), (4, 2), (2.5, 2), (2.5, 3.5), (0, 3.5)])
+    with torch.no_grad():
+        alone = encoder(*encoder.inputs([rectangle], "bedroom"))
+        padded = encoder(*encoder.inputs([rectangle, l_shape], "bedroom"))[:1]  # 4 walls padded to 6
+        shifted = encoder(*encoder.inputs([np.roll(rectangle, 1, axis=0)], "bedroom"))
+        wider = encoder(*encoder.inputs([rectangle * [1.01, 1]], "bedroom"))
+    assert torch.allclose(alone, padded, atol=1e-6) and torch.allclose(alone, shifted, atol=1e-6)
+    assert not torch.allclose(alone, wider, atol=1e-4)  # 3.4 cm wider is another room
+
+
 def test_mixture_of_logistics_is_a_distribution_and_samples_follow_it():
     mol = MixtureOfLogistics(components=3)
     params = torch.tensor([[0.0, 1.0, -1.0, -0.5, 0.2, 0.8, -3.0, -2.5, -3.5]])
@@ -63,12 +83,35 @@ def test_mixture_of_logistics_is_a_distribution_and_samples_follow_it():
     assert samples.mean() == pytest.approx(mean, abs=0.03)
 
 
-@pytest.mark.parametrize("kind", ["atiss", "sync2gen"])
-def test_train_tiny_and_generate(kind, tmp_path):
+def test_measuring_during_training_records_the_rooms_and_changes_no_weight(tmp_path):
+    def train(out, *extra):
+        done = run_cli("train", "atiss", "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
+                       "--stats-rooms", "4", "--out", out, *extra)
+        assert done.returncode == 0, done.stderr
+        return out / "atiss-bedroom.pt"
+
+    measured, plain = train(tmp_path / "measured", "--measure-every", "1"), train(tmp_path / "plain")
+    a, b = (torch.load(p, weights_only=True)["state_dict"] for p in (measured, plain))
+    assert all(torch.equal(a[k], b[k]) for k in a)
+    header, row = (line.split(",") for line in measured.with_suffix(".csv").read_text().splitlines())
+    numbers = dict(zip(header, row))
+    assert {"kl_category", "collision", "across_wall", "accuracy"} <= set(numbers)
+    assert 0 <= float(numbers["across_wall"]) <= 1 and 0 <= float(numbers["accuracy"]) <= 100
+    assert "across_wall" not in plain.with_suffix(".csv").read_text()
+
+
+@pytest.mark.parametrize("kind, net", [
+    ("atiss", []), ("atiss", ["--net", "floor_encoder=walls", "--net", "bins=4096"]),
+    ("sync2gen", []), ("sync2gen", ["--net", "floor_encoder=walls", "--net", "uncertainty=yes"]),
+])
+def test_train_tiny_and_generate(kind, net, tmp_path):
     out = tmp_path / "ckpt"
     done = run_cli("train", kind, "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
-                   "--out", out)
+                   "--out", out, *net)
     assert done.returncode == 0, done.stderr
+    config = torch.load(out / f"{kind}-bedroom.pt", weights_only=True)["config"]
+    assert all(str(config[k]).lower() in (v, "true" if v == "yes" else v)
+               for k, v in (pair.split("=") for pair in net[1::2]))
     assert f"{kind} bedrooms against designer rooms" in done.stdout
     path = out / f"{kind}-bedroom.pt"
     assert path.is_file() and (out / f"{kind}-bedroom.png").is_file()
@@ -88,6 +131,14 @@ def test_train_tiny_and_generate(kind, tmp_path):
     assert done.returncode == 0, done.stderr
     for row in ("rooms with an object across a wall", "near-copies of a training room", "accuracy (regressor B)"):
         assert row in done.stdout
+
+
+def test_the_network_and_training_settings_are_checked(tmp_path):
+    for extra, message in ((["--net", "width=3"], "unknown key 'width'"),
+                           (["--net", "bins=many"], "bins"),
+                           (["--set", "epochs=3"], "give --epochs and --seed as themselves")):
+        done = run_cli("train", "atiss", "--room", "bedroom", "--scenes", "24", "--out", tmp_path, *extra)
+        assert done.returncode == 2 and message in done.stderr, (extra, done.stderr)
 
 
 def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):

@@ -23,7 +23,7 @@ def _check_designer_rooms(library, room: str, n: int) -> None:
         assert 1 <= len(doors) <= 2 and sum(o.kind == "window" for o in scene.openings) <= 3
         lengths = np.linalg.norm(scene.room.walls[:, 1] - scene.room.walls[:, 0], axis=1)
         assert all(margin - 1e-9 <= o.offset <= lengths[o.wall] - o.width - margin + 1e-9 for o in scene.openings)
-        m = compute_metrics(scene, manip="none", accuracy=False, library=library, seed=i)
+        m = compute_metrics(scene, manip="none", accuracy=False, library=library)
         assert (m["doors_blocked"], m["door_swing_blocked"]) == (0, 0), scene.id
         assert m["windows_blocked"] in (0, None), scene.id
 

@@ -38,3 +38,14 @@ def test_generated_rooms_resemble_designer_rooms_but_have_flaws(kind, room, libr
     if room == "bedroom":
         assert g["bedrooms_with_bed"] >= 0.9
     assert g["collision"] > d["collision"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_the_small_networks_ship_and_sample_as_their_family(kind, library):
+    path = generator_checkpoint(f"{kind}-small", "bedroom")
+    entry = read_manifest()[path.name]
+    assert entry["sha256"] == file_sha256(path)
+    assert entry["command"] == f"python -m haisor_bench train {kind}-small --room bedroom"
+    small, family = make_source(f"{kind}-small", library), make_source(f"{kind}:{path}", library)
+    for i in range(3):  # the family's name seeds and numbers the rooms: the same rooms from the same weights
+        assert small.scene("bedroom", SEED, i) == family.scene("bedroom", SEED, i)

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 
 from haisor_bench.geometry import SceneGeometry
-from haisor_bench.geometry.freespace import make_grid
+from haisor_bench.geometry.freespace import FREE_SPACE_DRAWS, floor_seed, largest_component, make_grid
 from tests.conftest import make_scene
 
 SQUARE = [(0, 0), (3, 0), (3, 3), (0, 3)]
 
 
-def geometry(scene, library, sampling="center", seed=0):
+def geometry(scene, library, sampling="center", seed=None):
     return SceneGeometry.from_scene(scene, library.parts, sampling, seed)
 
 
@@ -27,7 +27,7 @@ def test_only_the_largest_component_counts(library):
     # A full-height wall of furniture across the room at x = 1 leaves 1 m and 1.6 m strips.
     scene = make_scene(SQUARE, [("wardrobe", None, (1.2, 1.5), 0.0, (0.4, 2.0, 3.0))])
     g = geometry(scene, library)
-    valid = g.valid_cells()
+    (valid,) = g.valid_cells()  # the cell centres: one draw
     assert valid[:10].any() and valid[15:].any()
     assert g.free_area == pytest.approx(valid[15:].sum() * 0.01)
     assert g.free_space == pytest.approx(g.free_area / (9.0 - 1.2))
@@ -48,10 +48,10 @@ def test_a_person_can_turn_sideways(library):
                        [("cabinet", None, (0.575, 0.75), 0.0, (1.15, 1.0, 1.5)),
                         ("cabinet", None, (2.425, 0.75), 0.0, (1.15, 1.0, 1.5))])
     g = geometry(scene, library)
-    gap = g.valid_cells()[14:16]
+    gap = g.valid_cells()[0, 14:16]
     assert gap.any()
-    assert (g.counts[0][14:16] > 0).all()
-    assert (g.counts[1][14:16][gap] == 0).all()
+    assert (g.counts[0, 0][14:16] > 0).all()
+    assert (g.counts[0, 1][14:16][gap] == 0).all()
 
 
 def test_random_sampling_is_seeded(library):
@@ -61,9 +61,26 @@ def test_random_sampling_is_seeded(library):
     points = [make_grid(np.asarray(SQUARE, float), "random", s).points for s in (1, 2)]
     assert not np.allclose(*points)
     lo = make_grid(np.asarray(SQUARE, float), "random", 1).points
+    assert lo.shape == (FREE_SPACE_DRAWS, 30, 30, 2) and not np.allclose(lo[0], lo[1])
     cells = np.floor(lo / 0.1)
     i, j = np.meshgrid(np.arange(30), np.arange(30), indexing="ij")
     assert (cells[..., 0] == i).all() and (cells[..., 1] == j).all()
+
+
+def test_the_floor_seeds_the_points_and_the_draws_are_averaged(library):
+    floor = np.asarray(SQUARE, float)
+    # Zeros of either sign and differences below a millimetre are one floor.
+    assert floor_seed(floor) == floor_seed(np.where(floor == 0, -0.0, floor)) == floor_seed(floor + 1e-4)
+    assert floor_seed(floor) != floor_seed(floor * 1.001)
+    assert np.array_equal(make_grid(floor).points, make_grid(floor, seed=floor_seed(floor)).points)
+    # Two scenes on one floor share their points: their free space differs by their furniture only.
+    cabinet = ("cabinet", None, (1.0, 1.0), 0.7, (1.0, 1.0, 0.5))
+    a = geometry(make_scene(SQUARE, [cabinet]), library, "random")
+    b = geometry(make_scene(SQUARE, [cabinet]), library, "random")
+    assert a.free_area == b.free_area and np.array_equal(a.grid.points, b.grid.points)
+    # A_free is the mean of the draws' largest components.
+    per_draw = [largest_component(draw) * a.grid.cell_area for draw in a.valid_cells()]
+    assert len(set(per_draw)) > 1 and a.free_area == pytest.approx(np.mean(per_draw))
 
 
 def test_no_room_left(library):

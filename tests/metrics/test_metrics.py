@@ -33,14 +33,14 @@ def test_metric_document(library):
     assert 0 < m["free_space"] < 1
 
 
-def test_manipulation_levels_and_seeds(library):
+def test_manipulation_levels_and_one_value_per_scene(library):
     none = compute_metrics(SCENE, manip="none", library=library)
     assert none["movable_manipulation"] is None and none["parts"] == []
     empty = make_scene(L_SHAPE, [("sofa", None, (1.0, 1.0), 0.0, (1.5, 0.8, 0.8))])
     assert compute_metrics(empty, library=library)["movable_manipulation"] is None
-    a = compute_metrics(SCENE, seed=4, library=library)
-    assert a == compute_metrics(SCENE, seed=4, library=library)
-    physics = compute_metrics(SCENE, manip="physics", seed=4, library=library)
+    a = compute_metrics(SCENE, library=library)
+    assert a == compute_metrics(SCENE, library=library)  # the free-space points come from the floor
+    physics = compute_metrics(SCENE, manip="physics", library=library)
     assert [p["part"] for p in physics["parts"]] == [p["part"] for p in a["parts"]]
     assert {k: v for k, v in physics.items() if k not in ("parts", "movable_manipulation")} == \
         {k: v for k, v in a.items() if k not in ("parts", "movable_manipulation")}

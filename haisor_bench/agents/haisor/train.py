@@ -365,7 +365,7 @@ class DQNLearner(Learner):
         for k, scene in enumerate(self.val):
             env = replace_env(self.template, scene)
             episode = run_episode(env, greedy, seed=k)
-            metrics = compute_metrics(env.scene, manip="kinematic", library=self.library, seed=k)
+            metrics = compute_metrics(env.scene, manip="kinematic", library=self.library)
             rows.append((episode.total_return, metrics["collision"], metrics["free_space"],
                          metrics["movable_manipulation"], metrics["accuracy"], episode.moves))
         self.model.train()
