@@ -4,6 +4,7 @@ DESIGN.md, written independently of ``haisor_bench.geometry``: the reference tha
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections import deque
 
@@ -16,6 +17,7 @@ WALL_TOLERANCE = 1e-4
 CELLS = 30
 HUMAN_A, HUMAN_B = 0.75 / 2, 0.55 / 2
 HUMAN_HEIGHT = 1.8
+DRAWS = 8  # draws of the points averaged
 
 
 def world_parts(scene, library):
@@ -55,16 +57,28 @@ def collisions(scene, library):
     return len(walls), len(pairs)
 
 
-def free_space(scene, library, sampling="random", seed=0):
-    """(free area in m², free-space ratio)."""
+def free_space(scene, library, sampling="random", seed=None, draws=DRAWS):
+    """(free area in m², free-space ratio): the largest component's area averaged over
+    ``draws`` draws of the points (seeded by the floor's vertices to the millimetre unless
+    ``seed`` is given), or of the cell centres."""
     floor = Polygon(scene.room.floor)
     x0, z0, x1, z1 = floor.bounds
     dx, dz = (x1 - x0) / CELLS, (z1 - z0) / CELLS
     if sampling == "center":
-        offsets = np.full((CELLS, CELLS, 2), 0.5)
+        offsets = np.full((1, CELLS, CELLS, 2), 0.5)
     else:
-        offsets = np.random.default_rng(seed).random((CELLS, CELLS, 2))
+        if seed is None:
+            vertices = np.round(np.asarray(scene.room.floor, dtype=float), 3) + 0.0
+            seed = int.from_bytes(hashlib.sha256(vertices.astype("<f8").tobytes()).digest()[:8], "little")
+        offsets = np.random.default_rng(seed).random((draws, CELLS, CELLS, 2))
     blockers = [poly for _, poly, y0, _ in world_parts(scene, library) if y0 < HUMAN_HEIGHT]
+    area = np.mean([_largest_component(floor, blockers, draw, x0, z0, dx, dz) for draw in offsets]) * dx * dz
+    available = floor.area - sum(o.size[0] * o.size[2] for o in scene.objects)
+    return area, (area / available if available > 1e-9 else 0.0)
+
+
+def _largest_component(floor, blockers, offsets, x0, z0, dx, dz) -> int:
+    """Cells of the largest 8-connected component of valid cells for one draw of points."""
     circle = Point(0, 0).buffer(1.0, quad_segs=32)
     shapes = [affinity.scale(circle, HUMAN_A, HUMAN_B), affinity.scale(circle, HUMAN_B, HUMAN_A)]
     valid = np.zeros((CELLS, CELLS), dtype=bool)
@@ -97,6 +111,4 @@ def free_space(scene, library, sampling="random", seed=0):
                                 seen[na, nb] = True
                                 queue.append((na, nb))
                 best = max(best, size)
-    area = best * dx * dz
-    available = floor.area - sum(o.size[0] * o.size[2] for o in scene.objects)
-    return area, (area / available if available > 1e-9 else 0.0)
+    return best

@@ -27,7 +27,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.openings import sample_openings
-from haisor_bench.generators.stats import compare
+from haisor_bench.generators.stats import category_frequencies, compare, kl_divergence, source_stats
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, read_manifest, write_checkpoint
 from haisor_bench.metrics import Rationality
 from haisor_bench.metrics.rationality import checkpoint_path
@@ -526,16 +526,17 @@ def measurement(generator: LearnedGenerator, room_type: str, reference: list[Sce
     the reference rooms: category KL, collision, the share of rooms across a wall and the
     accuracy (without regressors: none)."""
 
+    reference_categories = category_frequencies(reference)  # the reference rooms are measured once
+
     def measure(net: nn.Module) -> dict[str, float]:
         generated = [replace(generator.furnished(net, room_type, np.asarray(plan.room.floor, dtype=float),
                                                  f"{generator.name}-{room_type}-measure-{i:05d}",
                                                  scene_rng(f"{generator.name}:measure", room_type, HELD_OUT_SEED, i)),
                              openings=plan.openings)
                      for i, plan in enumerate(reference)]
-        stats = compare(generated, reference, library, regressors)
-        g = stats["generated"]
-        numbers = {"kl_category": stats["kl_category"], "collision": g["collision"],
-                   "across_wall": g["rooms_across_wall"]}
+        g = source_stats(generated, library, regressors)
+        numbers = {"kl_category": kl_divergence(reference_categories, category_frequencies(generated)),
+                   "collision": g["collision"], "across_wall": g["rooms_across_wall"]}
         return numbers if g["accuracy"] is None else {**numbers, "accuracy": g["accuracy"]}
 
     return measure
