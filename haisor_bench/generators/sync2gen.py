@@ -8,6 +8,12 @@ category filling its slots in order of x then z. A variational autoencoder, cond
 the floor plan, learns the distribution of these vectors; sampling decodes a latent drawn
 from the prior N(0, I) and keeps the slots whose existence probability exceeds one half.
 
+With ``relative`` the decoder also gives every pair of slots the second object's position
+relative to the first's, each number with a standard deviation, and sampling synchronises
+the two views (``synchronise``): the positions that best agree, weighted by the decoded
+uncertainties, with the absolute positions and with every relative one (Sync2Gen's
+uncertainty-driven attribute synchronisation, here of the positions).
+
 ``SlotLayout`` (vectors ↔ rooms) and ``Sync2GenVAE`` (``encode``, ``decode``) stay public:
 the Sync2Gen-Opt baseline optimises layouts under this prior.
 """
@@ -23,6 +29,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from haisor_bench.errors import InputError
 from haisor_bench.generators.learned import (
     FloorEncoder, FloorEncoding, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, register_learned,
     save_generator, transformed,
@@ -84,6 +91,15 @@ class Sync2GenConfig:
     """the decoder also gives every attribute a standard deviation, and the attributes' term
     is their Gaussian negative log-likelihood (Sync2Gen's uncertainty-aware VAE) instead of
     the squared error."""
+    yaw_classes: int = 0
+    """0: the decoder regresses cos and sin of the yaw; K > 0: it classifies the yaw into K
+    equal sectors and regresses the residual within the sector (Sync2Gen's angle classes
+    with residuals), so a slot whose objects face one of several ways picks one instead of
+    averaging them."""
+    relative: bool = False
+    """a second decoder gives every pair of slots their relative position with standard
+    deviations, and sampling synchronises the absolute positions with them (needs
+    ``uncertainty``)."""
 
 
 LOG_SIGMA_MIN = -7.0  # the smallest log standard deviation of a decoded attribute
@@ -97,7 +113,10 @@ class Sync2GenVAE(nn.Module):
         self.layout = layout
         self.cfg = cfg
         n = layout.n_slots * SLOT_FEATURES
-        self.outputs = SLOT_FEATURES + (SLOT_FEATURES - 1 if cfg.uncertainty else 0)  # per slot
+        k = cfg.yaw_classes
+        self.values = 6 if k else SLOT_FEATURES  # exists, x, z, w, h, d (cos yaw, sin yaw)
+        self.regressed = self.values - 1 + (1 if k else 0)  # the values after existence, the residual
+        self.outputs = self.values + (k + 1 if k else 0) + (self.regressed if cfg.uncertainty else 0)  # per slot
         self.floor = FloorEncoder(cfg.floor_features, kind=cfg.floor_encoder)
         self.encoder = nn.Sequential(nn.Linear(n + cfg.floor_features, cfg.hidden), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden, cfg.hidden // 2), nn.ReLU(inplace=True),
@@ -105,6 +124,14 @@ class Sync2GenVAE(nn.Module):
         self.decoder = nn.Sequential(nn.Linear(cfg.latent + cfg.floor_features, cfg.hidden // 2), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden // 2, cfg.hidden), nn.ReLU(inplace=True),
                                      nn.Linear(cfg.hidden, layout.n_slots * self.outputs))
+        if cfg.relative and not cfg.uncertainty:
+            raise InputError("sync2gen: relative=yes needs uncertainty=yes (synchronising weighs by the deviations)")
+        self.first, self.second = torch.triu_indices(layout.n_slots, layout.n_slots, 1)  # every pair, once
+        if cfg.relative:
+            self.relative = nn.Sequential(
+                nn.Linear(cfg.latent + cfg.floor_features, cfg.hidden), nn.ReLU(inplace=True),
+                nn.Linear(cfg.hidden, cfg.hidden), nn.ReLU(inplace=True),
+                nn.Linear(cfg.hidden, len(self.first) * 4))
 
     def encode(self, slots: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor]:
         """(mean, log variance) of the posterior of (B, n_slots, 8) vectors on ``floor``
@@ -113,34 +140,124 @@ class Sync2GenVAE(nn.Module):
         return h.chunk(2, dim=-1)
 
     def decode(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> torch.Tensor:
-        """(B, n_slots, 8): existence logits, then attributes."""
+        """(B, n_slots, 8): existence logits, then attributes (with ``yaw_classes``, the yaw of
+        the likeliest sector and its residual)."""
         return self.decode_with_uncertainty(z, floor)[0]
 
     def decode_with_uncertainty(self, z: torch.Tensor,
                                 floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor | None]:
-        """``decode``'s (B, n_slots, 8) and the attributes' log standard deviations
-        (B, n_slots, 7), or None without ``uncertainty``."""
+        """``decode``'s (B, n_slots, 8) and the regressed values' log standard deviations
+        (B, n_slots, 7: x, z, w, h, d and cos, sin or the yaw's residual), or None without
+        ``uncertainty``."""
+        heads = self.heads(z, floor)
+        out = heads["values"]
+        if self.cfg.yaw_classes:
+            yaw = sector_yaw(heads["yaw_logits"].argmax(-1), heads["yaw_residual"], self.cfg.yaw_classes)
+            out = torch.cat([out, torch.cos(yaw)[..., None], torch.sin(yaw)[..., None]], dim=-1)
+        return out, heads.get("log_sigma")
+
+    def heads(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> dict[str, torch.Tensor]:
+        """The decoder's outputs by name: ``values`` (B, n_slots, 6 or 8), with ``yaw_classes``
+        ``yaw_logits`` (B, n_slots, K) and ``yaw_residual`` (B, n_slots), with ``uncertainty``
+        ``log_sigma`` (B, n_slots, 7)."""
         out = self.decoder(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), self.layout.n_slots, self.outputs)
-        if not self.cfg.uncertainty:
-            return out, None
-        return out[..., :SLOT_FEATURES], out[..., SLOT_FEATURES:].clamp(min=LOG_SIGMA_MIN)
+        k, at = self.cfg.yaw_classes, self.values
+        heads = {"values": out[..., :at]}
+        if k:
+            heads["yaw_logits"], heads["yaw_residual"] = out[..., at:at + k], out[..., at + k]
+            at += k + 1
+        if self.cfg.uncertainty:
+            heads["log_sigma"] = out[..., at:].clamp(min=LOG_SIGMA_MIN)
+        return heads
+
+    def decode_relative(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, pairs, 2) the x and z of slot ``second`` minus those of slot ``first`` for every
+        pair ``first < second``, and their log standard deviations (needs ``relative``)."""
+        out = self.relative(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), len(self.first), 4)
+        return out[..., :2], out[..., 2:].clamp(min=LOG_SIGMA_MIN)
 
     def loss(self, slots: torch.Tensor, floor: tuple[torch.Tensor, ...],
              generator: torch.Generator | None = None) -> dict[str, torch.Tensor]:
         """Per-room means of the existence cross-entropy, the attribute error of the slots
         that exist (squared, or with ``uncertainty`` the Gaussian negative log-likelihood
-        without its constant), and the KL divergence of the posterior from N(0, I)."""
+        without its constant; with ``yaw_classes`` the residual's, beside the sectors'
+        cross-entropy), and the KL divergence of the posterior from N(0, I); with
+        ``relative``, the relative positions' negative log-likelihood over the pairs that
+        exist, divided per room by its objects less one (so each object's relations weigh
+        as much as its own attributes)."""
         mean, log_var = self.encode(slots, floor)
         z = mean + torch.randn(mean.shape, generator=generator) * torch.exp(0.5 * log_var)
-        out, log_sigma = self.decode_with_uncertainty(z, floor)
-        exists = slots[..., 0]
+        heads = self.heads(z, floor)
+        out, exists = heads["values"], slots[..., 0]
         existence = F.binary_cross_entropy_with_logits(out[..., 0], exists, reduction="sum") / len(slots)
-        error = (out[..., 1:] - slots[..., 1:]) ** 2
-        if log_sigma is not None:
-            error = 0.5 * error * torch.exp(-2 * log_sigma) + log_sigma
-        attributes = error.sum(-1).mul(exists).sum() / len(slots)
-        kl = (-0.5 * (1 + log_var - mean ** 2 - log_var.exp())).sum() / len(slots)
-        return {"existence": existence, "attributes": attributes, "kl": kl}
+        predicted, target = out[..., 1:], slots[..., 1:self.values]
+        terms = {"existence": existence}
+        if self.cfg.yaw_classes:
+            sector, residual = yaw_sector(torch.atan2(slots[..., 7], slots[..., 6]), self.cfg.yaw_classes)
+            predicted = torch.cat([predicted, heads["yaw_residual"][..., None]], dim=-1)
+            target = torch.cat([target, residual[..., None]], dim=-1)
+            wrong_sector = F.cross_entropy(heads["yaw_logits"].flatten(0, 1), sector.flatten(), reduction="none")
+            terms["yaw"] = wrong_sector.mul(exists.flatten()).sum() / len(slots)
+        error = (predicted - target) ** 2
+        if "log_sigma" in heads:
+            error = gaussian_nll(error, heads["log_sigma"])
+        terms["attributes"] = error.sum(-1).mul(exists).sum() / len(slots)
+        terms["kl"] = (-0.5 * (1 + log_var - mean ** 2 - log_var.exp())).sum() / len(slots)
+        if self.cfg.relative:
+            offset, offset_log_sigma = self.decode_relative(z, floor)
+            target = slots[:, self.second, 1:3] - slots[:, self.first, 1:3]
+            both = exists[:, self.first] * exists[:, self.second]
+            per_pair = gaussian_nll((offset - target) ** 2, offset_log_sigma).sum(-1) * both
+            objects_less_one = (exists.sum(-1) - 1).clamp(min=1)
+            terms["relative"] = (per_pair.sum(-1) / objects_less_one).sum() / len(slots)
+        return terms
+
+
+def yaw_sector(yaw: torch.Tensor, k: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """The sector (of ``k`` equal ones, sector 0 centred on yaw 0) of every yaw, and the
+    residual from the sector's centre in half-sectors (within [−1, 1])."""
+    width = 2 * math.pi / k
+    sector = torch.round(yaw / width)
+    return sector.long() % k, (yaw - sector * width) / (width / 2)
+
+
+def sector_yaw(sector: torch.Tensor, residual: torch.Tensor, k: int) -> torch.Tensor:
+    """``yaw_sector``'s inverse (the residual clamped to its sector)."""
+    width = 2 * math.pi / k
+    return sector * width + residual.clamp(-1, 1) * width / 2
+
+
+def gaussian_nll(squared_error: torch.Tensor, log_sigma: torch.Tensor) -> torch.Tensor:
+    """−log N(error; 0, σ²) without its constant."""
+    return 0.5 * squared_error * torch.exp(-2 * log_sigma) + log_sigma
+
+
+def synchronise(absolute: np.ndarray, absolute_sigma: np.ndarray, offset: np.ndarray, offset_sigma: np.ndarray,
+                first: np.ndarray, second: np.ndarray) -> np.ndarray:
+    """(n, 2) positions p minimising, per axis,
+
+        Σ_i (p_i − a_i)² / σ_i²  +  Σ_(i,j) (p_j − p_i − r_ij)² / σ_ij²
+
+    over the ``n`` objects' decoded absolute positions a (``absolute``, (n, 2)) and the
+    decoded offsets r of the pairs (``first``, ``second``) among them: a weighted
+    least-squares problem whose normal equations (diag(w) + L) p = w a + b, L the graph
+    Laplacian of the pair weights, are solved directly."""
+    n = len(absolute)
+    w_abs = absolute_sigma ** -2.0
+    w_pair = offset_sigma ** -2.0
+    out = np.empty_like(absolute)
+    for axis in range(absolute.shape[1]):
+        w = w_pair[:, axis]
+        system = np.diag(w_abs[:, axis])
+        np.add.at(system, (first, first), w)
+        np.add.at(system, (second, second), w)
+        np.add.at(system, (first, second), -w)
+        np.add.at(system, (second, first), -w)
+        rhs = w_abs[:, axis] * absolute[:, axis]
+        np.add.at(rhs, first, -w * offset[:, axis])
+        np.add.at(rhs, second, w * offset[:, axis])
+        out[:, axis] = np.linalg.solve(system, rhs) if n else rhs
+    return out
 
 
 class Sync2GenGenerator(LearnedGenerator):
@@ -161,8 +278,20 @@ class Sync2GenGenerator(LearnedGenerator):
 def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator):
     """(categories, boxes) decoded from a latent drawn from the prior with ``rng``."""
     z = torch.from_numpy(rng.standard_normal((1, net.cfg.latent)).astype(np.float32))
-    out = net.decode(z, net.floor.inputs([floor], room_type))[0].numpy().copy()
+    floor_inputs = net.floor.inputs([floor], room_type)
+    out, log_sigma = net.decode_with_uncertainty(z, floor_inputs)
+    out = out[0].numpy().copy()
     out[:, 0] = 1.0 / (1.0 + np.exp(-out[:, 0]))
+    if net.cfg.relative:
+        present = np.flatnonzero(out[:, 0] > 0.5)
+        offset, offset_log_sigma = (t[0].numpy() for t in net.decode_relative(z, floor_inputs))
+        first, second = net.first.numpy(), net.second.numpy()
+        among = np.isin(first, present) & np.isin(second, present)
+        index = np.full(net.layout.n_slots, -1)
+        index[present] = np.arange(len(present))
+        out[present, 1:3] = synchronise(out[present, 1:3], np.exp(log_sigma[0, present, :2].numpy()),
+                                        offset[among], np.exp(offset_log_sigma[among]),
+                                        index[first[among]], index[second[among]])
     return net.layout.devectorize(out)
 
 
@@ -188,6 +317,8 @@ class Sync2GenTrainConfig:
     """the existence term outweighs the rest, so the latent encodes which objects a room has
     (at 1 the decoder falls back to the average room and rare categories never pass 0.5)."""
     attribute_weight: float = 10.0
+    """the weight of the attributes' term and, with ``yaw_classes`` and ``relative``, of the
+    yaw sectors' cross-entropy and the relative positions'."""
     kl_weight: float = 1.0
     """the KL term's weight after warm-up (1: the evidence bound)."""
     kl_warmup: float = 0.3
@@ -226,7 +357,8 @@ class Sync2GenLearner(Learner):
 
     def objective(self, loss: dict[str, torch.Tensor], beta: float) -> torch.Tensor:
         cfg = self.cfg
-        return cfg.existence_weight * loss["existence"] + cfg.attribute_weight * loss["attributes"] + beta * loss["kl"]
+        return cfg.existence_weight * loss["existence"] + cfg.attribute_weight * (
+            loss["attributes"] + loss.get("yaw", 0.0) + loss.get("relative", 0.0)) + beta * loss["kl"]
 
     def warm(self, epoch: int) -> float:
         return min(1.0, (epoch + 1) / max(1.0, self.cfg.kl_warmup * self.cfg.epochs))
@@ -243,13 +375,13 @@ class Sync2GenLearner(Learner):
         rooms = [self.train[i] for i in self.order[step * size:(step + 1) * size]]
         slots, floors = _batch(self.layout, self.model.floor, rooms, rng if self.cfg.augment else None)
         loss = self.model.loss(slots, floors, self.noise)
-        return self.objective(loss, self.beta), {k: loss[k].item() for k in ("existence", "attributes", "kl")}
+        return self.objective(loss, self.beta), {k: v.item() for k, v in loss.items()}
 
     def validate(self, epoch: int) -> dict[str, float]:
         v = self.model.loss(*self.val_batch, torch.Generator().manual_seed(self.cfg.seed + 1))
         # The objective at full KL weight decides which weights are kept (after warm-up).
-        return {"beta": self.beta, "val_existence": v["existence"].item(), "val_attributes": v["attributes"].item(),
-                "val_kl": v["kl"].item(), "val_loss": self.objective(v, self.cfg.kl_weight).item()}
+        return {"beta": self.beta, **{f"val_{k}": t.item() for k, t in v.items()},
+                "val_loss": self.objective(v, self.cfg.kl_weight).item()}
 
     def selectable(self, epoch: int) -> bool:
         return self.warm(epoch) >= 1.0

@@ -102,7 +102,9 @@ def test_measuring_during_training_records_the_rooms_and_changes_no_weight(tmp_p
 
 @pytest.mark.parametrize("kind, net", [
     ("atiss", []), ("atiss", ["--net", "floor_encoder=walls", "--net", "bins=4096"]),
-    ("sync2gen", []), ("sync2gen", ["--net", "floor_encoder=walls", "--net", "uncertainty=yes"]),
+    ("sync2gen", []),
+    ("sync2gen", ["--net", "floor_encoder=walls", "--net", "uncertainty=yes", "--net", "relative=yes",
+                  "--net", "yaw_classes=8"]),
 ])
 def test_train_tiny_and_generate(kind, net, tmp_path):
     out = tmp_path / "ckpt"
@@ -133,12 +135,49 @@ def test_train_tiny_and_generate(kind, net, tmp_path):
         assert row in done.stdout
 
 
+def test_synchronising_weighs_absolute_and_relative_positions_by_their_deviations():
+    from haisor_bench.generators.sync2gen import synchronise
+
+    absolute = np.array([[0.0, 0.0], [1.0, 2.0], [3.0, -1.0]])
+    first, second = np.array([0, 0, 1]), np.array([1, 2, 2])
+    agreeing = absolute[second] - absolute[first]
+    ones = np.ones((3, 2))
+    assert np.allclose(synchronise(absolute, ones, agreeing, ones, first, second), absolute)
+    # An object whose own position is vague goes where its sharp relations put it.
+    vague = ones.copy()
+    vague[2] = 1e3
+    moved = agreeing + np.array([[0.0, 0.0], [0.5, 0.5], [0.5, 0.5]])
+    sharp = np.full((3, 2), 1e-3)
+    out = synchronise(absolute, vague, moved, sharp, first, second)
+    assert np.allclose(out[:2], absolute[:2], atol=1e-3) and np.allclose(out[2], absolute[2] + 0.5, atol=1e-3)
+    # Equal weights meet halfway, per axis.
+    half = synchronise(absolute[:2], ones[:2], np.array([[2.0, 2.0]]), ones[:1], first[:1], second[:1])
+    assert np.allclose(half, [[-1 / 3, 0.0], [4 / 3, 2.0]])
+    assert synchronise(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)),
+                       np.zeros(0, int), np.zeros(0, int)).shape == (0, 2)
+
+
+def test_yaw_sectors_round_trip_and_centre_sector_zero_on_yaw_zero():
+    from haisor_bench.generators.sync2gen import sector_yaw, yaw_sector
+
+    yaw = torch.linspace(-math.pi, math.pi, 97)
+    sector, residual = yaw_sector(yaw, 8)
+    assert sector.min() >= 0 and sector.max() < 8 and residual.abs().max() <= 1 + 1e-6
+    back = sector_yaw(sector, residual, 8)
+    assert torch.allclose(torch.cos(back), torch.cos(yaw), atol=1e-5)
+    assert torch.allclose(torch.sin(back), torch.sin(yaw), atol=1e-5)
+    quarter_turns = torch.tensor([0.0, math.pi / 2, math.pi, -math.pi / 2])
+    sector, residual = yaw_sector(quarter_turns, 8)
+    assert sector.tolist() == [0, 2, 4, 6] and torch.allclose(residual, torch.zeros(4), atol=1e-6)
+
+
 def test_the_network_and_training_settings_are_checked(tmp_path):
-    for extra, message in ((["--net", "width=3"], "unknown key 'width'"),
-                           (["--net", "bins=many"], "bins"),
-                           (["--set", "epochs=3"], "give --epochs and --seed as themselves")):
-        done = run_cli("train", "atiss", "--room", "bedroom", "--scenes", "24", "--out", tmp_path, *extra)
-        assert done.returncode == 2 and message in done.stderr, (extra, done.stderr)
+    for kind, extra, message in (("atiss", ["--net", "width=3"], "unknown key 'width'"),
+                                 ("atiss", ["--net", "bins=many"], "bins"),
+                                 ("atiss", ["--set", "epochs=3"], "give --epochs and --seed as themselves"),
+                                 ("sync2gen", ["--net", "relative=yes"], "needs uncertainty=yes")):
+        done = run_cli("train", kind, "--room", "bedroom", "--scenes", "24", "--out", tmp_path, *extra)
+        assert done.returncode == 2 and message in done.stderr, (kind, extra, done.stderr)
 
 
 def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
