@@ -4,9 +4,12 @@
 On ``--rooms`` rooms of each source and room type (seed 9091), prints the standard
 deviation of a room's free space over sampling seeds (16 seeds of one draw, 8 seeds of the
 averaged draws; the mean over the rooms and its 90th percentile; target: < 0.005 averaged),
-and the time of ``--episodes`` episodes of an agent with one draw and with the averaged
-draws, the free-space reward included, alternated twice (target: the averaged draws cost
-at most 1.2× the episode time of one).
+and what the averaged draws cost an agent's episodes (target: at most 1.2× the episode
+time with one draw). Episodes with one draw and with eight take different moves (the reward
+reads free space), so timing them apart compares different work: the script runs the
+episodes once with the averaged draws and times every free-space computation in them twice,
+as it is and on the grid's first draw alone, and reports the episode time over the episode
+time less the difference.
 
     python -m benchmarks.bench_free_space [--rooms 100] [--sources designer atiss] [--agent haisor]
 """
@@ -14,6 +17,7 @@ at most 1.2× the episode time of one).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
@@ -45,17 +49,62 @@ def noise(scenes, library: AssetLibrary) -> dict[str, float]:
             "averaged": sd_averaged.mean(), "averaged_p90": np.percentile(sd_averaged, 90)}
 
 
-def episode_seconds(scenes, library: AssetLibrary, agent, draws: int) -> float:
-    """Episodes on ``scenes`` with grids of ``draws`` draws (``make_grid``'s default)."""
-    defaults = freespace.make_grid.__defaults__
-    freespace.make_grid.__defaults__ = (*defaults[:-1], draws)
-    try:
+class SameWorkTimer:
+    """Times ``SceneGeometry``'s stamping and component labelling as they run and, on the
+    same states, with the grid's first draw only (the one-draw cost of the same work)."""
+
+    def __init__(self):
+        self.averaged = self.one = self.shadow = 0.0
+
+    def __enter__(self):
+        self.stamp, self.free_area = SceneGeometry._stamp, SceneGeometry.free_area
+        timer = self
+
+        def stamp(geometry, rows, polygons, sign):
+            g = geometry.grid
+            t0 = time.perf_counter()
+            timer.stamp(geometry, rows, polygons, sign)
+            t1 = time.perf_counter()
+            counts = geometry._counts[:1].copy()
+            t2 = time.perf_counter()
+            freespace.stamp_blocked(counts, g.points[:1], g.x0, g.z0, g.dx, g.dz, freespace.HUMAN_WIDTH / 2,
+                                    freespace.HUMAN_DEPTH / 2, rows, polygons, geometry.layout.part_y,
+                                    freespace.HUMAN_HEIGHT, sign)
+            t3 = time.perf_counter()
+            timer.averaged += t1 - t0
+            timer.one += t3 - t2
+            timer.shadow += t3 - t1
+
+        def free_area(geometry):
+            if geometry._free_area is None:
+                g, counts = geometry.grid, geometry.counts
+                first = dataclasses.replace(g, points=g.points[:1], stand=g.stand[:1])
+                t0 = time.perf_counter()
+                freespace.largest_components(freespace.valid_cells(g, counts))
+                t1 = time.perf_counter()
+                freespace.largest_components(freespace.valid_cells(first, counts[:1]))
+                t2 = time.perf_counter()
+                timer.averaged += t1 - t0
+                timer.one += t2 - t1
+                timer.shadow += t2 - t0
+            return timer.free_area.fget(geometry)
+
+        SceneGeometry._stamp, SceneGeometry.free_area = stamp, property(free_area)
+        return self
+
+    def __exit__(self, *exc):
+        SceneGeometry._stamp, SceneGeometry.free_area = self.stamp, self.free_area
+
+
+def episode_cost(scenes, library: AssetLibrary, agent) -> tuple[float, float]:
+    """(seconds of the episodes with the averaged draws, seconds they would take with one
+    draw doing the same work)."""
+    with SameWorkTimer() as timer:
         t0 = time.perf_counter()
         for scene in scenes:
             run_episode(SceneOptEnv(scene=scene, library=library), agent, 0)
-        return time.perf_counter() - t0
-    finally:
-        freespace.make_grid.__defaults__ = defaults
+        total = time.perf_counter() - t0 - timer.shadow
+    return total, total - (timer.averaged - timer.one)
 
 
 def main() -> None:
@@ -79,13 +128,10 @@ def main() -> None:
     source = make_source(args.sources[-1], library)
     scenes = [source.scene("bedroom", SEED, i) for i in range(args.episodes)]
     agent = load_agent(args.agent)()
-    episode_seconds(scenes[:1], library, agent, 1)  # loads the networks and compiles the kernels
-    times = {1: 0.0, draws: 0.0}
-    for _ in range(2):  # alternated, so that a slow spell of the machine falls on both
-        for k in times:
-            times[k] += episode_seconds(scenes, library, agent, k)
-    print(f"{args.agent} on {args.episodes} {args.sources[-1]} bedrooms, twice: one draw (reference) "
-          f"{times[1]:.1f} s; {draws} draws {times[draws]:.1f} s ({times[draws] / times[1]:.2f}x; target ≤ 1.2x)")
+    episode_cost(scenes[:1], library, agent)  # loads the networks and compiles the kernels
+    averaged, one = episode_cost(scenes, library, agent)
+    print(f"{args.agent} on {args.episodes} {args.sources[-1]} bedrooms with {draws} draws: {averaged:.1f} s; "
+          f"the same work with one draw (reference) {one:.1f} s ({averaged / one:.3f}x; target ≤ 1.2x)")
 
 
 if __name__ == "__main__":

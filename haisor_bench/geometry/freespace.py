@@ -33,6 +33,7 @@ HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
 HUMAN_DEPTH = 0.55  # m
 HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person
 EIGHT_CONNECTED = np.ones((3, 3), dtype=int)  # ndimage.label's structure for 8-connectivity
+DRAW_BY_DRAW = np.stack([np.zeros((3, 3), int), EIGHT_CONNECTED, np.zeros((3, 3), int)])  # 8-connected within a draw
 
 
 @dataclass(frozen=True)
@@ -105,19 +106,22 @@ def stamp_blocked(counts, points, x0, z0, dx, dz, a, b, rows, poly, part_y, max_
         p = rows[r]
         if part_y[p, 0] >= max_bottom:
             continue
-        xmin, xmax = poly[p, :, 0].min() - a, poly[p, :, 0].max() + a
-        zmin, zmax = poly[p, :, 1].min() - a, poly[p, :, 1].max() + a
-        i0 = max(0, int(np.floor((xmin - x0) / dx)))
-        i1 = min(n - 1, int(np.floor((xmax - x0) / dx)))
-        j0 = max(0, int(np.floor((zmin - z0) / dz)))
-        j1 = min(n - 1, int(np.floor((zmax - z0) / dz)))
+        xlo, xhi = poly[p, :, 0].min(), poly[p, :, 0].max()
+        zlo, zhi = poly[p, :, 1].min(), poly[p, :, 1].max()
+        i0 = max(0, int(np.floor((xlo - a - x0) / dx)))
+        i1 = min(n - 1, int(np.floor((xhi + a - x0) / dx)))
+        j0 = max(0, int(np.floor((zlo - a - z0) / dz)))
+        j1 = min(n - 1, int(np.floor((zhi + a - z0) / dz)))
         for d in range(draws):
             for i in range(i0, i1 + 1):
                 for j in range(j0, j1 + 1):
                     px, pz = points[d, i, j, 0], points[d, i, j, 1]
-                    if ellipse_hits_convex(px, pz, a, b, 1.0, 0.0, poly[p], 4):
+                    # An ellipse whose bounding box misses the part's cannot touch it.
+                    if xlo - a < px < xhi + a and zlo - b < pz < zhi + b \
+                            and ellipse_hits_convex(px, pz, a, b, 1.0, 0.0, poly[p], 4):
                         counts[d, 0, i, j] += sign
-                    if ellipse_hits_convex(px, pz, a, b, 0.0, 1.0, poly[p], 4):
+                    if xlo - b < px < xhi + b and zlo - a < pz < zhi + a \
+                            and ellipse_hits_convex(px, pz, a, b, 0.0, 1.0, poly[p], 4):
                         counts[d, 1, i, j] += sign
 
 
@@ -126,12 +130,16 @@ def valid_cells(grid: Grid, counts: np.ndarray) -> np.ndarray:
     return (grid.stand[:, 0] & (counts[:, 0] == 0)) | (grid.stand[:, 1] & (counts[:, 1] == 0))
 
 
-def largest_component(valid: np.ndarray) -> int:
-    """Cell count of the largest 8-connected component of one draw's (cells, cells) cells."""
-    labels, n = ndimage.label(valid, structure=EIGHT_CONNECTED)
-    if n == 0:
-        return 0
-    return int(np.bincount(labels.ravel())[1:].max())
+def largest_components(valid: np.ndarray) -> np.ndarray:
+    """(draws,) cell count of the largest 8-connected component of each draw's cells in
+    ``valid`` (draws, cells, cells), labelled in one call (no connection across draws)."""
+    labels, n = ndimage.label(valid, structure=DRAW_BY_DRAW)
+    best = np.zeros(len(valid), dtype=np.int64)
+    if n:
+        owner = np.zeros(n + 1, dtype=np.int64)
+        owner[labels] = np.arange(len(valid))[:, None, None]
+        np.maximum.at(best, owner[1:], np.bincount(labels.ravel(), minlength=n + 1)[1:])
+    return best
 
 
 def free_space_ratio(free_area: float, floor_area: float, footprint_area: float) -> float:

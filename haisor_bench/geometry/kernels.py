@@ -100,27 +100,33 @@ def _seg_dist2(px, pz, ax, az, bx, bz):
 
 
 @njit(cache=True)
+def _unit_frame(px, pz, a, b, cos_t, sin_t, x, z):
+    """(x, z) in the frame where the ellipse at (px, pz) is the unit circle."""
+    dx, dz = x - px, z - pz
+    return (dx * cos_t + dz * sin_t) / a, (-dx * sin_t + dz * cos_t) / b
+
+
+@njit(cache=True)
 def ellipse_hits_convex(px, pz, a, b, cos_t, sin_t, poly, n):
     """Whether the ellipse centred at (px, pz) with semi-axis ``a`` along (cos_t, sin_t)
     and ``b`` across it overlaps the convex counter-clockwise polygon (touching does not
-    count). Works in the frame where the ellipse is the unit circle."""
-    u = np.empty(n)
-    v = np.empty(n)
-    for k in range(n):
-        dx, dz = poly[k, 0] - px, poly[k, 1] - pz
-        u[k] = (dx * cos_t + dz * sin_t) / a
-        v[k] = (-dx * sin_t + dz * cos_t) / b
+    count). Works in the frame where the ellipse is the unit circle, vertex by vertex
+    (no scratch arrays: it runs millions of times a search)."""
     inside = True
     for k in range(n):
         j = (k + 1) % n
-        if (u[j] - u[k]) * (0.0 - v[k]) - (v[j] - v[k]) * (0.0 - u[k]) < 0.0:
+        uk, vk = _unit_frame(px, pz, a, b, cos_t, sin_t, poly[k, 0], poly[k, 1])
+        uj, vj = _unit_frame(px, pz, a, b, cos_t, sin_t, poly[j, 0], poly[j, 1])
+        if (uj - uk) * (0.0 - vk) - (vj - vk) * (0.0 - uk) < 0.0:
             inside = False
             break
     if inside:
         return True
     for k in range(n):
         j = (k + 1) % n
-        if _seg_dist2(0.0, 0.0, u[k], v[k], u[j], v[j]) < 1.0:
+        uk, vk = _unit_frame(px, pz, a, b, cos_t, sin_t, poly[k, 0], poly[k, 1])
+        uj, vj = _unit_frame(px, pz, a, b, cos_t, sin_t, poly[j, 0], poly[j, 1])
+        if _seg_dist2(0.0, 0.0, uk, vk, uj, vj) < 1.0:
             return True
     return False
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from haisor_bench.geometry import collision as col
 from haisor_bench.geometry.freespace import (
-    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, FreeSpaceSampling, Grid, free_space_ratio, largest_component, make_grid,
+    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, FreeSpaceSampling, Grid, free_space_ratio, largest_components, make_grid,
     stamp_blocked, valid_cells,
 )
 from haisor_bench.geometry.layout import Layout
@@ -137,7 +137,7 @@ class SceneGeometry:
     def free_area(self) -> float:
         """``A_free`` in m², the mean over the grid's draws."""
         if self._free_area is None:
-            cells = np.mean([largest_component(draw) for draw in self.valid_cells()])
+            cells = largest_components(self.valid_cells()).mean()
             self._free_area = float(cells) * self.grid.cell_area
         return self._free_area
 

@@ -2,9 +2,10 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
 from haisor_bench.geometry import SceneGeometry
-from haisor_bench.geometry.freespace import FREE_SPACE_DRAWS, floor_seed, largest_component, make_grid
+from haisor_bench.geometry.freespace import FREE_SPACE_DRAWS, floor_seed, largest_components, make_grid
 from tests.conftest import make_scene
 
 SQUARE = [(0, 0), (3, 0), (3, 3), (0, 3)]
@@ -79,8 +80,22 @@ def test_the_floor_seeds_the_points_and_the_draws_are_averaged(library):
     b = geometry(make_scene(SQUARE, [cabinet]), library, "random")
     assert a.free_area == b.free_area and np.array_equal(a.grid.points, b.grid.points)
     # A_free is the mean of the draws' largest components.
-    per_draw = [largest_component(draw) * a.grid.cell_area for draw in a.valid_cells()]
+    per_draw = [one_draw_largest(draw) * a.grid.cell_area for draw in a.valid_cells()]
     assert len(set(per_draw)) > 1 and a.free_area == pytest.approx(np.mean(per_draw))
+
+
+def one_draw_largest(valid: np.ndarray) -> int:
+    labels, n = ndimage.label(valid, structure=np.ones((3, 3)))
+    return int(np.bincount(labels.ravel())[1:].max()) if n else 0
+
+
+def test_draws_are_labelled_apart():
+    rng = np.random.default_rng(3)
+    valid = rng.random((6, 30, 30)) > 0.45
+    valid[2] = False  # a draw with no free cell
+    valid[4] = True  # one component of the whole grid, which must not join its neighbours
+    assert largest_components(valid).tolist() == [one_draw_largest(draw) for draw in valid]
+    assert largest_components(valid)[4] == 900
 
 
 def test_no_room_left(library):
