@@ -147,8 +147,7 @@ class Sync2GenVAE(nn.Module):
     def decode_with_uncertainty(self, z: torch.Tensor,
                                 floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor | None]:
         """``decode``'s (B, n_slots, 8) and the regressed values' log standard deviations
-        (B, n_slots, 7: x, z, w, h, d and cos, sin or the yaw's residual), or None without
-        ``uncertainty``."""
+        (``heads``' ``log_sigma``), or None without ``uncertainty``."""
         heads = self.heads(z, floor)
         out = heads["values"]
         if self.cfg.yaw_classes:
@@ -159,7 +158,8 @@ class Sync2GenVAE(nn.Module):
     def heads(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> dict[str, torch.Tensor]:
         """The decoder's outputs by name: ``values`` (B, n_slots, 6 or 8), with ``yaw_classes``
         ``yaw_logits`` (B, n_slots, K) and ``yaw_residual`` (B, n_slots), with ``uncertainty``
-        ``log_sigma`` (B, n_slots, 7)."""
+        ``log_sigma`` of x, z, w, h, d and cos, sin (B, n_slots, 7) or, with ``yaw_classes``,
+        the residual (B, n_slots, 6)."""
         out = self.decoder(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), self.layout.n_slots, self.outputs)
         k, at = self.cfg.yaw_classes, self.values
         heads = {"values": out[..., :at]}
