@@ -34,7 +34,7 @@ from tqdm import tqdm
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators import make_source
 from haisor_bench.generators.learned import LearnedGenerator, training_rooms
-from haisor_bench.generators.stats import compare
+from haisor_bench.generators.stats import category_frequencies, kl_divergence, near_copy_share, source_stats
 from haisor_bench.manifest import read_manifest
 from haisor_bench.metrics import Rationality, compute_metrics
 from haisor_bench.scene import ROOM_TYPES
@@ -88,7 +88,7 @@ def training_seconds(generator: LearnedGenerator, room: str) -> float | None:
 def fidelity(specs: list[str], room: str, n: int, seed: int, library: AssetLibrary, near_copies: bool,
              speed_rooms: int) -> None:
     regressor_b = Rationality("B")
-    designer = rooms(make_source("designer", library), room, seed, n, "designer")
+    designer_frequencies = category_frequencies(rooms(make_source("designer", library), room, seed, n, "designer"))
     speed = seconds_per_room(["designer", *specs], room, speed_rooms, seed, library)
     print(f"\n{n} {room}s of seed {seed} against as many designer rooms; seconds per furnished room over "
           f"{speed_rooms} rooms (designer {speed['designer']:.3f} s), against the family's first generator listed")
@@ -103,17 +103,17 @@ def fidelity(specs: list[str], room: str, n: int, seed: int, library: AssetLibra
             source, train_seed, indices = training_rooms(generator, room)
             training = [make_source(source, library).scene(room, train_seed, i)
                         for i in tqdm(indices, desc=f"{spec}'s training rooms", leave=False)]
-        result = compare(made, designer, library, regressor_b, training)
-        g = result["generated"]
+        g = source_stats(made, library, regressor_b)
+        kl = kl_divergence(designer_frequencies, category_frequencies(made))
         family = getattr(generator, "family", spec)
         reference = first_of_family.setdefault(family, per_room)
         params = sum(p.numel() for p in generator.network(room).parameters()) / 1e6 \
             if isinstance(generator, LearnedGenerator) else None
         hours = training_seconds(generator, room) if isinstance(generator, LearnedGenerator) else None
         collision_bar, across_bar, accuracy_bar = TARGETS.get((family, room), (np.nan, np.nan, np.nan))
-        copies = "" if g.get("near_copies") is None else f"{g['near_copies']:.0%}"
+        copies = "" if training is None else f"{near_copy_share(made, training):.0%}"
         print(f"  {label(spec):28s} {g['collision']:9.2f} {g['rooms_across_wall']:7.0%} {g['accuracy']:8.1f}"
-              f" {result['kl_category']:6.3f} {copies:>6s} {'' if params is None else f'{params:.2f}M':>7s}"
+              f" {kl:6.3f} {copies:>6s} {'' if params is None else f'{params:.2f}M':>7s}"
               f" {'' if hours is None else f'{hours / 3600:.1f} h':>8s} {per_room:7.3f} {per_room / reference:5.2f}x")
     for (family, bar_room), (c, a, acc) in TARGETS.items():
         if bar_room == room:
