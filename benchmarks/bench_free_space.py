@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+import types
 
 import numpy as np
 import torch
@@ -49,6 +50,10 @@ def noise(scenes, library: AssetLibrary) -> dict[str, float]:
             "averaged": sd_averaged.mean(), "averaged_p90": np.percentile(sd_averaged, 90)}
 
 
+def first_draw(grid: freespace.Grid) -> freespace.Grid:
+    return dataclasses.replace(grid, points=grid.points[:1], stand=grid.stand[:1])
+
+
 class SameWorkTimer:
     """Times ``SceneGeometry``'s stamping and component labelling as they run and, on the
     same states, with the grid's first draw only (the one-draw cost of the same work)."""
@@ -61,15 +66,14 @@ class SameWorkTimer:
         timer = self
 
         def stamp(geometry, rows, polygons, sign):
-            g = geometry.grid
             t0 = time.perf_counter()
             timer.stamp(geometry, rows, polygons, sign)
             t1 = time.perf_counter()
-            counts = geometry._counts[:1].copy()
+            # The same stamping on a stand-in holding the first draw's points and counts only.
+            one_draw = types.SimpleNamespace(grid=first_draw(geometry.grid), _counts=geometry._counts[:1].copy(),
+                                             layout=geometry.layout)
             t2 = time.perf_counter()
-            freespace.stamp_blocked(counts, g.points[:1], g.x0, g.z0, g.dx, g.dz, freespace.HUMAN_WIDTH / 2,
-                                    freespace.HUMAN_DEPTH / 2, rows, polygons, geometry.layout.part_y,
-                                    freespace.HUMAN_HEIGHT, sign)
+            timer.stamp(one_draw, rows, polygons, sign)
             t3 = time.perf_counter()
             timer.averaged += t1 - t0
             timer.one += t3 - t2
@@ -78,7 +82,7 @@ class SameWorkTimer:
         def free_area(geometry):
             if geometry._free_area is None:
                 g, counts = geometry.grid, geometry.counts
-                first = dataclasses.replace(g, points=g.points[:1], stand=g.stand[:1])
+                first = first_draw(g)
                 t0 = time.perf_counter()
                 freespace.largest_components(freespace.valid_cells(g, counts))
                 t1 = time.perf_counter()

@@ -52,14 +52,13 @@ def rooms(source, room: str, seed: int, n: int, desc: str) -> list:
     return [source.scene(room, seed, i) for i in tqdm(range(n), desc=desc, leave=False)]
 
 
-def seconds_per_room(specs: list[str], room: str, n: int, seed: int, library: AssetLibrary) -> dict[str, float]:
+def seconds_per_room(sources: dict, room: str, n: int, seed: int) -> dict[str, float]:
     """The fastest of two alternated passes of ``n`` furnished rooms per source, each loaded
     and warmed up (checkpoint, retrieval cache) on rooms of another seed first."""
-    sources = {spec: make_source(spec, library) for spec in specs}
     for source in sources.values():
         for i in range(5):
             source.scene(room, seed + 1, i)
-    best = dict.fromkeys(specs, float("inf"))
+    best = dict.fromkeys(sources, float("inf"))
     for _ in range(2):
         for spec, source in sources.items():
             t0 = time.perf_counter()
@@ -88,15 +87,16 @@ def training_seconds(generator: LearnedGenerator, room: str) -> float | None:
 def fidelity(specs: list[str], room: str, n: int, seed: int, library: AssetLibrary, near_copies: bool,
              speed_rooms: int) -> None:
     regressor_b = Rationality("B")
-    designer_frequencies = category_frequencies(rooms(make_source("designer", library), room, seed, n, "designer"))
-    speed = seconds_per_room(["designer", *specs], room, speed_rooms, seed, library)
+    sources = {spec: make_source(spec, library) for spec in ("designer", *specs)}
+    designer_frequencies = category_frequencies(rooms(sources["designer"], room, seed, n, "designer"))
+    speed = seconds_per_room(sources, room, speed_rooms, seed)
     print(f"\n{n} {room}s of seed {seed} against as many designer rooms; seconds per furnished room over "
           f"{speed_rooms} rooms (designer {speed['designer']:.3f} s), against the family's first generator listed")
     print(f"  {'generator':28s} {'collision':>9s} {'across':>7s} {'accuracy':>8s} {'KL':>6s} {'copies':>6s}"
           f" {'params':>7s} {'trained':>8s} {'s/room':>7s} {'speed':>6s}")
     first_of_family: dict[str, float] = {}
     for spec in specs:
-        generator = make_source(spec, library)
+        generator = sources[spec]
         made, per_room = rooms(generator, room, seed, n, spec), speed[spec]
         training = None
         if near_copies and isinstance(generator, LearnedGenerator):
@@ -109,12 +109,11 @@ def fidelity(specs: list[str], room: str, n: int, seed: int, library: AssetLibra
         reference = first_of_family.setdefault(family, per_room)
         params = sum(p.numel() for p in generator.network(room).parameters()) / 1e6 \
             if isinstance(generator, LearnedGenerator) else None
-        hours = training_seconds(generator, room) if isinstance(generator, LearnedGenerator) else None
-        collision_bar, across_bar, accuracy_bar = TARGETS.get((family, room), (np.nan, np.nan, np.nan))
+        trained = training_seconds(generator, room) if isinstance(generator, LearnedGenerator) else None
         copies = "" if training is None else f"{near_copy_share(made, training):.0%}"
         print(f"  {label(spec):28s} {g['collision']:9.2f} {g['rooms_across_wall']:7.0%} {g['accuracy']:8.1f}"
               f" {kl:6.3f} {copies:>6s} {'' if params is None else f'{params:.2f}M':>7s}"
-              f" {'' if hours is None else f'{hours / 3600:.1f} h':>8s} {per_room:7.3f} {per_room / reference:5.2f}x")
+              f" {'' if trained is None else f'{trained / 3600:.1f} h':>8s} {per_room:7.3f} {per_room / reference:5.2f}x")
     for (family, bar_room), (c, a, acc) in TARGETS.items():
         if bar_room == room:
             print(f"  target {family}: collision <= {c}, across <= {a:.0%}, accuracy >= {acc:.0f}, KL <= {TARGET_KL}")
