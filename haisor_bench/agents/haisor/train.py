@@ -92,6 +92,12 @@ class HaisorTrainConfig:
     epsilon_end: float = 0.05
     epsilon_steps: int = 30_000
     """Environment steps over which ε falls from its start to its end."""
+    explore_stop: bool = True
+    """Whether an ε-random action may be a stop action. With it, a random action stops the
+    episode with probability about 1/(n + 1): with the shipped bedroom network at ε = 0.7,
+    episodes end after 9 steps on average (55 at ε = 0.05; 1,000 steps on 30 pool rooms).
+    Without it, random actions only move furniture (59 steps at ε = 0.7) and an episode
+    ends when the network stops it or at truncation."""
     imitation_steps: int = 20_000
     """The first environment steps, taken by the demonstrator (0: no imitation). At 10,000
     (3,000 updates) the margin loss had fallen only from 5.0 to about 4.3 when the network's
@@ -170,9 +176,9 @@ class RolloutWorker:
         for slot, action in jobs:
             env = self.envs[slot]
             action = int(self.demonstrators[slot].act(env)) if action is None else action
-            _, reward, terminated, truncated, _ = env.step(action)
+            obs, reward, terminated, truncated, _ = env.step(action)
             done = terminated or truncated
-            nxt = None if done else observation_data(env.observation(), env.action_mask())
+            nxt = None if done else observation_data(obs, env.action_mask())
             out.append((action, float(reward), done, nxt))
         return out
 
@@ -328,7 +334,11 @@ class DQNLearner(Learner):
         out = []
         for data, values in zip(states, q):
             if rng.random() < self.epsilon():
-                out.append(int(rng.choice(np.flatnonzero(data.mask[0].numpy()))))
+                legal = np.flatnonzero(data.mask[0].numpy())
+                if not self.cfg.explore_stop:
+                    moves = legal[legal < self.template.per_object * data.x_obj.size(0)]
+                    legal = moves if len(moves) else legal
+                out.append(int(rng.choice(legal)))
             else:
                 out.append(int(np.argmax(values)))
         return out

@@ -3,12 +3,13 @@ and resumes to the weights of an uninterrupted run; the command trains and recor
 
 import json
 
+import numpy as np
 import pytest
 import torch
 
 from baselines.heuristic import HeuristicAgent
 from haisor_bench.agents.haisor.config import QNetConfig
-from haisor_bench.agents.haisor.qnet import load_qnet
+from haisor_bench.agents.haisor.qnet import load_qnet, observation_data
 from haisor_bench.agents.haisor.train import DQNLearner, HaisorTrainConfig
 from haisor_bench.bench import make_executor
 from haisor_bench.env import EnvConfig, RewardConfig
@@ -97,3 +98,18 @@ def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
     assert {"val_return", "val_collision", "val_free_space", "val_manipulation", "val_accuracy"} <= \
         set(entry["metrics"])
     assert entry["data"]["demonstrator"] == {"agent": "heuristic", "settings": ["choice=deepest"]}
+
+
+@pytest.mark.parametrize("explore_stop", [True, False])
+def test_random_actions_stop_only_when_exploring_stops(library, explore_stop):
+    cfg = HaisorTrainConfig(imitation_steps=0, epsilon_start=1.0, epsilon_end=1.0, explore_stop=explore_stop)
+    pool = rooms(2)
+    learner = DQNLearner(pool, pool, cfg, NET, EnvConfig(manip="kinematic"), RewardConfig(), HeuristicAgent(), library,
+                         half_rational)
+    env = learner.template
+    env.reset(seed=0)
+    state = observation_data(env.observation(), env.action_mask())
+    actions = learner._actions([state] * 400, np.random.default_rng(0), demo=False)
+    stops = sum(a in env.stop_actions for a in actions)
+    assert set(actions) <= set(np.flatnonzero(env.action_mask()).tolist())
+    assert (stops > 0) == explore_stop  # four stop actions among at most 16 legal ones: 400 draws hit one
