@@ -8,7 +8,7 @@ from torch.nn import functional as F
 
 
 def double_dqn_target(reward: torch.Tensor, done: torch.Tensor, q_next_online: torch.Tensor,
-                      q_next_target: torch.Tensor, gamma: float) -> torch.Tensor:
+                      q_next_target: torch.Tensor, gamma: float | torch.Tensor) -> torch.Tensor:
     r"""Eq. 11, the double-DQN target (van Hasselt et al. 2016): the online network picks
     the next action, the target network values it,
 
@@ -16,9 +16,11 @@ def double_dqn_target(reward: torch.Tensor, done: torch.Tensor, q_next_online: t
         y = r + \gamma\, Q_{target}\big(s', \arg\max_{a'} Q_{online}(s', a')\big)
 
     and :math:`y = r` where the episode ended (``done``). Masked actions are −∞ in both.
+    With n-step returns, ``reward`` is the n steps' discounted sum and ``gamma`` is
+    :math:`\gamma^n` per transition.
 
     Shapes:
-        - reward, done: (B,); q_next_online, q_next_target: (B, A)
+        - reward, done: (B,); gamma: a float or (B,); q_next_online, q_next_target: (B, A)
         - output: (B,)
     """
     best = q_next_online.argmax(dim=1, keepdim=True)

@@ -22,6 +22,7 @@ Each round of the loop (an "epoch") first collects experience, then makes gradie
 from __future__ import annotations
 
 import copy
+from collections import deque
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -74,6 +75,12 @@ class HaisorTrainConfig:
     weight_decay: float = 1e-5
     gamma: float = 0.95
     """The Q-learning discount of Eq. 11's bootstrap."""
+    n_step: int = 1
+    """Steps of reward summed before the bootstrap (DQfD's n-step return): a transition's
+    reward is :math:`\sum_{k<n} \gamma^k r_{t+k}` and Eq. 11 bootstraps with
+    :math:`\gamma^n Q(s_{t+n}, \cdot)`, or ends at the episode's end. The final reward
+    reaches a state n steps before the end in one update; n ≥ ``EnvConfig.steps`` is the
+    Monte-Carlo return."""
     target_update: int = 100
     """Updates between hard copies of the online network into the target network."""
     replay_capacity: int = 20_000
@@ -124,9 +131,12 @@ class Transition:
     state: object  # SceneGraphData
     action: int
     reward: float
+    """The n-step return: the rewards of the ``n_step`` steps from ``state``, discounted."""
     next_state: object  # SceneGraphData (the state itself when done)
     done: bool
     demo: bool
+    discount: float
+    """γ^k for the k steps to ``next_state`` (Eq. 11's bootstrap factor)."""
 
 
 @dataclass(frozen=True)
@@ -290,6 +300,7 @@ class DQNLearner(Learner):
         target = self.env_steps + self.cfg.steps_per_round
         state = envs.call(_reset, {i: self._begin(rng) for i in range(envs.count)})
         returns = dict.fromkeys(state, 0.0)
+        recent = {i: deque() for i in state}  # each environment's steps whose n-step return is not complete
         live = list(state)
         while live:
             demo = self.env_steps < self.cfg.imitation_steps
@@ -300,8 +311,8 @@ class DQNLearner(Learner):
                 action, reward, done, nxt = results[i]
                 returns[i] += reward
                 nxt = state[i] if done else nxt
-                self.replay.add(Transition(state[i], action, reward, nxt, done, demo),
-                                keep=demo and self.cfg.keep_demonstrations)
+                recent[i].append((state[i], action, reward, demo))
+                self._store(recent[i], nxt, done)
                 self.env_steps += 1
                 state[i] = nxt
                 if not done:
@@ -315,6 +326,21 @@ class DQNLearner(Learner):
             state.update(envs.call(_reset, begins) if begins else {})
             live = still
         self.model.train()
+
+    def _store(self, recent: deque, nxt, done: bool) -> None:
+        """Store the transitions of ``recent`` (an environment's latest steps, oldest first)
+        whose n-step return is complete: the oldest once it has ``n_step`` steps, all of them
+        when the episode has ended (each then its own state as the next)."""
+        cfg = self.cfg
+        while recent and (done or len(recent) == cfg.n_step):
+            s, action, ret, demo = recent[0]
+            discount = cfg.gamma
+            for _, _, reward, _ in list(recent)[1:]:
+                ret += discount * reward
+                discount *= cfg.gamma
+            self.replay.add(Transition(s, action, ret, s if done else nxt, done, demo, discount),
+                            keep=demo and cfg.keep_demonstrations)
+            recent.popleft()
 
     def _begin(self, rng: np.random.Generator) -> tuple:
         """An episode's start: a pool room, the episode's seed and, while imitating, the
@@ -352,13 +378,14 @@ class DQNLearner(Learner):
         items = sample.items
         reward = torch.tensor([t.reward for t in items], dtype=torch.float32)
         done = torch.tensor([t.done for t in items])
+        discount = torch.tensor([t.discount for t in items], dtype=torch.float32)
         action = torch.tensor([t.action for t in items])
         demo = torch.tensor([t.demo for t in items], dtype=torch.float32)
         q = self.model(collate([t.state for t in items]))
         q_taken = q.gather(1, action[:, None]).squeeze(1)
         with torch.no_grad():
             nxt = collate([t.next_state for t in items])
-            target = double_dqn_target(reward, done, self.model(nxt), self.target(nxt), cfg.gamma)
+            target = double_dqn_target(reward, done, self.model(nxt), self.target(nxt), discount)
         loss_td = td_loss(q_taken, target, torch.from_numpy(sample.weights).float())
         loss_margin = (demo * large_margin_loss(q, action, cfg.margin)).sum() / demo.sum().clamp(min=1.0)
         self.replay.update_priorities(sample.indices, (target - q_taken).detach().numpy())
@@ -460,8 +487,8 @@ class HaisorTrainer(Trainer):
                   **({"imitation_steps": 0} if name == "haisor-no-il" else {}),
                   **parse_agent_args(args.set)}
         cfg = dataclass_from_mapping(HaisorTrainConfig, fields, "train haisor --set")
-        if cfg.env_steps < cfg.steps_per_round or cfg.pool_rooms < 1:
-            raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round} and --pool ≥ 1")
+        if cfg.env_steps < cfg.steps_per_round or cfg.pool_rooms < 1 or cfg.n_step < 1:
+            raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round}, --pool ≥ 1 and --set n_step ≥ 1")
         if name == "haisor-no-il" and cfg.imitation_steps:
             raise InputError("train haisor --variant no-il trains without imitation: leave out --set imitation_steps")
         net_cfg = QNetConfig(hidden=128, part_hidden=32, gcn=name != "haisor-no-gcn")

@@ -1,6 +1,7 @@
 """The DQN training end to end on small rooms: it lowers its TD loss, repeats for a seed,
 and resumes to the weights of an uninterrupted run; the command trains and records."""
 
+import collections
 import json
 
 import numpy as np
@@ -113,3 +114,23 @@ def test_random_actions_stop_only_when_exploring_stops(library, explore_stop):
     stops = sum(a in env.stop_actions for a in actions)
     assert set(actions) <= set(np.flatnonzero(env.action_mask()).tolist())
     assert (stops > 0) == explore_stop  # four stop actions among at most 16 legal ones: 400 draws hit one
+
+
+def test_n_step_returns_sum_the_discounted_rewards_and_end_with_the_episode(library):
+    cfg = HaisorTrainConfig(gamma=0.5, n_step=3)
+    pool = rooms(1)
+    learner = DQNLearner(pool, pool, cfg, NET, EnvConfig(manip="kinematic"), RewardConfig(), HeuristicAgent(), library,
+                         half_rational)
+    recent = collections.deque()
+    for t, reward in enumerate([1.0, 2.0, 4.0, 8.0]):
+        recent.append((f"s{t}", t, reward, False))
+        learner._store(recent, f"s{t + 1}", done=t == 3)
+    stored = [(x.state, x.reward, x.next_state, x.done, x.discount) for x in learner.replay.items[:4]]
+    assert stored == [("s0", 1 + 0.5 * 2 + 0.25 * 4, "s3", False, 0.125),
+                      ("s1", 2 + 0.5 * 4 + 0.25 * 8, "s1", True, 0.125),
+                      ("s2", 4 + 0.5 * 8, "s2", True, 0.25), ("s3", 8.0, "s3", True, 0.5)]
+
+
+def test_train_refuses_an_n_step_below_one():
+    done = run_cli("train", "haisor", "--room", "bedroom", "--set", "n_step=0", "--workers", "1", "--pool", "2")
+    assert done.returncode == 2 and "n_step ≥ 1" in done.stderr
