@@ -10,12 +10,18 @@ greedy validation. The first round imitates the heuristic; the later rounds act
 ε-greedily with the shipped network's weights, so that episodes are as long as a trained
 network makes them.
 
+``--collection 1x8 2x8 2x32 ...`` times the collection alone instead: rounds of the
+network acting ε-greedily (the shipped weights, ε fixed at ``--epsilon``) with W rollout
+workers and E environments each configuration, alternated, the fastest of ``--passes``
+passes each, as environment steps per second and against the first configuration.
+
 ``--curves NAME=CSV,CSV,... ...`` draws learning curves instead: the greedy validation's
 return and four metrics against environment steps from training histories (one group of
 seeds per recipe, each seed a thin line, the mean thick), with every seed's kept round, and
 prints the kept rounds and the spread between seeds.
 
     python -m benchmarks.bench_training [--rounds 3] [--steps-per-round 1000] [--pool 20]
+    python -m benchmarks.bench_training --collection 1x8 2x8 2x32 [--epsilon 0.3] [--passes 2]
     python -m benchmarks.bench_training --curves shipped=A.csv,B.csv,C.csv [...] --plot curves.png
 """
 
@@ -133,6 +139,35 @@ def plot_curves(groups: dict[str, list[Path]], out: Path) -> None:
     print(f"wrote {out}")
 
 
+def collection_speed(configs: list[str], pool: list, library, rationality, epsilon: float, steps: int,
+                     passes: int) -> None:
+    """Environment steps per second of the collection for each ``WxE`` configuration."""
+    from haisor_bench.bench import make_executor
+
+    shipped, _ = load_qnet(qnet_checkpoint("haisor", "bedroom"))
+    learners = {}
+    for spec in configs:
+        workers, envs = (int(v) for v in spec.split("x"))
+        cfg = train.HaisorTrainConfig(steps_per_round=steps, imitation_steps=0, epsilon_start=epsilon,
+                                      epsilon_end=epsilon, parallel_envs=envs)
+        made = train.DQNLearner(pool, pool[:1], cfg, QNetConfig(hidden=128, part_hidden=32),
+                                EnvConfig(manip="kinematic"), RewardConfig(), None, library, rationality,
+                                make_executor("local", workers))
+        made.model.load_state_dict(shipped.state_dict())
+        made.start_epoch(0, np.random.default_rng(0))  # starts the workers
+        learners[spec] = made
+    best = dict.fromkeys(configs, 0.0)
+    for k in range(passes):
+        for spec, made in learners.items():
+            before, start = made.env_steps, time.perf_counter()
+            made.start_epoch(k + 1, np.random.default_rng(k + 1))
+            best[spec] = max(best[spec], (made.env_steps - before) / (time.perf_counter() - start))
+    for spec, made in learners.items():
+        made.end()
+        print(f"  {spec:>6s} (workers x environments): {best[spec]:7.1f} steps/s, "
+              f"{best[spec] / best[configs[0]]:.2f}x {configs[0]}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3, help="rounds: the first imitates, the rest act ε-greedily")
@@ -141,6 +176,10 @@ def main() -> None:
     ap.add_argument("--curves", nargs="*", default=[], metavar="NAME=CSV,CSV",
                     help="learning curves of training histories, a group of seeds each")
     ap.add_argument("--plot", type=Path, default=Path("haisor-learning.png"))
+    ap.add_argument("--collection", nargs="*", default=[], metavar="WxE",
+                    help="time the collection alone with W workers and E environments")
+    ap.add_argument("--epsilon", type=float, default=0.3)
+    ap.add_argument("--passes", type=int, default=2)
     args = ap.parse_args()
     if args.curves:
         groups = {}
@@ -154,14 +193,19 @@ def main() -> None:
     rooms = [[make_source(spec, library).scene("bedroom", AGENT_ROOMS_SEED, i) for i in range(args.pool + 1)]
              for spec in ("atiss", "sync2gen", "perturbed:designer")]
     pool, val = [s for made in rooms for s in made[:-1]], [made[-1] for made in rooms]
+    rationality = Rationality("A", bfloat16=native_bfloat16())
     steps = args.steps_per_round
+    if args.collection:
+        print(f"collection of {steps} steps a round on {len(pool)} bedrooms, ε = {args.epsilon}, one torch thread "
+              f"a process, fastest of {args.passes} passes:")
+        collection_speed(args.collection, pool, library, rationality, args.epsilon, steps, args.passes)
+        return
     cfg = train.HaisorTrainConfig(env_steps=steps * args.rounds, steps_per_round=steps, imitation_steps=steps,
                                   epsilon_steps=train.HaisorTrainConfig.epsilon_steps, val_every=args.rounds,
                                   threads=1)
     shipped, _ = load_qnet(qnet_checkpoint("haisor", "bedroom"))
     net_cfg = QNetConfig(hidden=128, part_hidden=32)
     demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(train.HEURISTIC_DEMONSTRATION)), "")
-    rationality = Rationality("A", bfloat16=native_bfloat16())
 
     def learner():
         made = train.DQNLearner(pool, val, cfg, net_cfg, EnvConfig(manip="kinematic"), RewardConfig(), demonstrator,
