@@ -8,6 +8,8 @@ Each round of the loop (an "epoch") first collects experience, then makes gradie
   reward. For the first ``imitation_steps`` steps
   the demonstrator (the heuristic, found like any agent) acts, and its transitions are
   marked as demonstrations; afterwards the network acts ε-greedily, ε falling linearly.
+  A transition carries the discounted rewards of its next ``n_step`` steps (1: Eq. 11's
+  one-step target).
   Every episode a round starts is finished in that round, so a round's end is a clean
   state to save and resume from.
 - **Updates.** Batches from the prioritized replay (α, β annealed) are fitted to the
