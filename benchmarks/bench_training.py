@@ -126,7 +126,7 @@ def plot_curves(groups: dict[str, list[Path]], out: Path) -> None:
             ax.plot(steps, values.mean(axis=0), color=colour, linewidth=2, label=f"{name} ({len(paths)} seeds)")
         last = np.array([[h[length - 1][key] for key, _ in CURVE_COLUMNS] for h in histories])
         print(f"{name}: kept rounds " + ", ".join(f"{e:.0f} of {n:.0f} (return {r:.1f})" for e, n, r in kept))
-        print(f"  last validation, mean ± sd over seeds: " + ", ".join(
+        print("  last validation, mean ± sd over seeds: " + ", ".join(
             f"{title} {m:.3g} ± {s:.2g}" for (_, title), m, s in zip(CURVE_COLUMNS, last.mean(0), last.std(0, ddof=1)
                                                                      if len(last) > 1 else np.zeros(len(last[0])))))
     for ax, (_, title) in zip(axes, CURVE_COLUMNS):
