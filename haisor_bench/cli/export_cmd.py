@@ -1,4 +1,6 @@
-"""``export SCENES... --format 3dfront --out DIR``: rooms in another data set's layout."""
+"""``export SCENES... --format 3dfront|atiss-npz|layoutgpt|sceneeval --out DIR``: rooms in
+another data set's or benchmark's layout, which ``--gen file:`` (or ``import-3dfront``)
+reads back."""
 
 from __future__ import annotations
 
@@ -7,11 +9,14 @@ from pathlib import Path
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_assets_option, progress
 from haisor_bench.errors import InputError
+from haisor_bench.generators.formats import writers
 from haisor_bench.generators.front_export import export_3dfront
 from haisor_bench.scene import load_scene
 
 FORMATS = {"3dfront": (export_3dfront, "3D-FRONT houses with a 3D-FUTURE-style model folder "
-                                       "(import-3dfront reads them back)")}
+                                       "(import-3dfront reads them back)"),
+           **{name: (lambda scenes, out, library, progress, fmt=fmt: fmt.write(scenes, out, library), fmt.description)
+              for name, fmt in writers().items()}}
 
 
 def configure(parser) -> None:

@@ -8,13 +8,21 @@ import pytest
 
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
-from haisor_bench.generators.boxfile import read_atiss_boxes
+from haisor_bench.generators.formats import ImportOptions, ReadContext, read_rooms
 from tests.conftest import make_scene, run_cli
 
 # ATISS's bedroom classes (dataset_stats.txt's class_labels), start and end included.
 ATISS_BEDROOM = ["armchair", "bookshelf", "cabinet", "ceiling_lamp", "chair", "children_cabinet", "coffee_table",
                  "desk", "double_bed", "dressing_chair", "dressing_table", "kids_bed", "nightstand", "pendant_lamp",
                  "shelf", "single_bed", "sofa", "stool", "table", "tv_stand", "wardrobe", "start", "end"]
+
+
+def read_atiss_boxes(path, library, warn, **options):
+    """The one room of a box file."""
+    (scene,) = read_rooms(path, ReadContext(ImportOptions(**options), library), None, warn)
+    if isinstance(scene, Exception):
+        raise scene
+    return scene
 
 
 def write_boxes(path, labels, scene_type="bedroom", one_hot=True, names=None, **openings):
@@ -42,7 +50,7 @@ def test_an_atiss_box_file_becomes_a_furnished_room(tmp_path, library):
     (tmp_path / "generated" / "dataset_stats.txt").write_text(json.dumps({"class_labels": ATISS_BEDROOM}))
     write_boxes(folder / "boxes.npz", ["kids_bed", "ceiling_lamp", "dressing_chair"])
     warnings = []
-    scene = read_atiss_boxes(folder / "boxes.npz", library, None, warn=warnings.append)
+    scene = read_atiss_boxes(folder / "boxes.npz", library, warnings.append)
     assert scene.id == "boxes-uid" and scene.room_type == "bedroom"
     assert sorted(map(tuple, scene.room.vertices.tolist())) == sorted([(8, 18.5), (12, 18.5), (12, 21.5), (8, 21.5)])
     assert [o.category for o in scene.objects] == ["single_bed", "stool"]  # the ceiling lamp is dropped
@@ -62,7 +70,7 @@ def test_a_box_file_may_carry_doors_and_windows(tmp_path, library):
     path = tmp_path / "bedroom.npz"
     write_boxes(path, ["double_bed"], names=ATISS_BEDROOM, doors=doors, windows=windows)
     warnings = []
-    scene = read_atiss_boxes(path, library, None, warn=warnings.append)
+    scene = read_atiss_boxes(path, library, warnings.append)
     door, window = scene.openings
     walls = scene.room.walls
     assert (door.kind, window.kind) == ("door", "window")
