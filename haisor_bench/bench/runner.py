@@ -89,6 +89,20 @@ def episode_seed(task_seed: int, room: str, index: int) -> int:
     return zlib.crc32(f"{task_seed}/{room}/{index}".encode())
 
 
+def check_rooms(source, task: Task) -> None:
+    """One line before anything runs when a source of stored rooms (``file:``, ``3dfront:``)
+    has fewer rooms of a type than the task asks for."""
+    counts = getattr(source, "counts", None)
+    if not callable(counts):
+        return
+    have = counts()
+    for room in task.rooms:
+        if have.get(room, 0) < task.scenes:
+            held = ", ".join(f"{n} {kind}" for kind, n in sorted(have.items())) or "no rooms"
+            raise InputError(f"{source.name}: holds {held}, but task {task.name} asks for {task.scenes} {room} "
+                             f"scenes (--room, --scenes)")
+
+
 class RunContext:
     """What a worker builds once: the library, the scene source, the agent class and the
     regressors. Building it checks the run's inputs (agent, settings, generator, library,
@@ -98,6 +112,7 @@ class RunContext:
         self.spec = spec
         self.library = AssetLibrary(spec.assets) if spec.assets else AssetLibrary.bundled()
         self.source = make_source(spec.task.generator, self.library)
+        check_rooms(self.source, spec.task)
         self.agent_cls = load_agent(spec.agent)
         self.agent_name = agent_name(self.agent_cls, spec.agent)
         self.settings = resolve_settings(self.agent_cls, spec.task.agent, self.agent_name)  # bad ones fail here

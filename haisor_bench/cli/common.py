@@ -9,6 +9,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from haisor_bench.env import EnvConfig
+from haisor_bench.errors import InputError
 from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
 
 
@@ -38,6 +39,33 @@ def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
                         default=default(env.free_space_sampling),
                         help=f"random points in every grid cell (eight draws from the floor's seed, averaged), or "
                              f"the cell centres (default: {env.free_space_sampling})")
+
+
+FILE_OPTIONS = {"format": "a file's format when its content is ambiguous (see `export --help` and the README)",
+                "floors": "where the rooms that a file only names are (ATISS's preprocessed rooms, import-3dfront's)",
+                "sizes": "JSON map of model id → {size, category}, for files that name models, not sizes",
+                "classes": "class names of index or one-hot labels (ATISS's dataset_stats.txt, or a JSON list)",
+                "unit": "LayoutGPT's unit, px or m (default: the one its file name says)"}
+
+
+def add_file_options(parser) -> None:
+    """``--format``, ``--floors``, ``--sizes``, ``--classes``, ``--unit``: the options of a
+    ``--gen file:PATH`` source, written into its spec (``file:PATH?format=...``)."""
+    group = parser.add_argument_group("file sources (--gen file:PATH)")
+    for key, text in FILE_OPTIONS.items():
+        group.add_argument(f"--{key}", default=None, metavar="NAME" if key in ("format", "unit") else "PATH",
+                           help=text, dest=f"file_{key}")
+
+
+def file_spec(spec: str | None, args) -> str | None:
+    """``spec`` with the given file options added to its query; they need a ``file:`` source."""
+    given = [(key, getattr(args, f"file_{key}")) for key in FILE_OPTIONS if getattr(args, f"file_{key}") is not None]
+    if not given:
+        return spec
+    if spec is None or not spec.startswith("file:"):
+        raise InputError(f"--{given[0][0]} is an option of a file source: it needs --gen file:PATH")
+    query = "&".join(f"{key}={value}" for key, value in given)
+    return f"{spec}{'&' if '?' in spec else '?'}{query}"
 
 
 def add_assets_option(parser) -> None:

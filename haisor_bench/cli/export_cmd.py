@@ -48,5 +48,5 @@ def run(args) -> int:
         raise InputError(f"export: scene id {repeated[0]!r} is in more than one file; each room needs its own id")
     export, _ = FORMATS[args.format]
     written = export(scenes, args.out, library, progress=lambda items, desc: progress(items, desc, min_items=50))
-    print(f"wrote {len(written)} rooms as {args.format} to {args.out}")
+    print(f"wrote {len(scenes)} rooms as {args.format} to {args.out} ({len(written)} files)")
     return 0

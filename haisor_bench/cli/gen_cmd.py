@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option, progress
+from haisor_bench.cli.common import add_assets_option, add_file_options, file_spec, progress
 from haisor_bench.errors import InputError
 from haisor_bench.generators import GENERATORS, make_source
 from haisor_bench.paths import inside
@@ -21,13 +21,14 @@ def configure(parser) -> None:
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="folder the scene files go to")
     parser.add_argument("--force", action="store_true", help="overwrite scene files that are there already")
     add_assets_option(parser)
+    add_file_options(parser)
 
 
 def run(args) -> int:
     if args.scenes < 1:
         raise InputError(f"gen: --scenes must be at least 1, not {args.scenes}")
     library = AssetLibrary(args.assets)
-    source = make_source(args.gen, library)
+    source = make_source(file_spec(args.gen, args), library)
     scenes = [source.scene(args.room, args.seed, index)
               for index in progress(range(args.scenes), f"{args.gen} {args.room}", min_items=2)]
     paths = [inside(args.out, scene.id, ".json") for scene in scenes]

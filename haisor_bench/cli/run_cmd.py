@@ -7,12 +7,16 @@ import sys
 from pathlib import Path
 
 from haisor_bench.agents import parse_agent_args
+from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench import RunSpec, Task, failed_rows, load_task, override, read_rows, run_benchmark
 from haisor_bench.bench.runner import slug
 from haisor_bench.bench.suites import is_suite, load_suite, run_suite
 from haisor_bench.bench.executors import BACKENDS, make_executor
-from haisor_bench.cli.common import add_agent_options, add_assets_option, add_checkpoints_option, add_env_options
+from haisor_bench.cli.common import (
+    FILE_OPTIONS, add_agent_options, add_assets_option, add_checkpoints_option, add_env_options, add_file_options,
+    file_spec)
 from haisor_bench.errors import InputError
+from haisor_bench.generators import make_source
 from haisor_bench.scene import ROOM_TYPES
 
 DEFAULTS = Task()
@@ -42,6 +46,7 @@ def configure(parser) -> None:
     parser.add_argument("--no-images", action="store_true", help="skip the before/after pictures")
     add_assets_option(parser)
     add_checkpoints_option(parser)
+    add_file_options(parser)
 
 
 def run(args) -> int:
@@ -50,7 +55,11 @@ def run(args) -> int:
     if not args.agent:
         raise InputError("run needs --agent NAME (or a suite: --task table1)")
     task = load_task(args.task) if args.task else DEFAULTS
-    task = override(task, generator=args.gen, rooms=(args.room,) if args.room else None, scenes=args.scenes,
+    gen = file_spec(args.gen, args)
+    rooms, scenes = ((args.room,) if args.room else None), args.scenes
+    if gen and not args.task and rooms is None and scenes is None:
+        rooms, scenes = own_rooms(gen, args.assets)
+    task = override(task, generator=gen, rooms=rooms, scenes=scenes,
                     seed=args.seed, steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
                     agent=parse_agent_args(args.agent_arg) or None)
     if not args.task:
@@ -69,9 +78,27 @@ def run(args) -> int:
     return _failures([out])
 
 
+def own_rooms(gen: str, assets: Path | None) -> tuple[tuple[str, ...] | None, int | None]:
+    """The room types and count of a source of stored rooms (``file:``, ``3dfront:``): all of
+    its rooms when it holds one room type, or as many of each as it holds of every type."""
+    counts = getattr(make_source(gen, AssetLibrary(assets) if assets else AssetLibrary.bundled()), "counts", None)
+    if not callable(counts):
+        return None, None
+    have = {kind: n for kind, n in counts().items() if n}
+    if not have:
+        raise InputError(f"{gen}: holds no bedroom or living room")
+    rooms = tuple(kind for kind in ROOM_TYPES if kind in have)
+    scenes = min(have.values())
+    if len(set(have.values())) > 1:
+        print(f"note: {gen} holds " + ", ".join(f"{have[k]} {k}" for k in rooms) +
+              f"; running {scenes} of each (--room ROOM --scenes N for more of one)", file=sys.stderr)
+    return rooms, scenes
+
+
 def _run_suite(args) -> int:
     given = [flag for flag, value in (("--agent", args.agent), ("--agent-arg", args.agent_arg), ("--gen", args.gen),
-                                      ("--room", args.room)) if value]
+                                      ("--room", args.room),
+                                      *((f"--{key}", getattr(args, f"file_{key}")) for key in FILE_OPTIONS)) if value]
     if given:
         raise InputError(f"{args.task} is a suite, which names its agents and tasks: drop {', '.join(given)}")
     suite = load_suite(args.task).with_tasks(scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,

@@ -25,7 +25,7 @@ from haisor_bench.training.data import StoredRoom
 
 
 class FileSource:
-    """The rooms of the files, in name order (and a file's own order), per room type."""
+    """The readable rooms of the files, in name order (and a file's own order), per room type."""
 
     def __init__(self, path: Path, library: AssetLibrary, options: ImportOptions = ImportOptions(), warn=None):
         self.path = Path(path)
@@ -41,48 +41,48 @@ class FileSource:
         self.files = [f for f in files if f.suffix in SUFFIXES and f.name != "sizes.json"]
         if not self.files:
             raise InputError(f"{self.path}: no room files (.json or .npz)")
-        self._by_type: dict[str, list[Scene | InputError]] | None = None
+        self._by_type: dict[str, list[Scene]] | None = None
+        self.unreadable: list[RoomError] = []
+        """The rooms that could not be read, each listed once when the files are read."""
 
-    def scenes(self) -> dict[str, list[Scene | InputError]]:
-        """The rooms per room type. A file that cannot be read keeps its place as its error,
-        so that its scene fails alone and the others keep their indices, in the room type it
-        declares or its name says (``bedroom-07.json``); one that says neither is left out.
-        Every bad file is listed, one line each."""
+    def scenes(self) -> dict[str, list[Scene]]:
+        """The rooms per room type that can be read. Every one that cannot is one line (the
+        file, the room, the problem) and left out; a source of one file that cannot be read
+        is that line as an error."""
         if self._by_type is None:
-            context = ReadContext(self.options, self.library)
-            by_type: dict[str, list[Scene | InputError]] = {}
+            context = ReadContext(self.options, self.library, self.warn)
+            by_type: dict[str, list[Scene]] = {}
             for f in self.files:
                 try:
-                    rooms = read_rooms(f, context, self.retriever, self.warn)
+                    rooms = read_rooms(f, context, self.retriever)
                 except InputError as exc:
+                    if len(self.files) == 1:
+                        raise
                     rooms = [RoomError(str(exc), self.options.room_type or declared_room_type(f.stem))]
                 for room in rooms:
                     if isinstance(room, Scene):
                         by_type.setdefault(room.room_type, []).append(room)
-                    elif room.room_type is None:
-                        self.warn(f"{room}; it names no room type, so it is left out")
                     else:
-                        self.warn(f"{room}")
-                        by_type.setdefault(room.room_type, []).append(room)
+                        self.warn(f"left out: {room}")
+                        self.unreadable.append(room)
             self._by_type = by_type
         return self._by_type
 
     def counts(self) -> dict[str, int]:
-        """Rooms per room type, the unreadable ones included."""
+        """Rooms per room type that can be read."""
         return {kind: len(rooms) for kind, rooms in self.scenes().items()}
 
     def stored_rooms(self, room_type: str) -> list[StoredRoom]:
-        """Every room of the type; a file that cannot be read is a room with its problem."""
-        return [StoredRoom(i, room.id, {}) if isinstance(room, Scene)
-                else StoredRoom(i, f"{room_type}-{i}", {}, "unreadable or invalid file")
-                for i, room in enumerate(self.scenes().get(room_type, []))]
+        """Every room of the type: the readable ones by their scene index, then the ones
+        that cannot be read, with their problem (index −1)."""
+        rooms = [StoredRoom(i, room.id, {}) for i, room in enumerate(self.scenes().get(room_type, []))]
+        return rooms + [StoredRoom(-1, f"{room_type}-unreadable-{k}", {}, "unreadable or invalid file")
+                        for k, room in enumerate(self.unreadable) if room.room_type == room_type]
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         rooms = self.scenes().get(room_type, [])
         if index >= len(rooms):
             raise InputError(f"{self.path}: has {len(rooms)} {room_type} scenes, scene {index} was asked for")
-        if isinstance(rooms[index], Exception):
-            raise rooms[index]
         return rooms[index]
 
 

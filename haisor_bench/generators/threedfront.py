@@ -47,7 +47,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS
 from haisor_bench.scene import load_scene
 from haisor_bench.scene.io import MIN_OPENING
-from haisor_bench.scene.categories import category_from_label
+from haisor_bench.scene.categories import ROOM_TYPES, category_from_label
 from haisor_bench.scene.model import Hinge, Object, Opening, Room, Scene, Swing, polygon_is_simple, signed_area
 from haisor_bench.training.data import StoredRoom
 
@@ -527,6 +527,10 @@ class FrontFolder:
                     kind = room_type_of(path.stem)
                 self._by_type.setdefault(kind, []).append(path)
         return self._by_type.get(room_type, [])
+
+    def counts(self) -> dict[str, int]:
+        """Rooms per room type."""
+        return {kind: len(self._files(kind)) for kind in ROOM_TYPES}
 
     def scene(self, room_type: str, seed: int, index: int) -> Scene:
         files = self._files(room_type)

@@ -108,6 +108,41 @@ FUTURE_TO_ATISS: dict[str, str] = {
 }
 
 
+# AI2-THOR's object types (ProcTHOR's and Holodeck's ``Bed|3|1``, ``Sofa_208_1``) and the
+# plain names Holodeck's objects carry (``double bed-0``), lower case without spaces or
+# underscores, for what the tables above do not already name. THOR's beds are double beds;
+# its small objects, wall hangings and ceiling lights stand on no floor.
+THOR_TO_CATEGORY: dict[str, str | None] = {
+    "bed": "double_bed",
+    "doublebed": "double_bed",
+    "singlebed": "single_bed",
+    "bunkbed": "single_bed",
+    "sidetable": "side_table",
+    "endtable": "side_table",
+    "coffeetable": "coffee_table",
+    "diningtable": "dining_table",
+    "tvstand": "tv_stand",
+    "shelvingunit": "bookshelf",
+    "bookcase": "bookshelf",
+    "floorlamp": "floor_lamp",
+    "dressingtable": "dressing_table",
+    "vanity": "dressing_table",
+    "chestofdrawers": "dresser",
+    "couch": "sofa",
+    "loveseat": "sofa",
+    "sectionalsofa": "sofa",
+    "officechair": "chair",
+    "diningchair": "chair",
+    "footstool": "ottoman",
+    "pouf": "ottoman",
+    "television": None,
+    "painting": None,
+    "houseplant": None,
+    "desklamp": None,
+    "ceilinglamp": None,
+    "pendantlamp": None,
+}
+
 FUTURE_NAME: dict[str, str] = {
     "double_bed": "Double Bed", "single_bed": "Single bed", "nightstand": "Nightstand", "wardrobe": "Wardrobe",
     "desk": "Desk", "dressing_table": "Dressing Table", "chair": "Dining Chair", "armchair": "Armchair",
@@ -125,7 +160,8 @@ def future_name(category: str) -> str:
 
 
 def category_from_label(label: str) -> str | None:
-    """Our category for a class name from 3D-FRONT, ATISS or our own vocabulary.
+    """Our category for a class name from 3D-FRONT, ATISS, AI2-THOR (ProcTHOR, Holodeck) or
+    our own vocabulary.
 
     Returns None for classes that are known but not floor furniture (ceiling and pendant
     lamps). Raises KeyError for a name no table knows.
@@ -134,4 +170,8 @@ def category_from_label(label: str) -> str | None:
         return label
     key = FUTURE_TO_ATISS.get(label, label)
     key = key.strip().lower().replace(" ", "_").replace("-", "_")
-    return ATISS_TO_CATEGORY[key]
+    if key in ATISS_TO_CATEGORY:
+        return ATISS_TO_CATEGORY[key]
+    if key in CATEGORY_INDEX:
+        return key
+    return THOR_TO_CATEGORY[key.replace("_", "")]

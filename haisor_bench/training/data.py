@@ -88,7 +88,8 @@ class StoredRoom:
     """One room of a stored source, as the split sees it."""
 
     index: int
-    """The room's scene index in its source (``source.scene(room_type, seed, index)``)."""
+    """The room's scene index in its source (``source.scene(room_type, seed, index)``); −1
+    for a room that cannot be read."""
     id: str
     """The scene id, or the file's name when it cannot be read."""
     info: dict = field(default_factory=dict)

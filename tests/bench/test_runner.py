@@ -115,10 +115,9 @@ def test_a_scene_id_never_writes_outside_the_run(tmp_path):
     doc = scene_to_dict(make_scene(RECT, [("cabinet", None, (1.0, 1.5), 0.0, (1, 1, 1))]))
     (scenes / "bad.json").write_text(json.dumps({**doc, "id": "../../../x"}))
     task = Task(name="t", generator=f"file:{scenes}", rooms=("bedroom",), scenes=1, env=EnvConfig(manip="none"))
-    out = run_benchmark(RunSpec(task, "random", tmp_path / "a" / "b" / "run"), show_progress=False)
-    rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
-    assert [r["status"] for r in rows] == ["failed", "failed"] and "is not an id" in rows[0]["error"]
-    assert not list(tmp_path.rglob("x.*"))
+    with pytest.raises(InputError, match="is not an id"):  # refused before any scene runs
+        run_benchmark(RunSpec(task, "random", tmp_path / "a" / "b" / "run"), show_progress=False)
+    assert not list(tmp_path.rglob("x.*")) and not (tmp_path / "a" / "b" / "run").exists()
 
 
 def test_a_run_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path):

@@ -19,7 +19,7 @@ ATISS_BEDROOM = ["armchair", "bookshelf", "cabinet", "ceiling_lamp", "chair", "c
 
 def read_atiss_boxes(path, library, warn, **options):
     """The one room of a box file."""
-    (scene,) = read_rooms(path, ReadContext(ImportOptions(**options), library), None, warn)
+    (scene,) = read_rooms(path, ReadContext(ImportOptions(**options), library, warn), None)
     if isinstance(scene, Exception):
         raise scene
     return scene
@@ -99,20 +99,28 @@ def test_file_sources_read_folders_of_boxes_and_scenes(tmp_path, library):
     assert [o.asset for o in again.objects] == [o.asset for o in bedrooms[0].objects]
 
 
-def test_a_broken_file_fails_its_own_scene_and_keeps_the_others_in_place(tmp_path, library):
+def test_a_folder_with_broken_files_imports_the_good_ones_and_lists_the_bad(tmp_path, library):
+    from haisor_bench.generators.boxfile import FileSource
     from haisor_bench.scene import save_scene
 
     room = [(0, 0), (3, 0), (3, 3), (0, 3)]
     for k in range(3):
         save_scene(make_scene(room, [], scene_id=f"room{k}"), tmp_path / f"bedroom-{k}.json")
     (tmp_path / "bedroom-1.json").write_text((tmp_path / "bedroom-1.json").read_text()[:40])  # cut short
-    (tmp_path / "x.json").write_bytes(b"\xff\xfe")  # says no room type: left out
-    source = make_source(f"file:{tmp_path}", library)
-    assert source.scene("bedroom", 0, 0).id == "room0" and source.scene("bedroom", 0, 2).id == "room2"
-    with pytest.raises(InputError, match="bedroom-1.json"):
-        source.scene("bedroom", 0, 1)
-    with pytest.raises(InputError, match="has 3 bedroom scenes"):
-        source.scene("bedroom", 0, 3)
+    (tmp_path / "x.json").write_bytes(b"\xff\xfe")  # not even text
+    np.savez(tmp_path / "nan.npz", class_labels=np.array(["desk"]), translations=np.full((1, 3), np.nan),
+             sizes=np.ones((1, 3)), angles=np.zeros(1), floor_plan_vertices=np.array([[0, 0, 0], [3, 0, 0], [3, 0, 3]]),
+             floor_plan_faces=np.array([[0, 2, 1]]), scene_type="bedroom")
+    warnings = []
+    source = FileSource(tmp_path, library, warn=warnings.append)
+    assert [source.scene("bedroom", 0, i).id for i in range(2)] == ["room0", "room2"]
+    assert source.counts() == {"bedroom": 2}
+    assert len(warnings) == 3 and all(w.startswith("left out: ") for w in warnings)
+    assert any("bedroom-1.json" in w for w in warnings) and any("nan.npz" in w and "not finite" in w for w in warnings)
+    with pytest.raises(InputError, match="has 2 bedroom scenes"):
+        source.scene("bedroom", 0, 2)
+    assert [r.problem for r in source.stored_rooms("bedroom")] == [None, None, "unreadable or invalid file",
+                                                                   "unreadable or invalid file"]
 
 
 def test_bad_box_files_are_bad_input(tmp_path):

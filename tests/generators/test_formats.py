@@ -25,7 +25,7 @@ KNOWN = [("double_bed", (9.0, 0.5, 19.7), (1.6, 1.0, 2.0), 0.0),
 
 
 def read(path, library, warn=None, **options):
-    rooms = read_rooms(path, ReadContext(ImportOptions(**options), library), None, warn or (lambda m: None))
+    rooms = read_rooms(path, ReadContext(ImportOptions(**options), library, warn or (lambda m: None)), None)
     for room in rooms:
         if isinstance(room, Exception):
             raise room
@@ -118,7 +118,7 @@ def test_a_physcene_room_without_its_floor_fails_alone(tmp_path, library):
     floors = tmp_path / "data_output"
     write_atiss_room(floors)
     physcene_result(tmp_path / "result.json", ["Bedroom-803", "Bedroom-9"])
-    good, bad = read_rooms(tmp_path / "result.json", ReadContext(ImportOptions(floors=floors), library), None)
+    good, bad = read_rooms(tmp_path / "result.json", ReadContext(ImportOptions(floors=floors), library, print), None)
     assert good.id == "Bedroom-803" and isinstance(bad, InputError) and "no room 'Bedroom-9'" in str(bad)
     assert bad.room_type == "bedroom"
 
@@ -250,3 +250,53 @@ def test_file_options_on_the_command_line(tmp_path):
     done = cli("export", tmp_path / "out", "--format", "sceneeval", "--out", tmp_path / "se")
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "se" / "sizes.json").is_file()
+
+
+def holodeck_house(path, sizes):
+    """A Holodeck house (AI2-THOR, Unity's left-handed frame): the bedroom of the known room
+    and a kitchen; walls as generate_wall_polygon writes them; a door in the bedroom's own
+    wall and one whose wall0 is the kitchen's side of the bedroom's east wall."""
+    floor = [{"x": x, "y": 0, "z": -z} for x, z in FLOOR]
+
+    def wall(room, name, a, b):
+        return {"id": f"wall|{room}|{name}", "roomId": room, "height": 2.7,
+                "polygon": [{"x": a[0], "y": 0, "z": a[1]}, {"x": a[0], "y": 2.7, "z": a[1]},
+                            {"x": b[0], "y": 2.7, "z": b[1]}, {"x": b[0], "y": 0, "z": b[1]}]}
+
+    corners = [(p["x"], p["z"]) for p in floor]
+    walls = [wall("bedroom", str(k), corners[k], corners[(k + 1) % 4]) for k in range(4)]
+    walls.append(wall("kitchen", "west", (12.0, -21.5), (12.0, -18.5)))
+    objects = [{"assetId": f"asset-{k}", "id": f"{c} ({'bedroom'})", "object_name": f"{c.replace('_', ' ')}-0",
+                "roomId": "bedroom", "kinematic": True, "position": {"x": centre[0], "y": centre[1], "z": -centre[2]},
+                "rotation": {"x": 0, "y": math.degrees(math.pi - yaw), "z": 0}}
+               for k, (c, centre, size, yaw) in enumerate(KNOWN)]
+    objects.append({"assetId": "asset-fridge", "id": "fridge (kitchen)", "roomId": "kitchen",
+                    "position": {"x": 13.0, "y": 0.9, "z": -20.0}, "rotation": {"x": 0, "y": 0, "z": 0}})
+    doors = [{"id": "door|0|bedroom|exterior", "wall0": "wall|bedroom|0", "wall1": "wall|bedroom|0|exterior",
+              "holePolygon": [{"x": 0.5, "y": 0, "z": 0}, {"x": 1.4, "y": 2.1, "z": 0}]},
+             {"id": "door|1|kitchen|bedroom", "wall0": "wall|kitchen|west", "wall1": "wall|bedroom|1",
+              "holePolygon": [{"x": 0.2, "y": 0, "z": 0}, {"x": 1.1, "y": 2.0, "z": 0}]}]
+    house = {"rooms": [{"id": "bedroom", "roomType": "bedroom", "floorPolygon": floor},
+                       {"id": "kitchen", "roomType": "kitchen",
+                        "floorPolygon": [{"x": 12, "y": 0, "z": -18.5}, {"x": 14, "y": 0, "z": -18.5},
+                                         {"x": 14, "y": 0, "z": -21.5}, {"x": 12, "y": 0, "z": -21.5}]}],
+             "walls": walls, "doors": doors, "windows": [], "objects": objects}
+    path.write_text(json.dumps(house, indent=2))
+    table = {f"asset-{k}": {"size": list(size)} for k, (_, _, size, _) in enumerate(KNOWN)}
+    sizes.write_text(json.dumps({**table, "asset-fridge": {"size": [0.7, 1.8, 0.7]}}))
+
+
+def test_a_holodeck_house_with_a_sizes_map(tmp_path, library):
+    holodeck_house(tmp_path / "house.json", tmp_path / "sizes.json")
+    warnings = []
+    (scene,) = read(tmp_path / "house.json", library, warnings.append, sizes=tmp_path / "sizes.json")
+    assert scene.id == "house-bedroom" and scene.room_type == "bedroom"
+    assert_known(scene)
+    spans = sorted(tuple(np.round(np.concatenate(o.span(scene.room)[:2]), 6)) for o in scene.openings)
+    assert spans == [(8.5, 18.5, 9.4, 18.5), (12.0, 20.4, 12.0, 21.3)]
+    assert any("left out 1 kitchen" in w for w in warnings)
+    (tmp_path / "sizes.json").write_text(json.dumps({"asset-0": {"size": [1, 1, 1]}}))
+    with pytest.raises(InputError, match="3 assets have no size"):
+        read(tmp_path / "house.json", library, sizes=tmp_path / "sizes.json")
+    with pytest.raises(InputError, match="give sizes=FILE"):
+        read(tmp_path / "house.json", library)

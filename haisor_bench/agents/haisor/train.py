@@ -78,7 +78,7 @@ class HaisorTrainConfig:
     gamma: float = 0.95
     """The Q-learning discount of Eq. 11's bootstrap."""
     n_step: int = 1
-    """Steps of reward summed before the bootstrap (DQfD's n-step return): a transition's
+    r"""Steps of reward summed before the bootstrap (DQfD's n-step return): a transition's
     reward is :math:`\sum_{k<n} \gamma^k r_{t+k}` and Eq. 11 bootstraps with
     :math:`\gamma^n Q(s_{t+n}, \cdot)`, or ends at the episode's end. The final reward
     reaches a state n steps before the end in one update; n ≥ ``EnvConfig.steps`` is the

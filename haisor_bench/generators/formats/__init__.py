@@ -15,7 +15,7 @@ import numpy as np
 
 from haisor_bench.assets import Retriever
 from haisor_bench.errors import InputError
-from haisor_bench.generators.formats import atiss, haisor, layoutgpt, physcene, sceneeval  # noqa: F401 - register
+from haisor_bench.generators.formats import atiss, haisor, holodeck, layoutgpt, physcene, sceneeval  # noqa: F401
 from haisor_bench.generators.formats.base import (
     FORMATS, Format, ImportOptions, RawRoom, ReadContext, RoomError, furnish)
 from haisor_bench.scene.model import Scene
@@ -54,7 +54,7 @@ def detect(path: Path, content: object, options: ImportOptions) -> Format:
     return found[0]
 
 
-def read_rooms(path: Path, ctx: ReadContext, retriever: Retriever | None, warn=None) -> list[Scene | RoomError]:
+def read_rooms(path: Path, ctx: ReadContext, retriever: Retriever | None) -> list[Scene | RoomError]:
     """The rooms of one file as scenes, in the file's order; a room of a many-room file that
     cannot be read keeps its place as its error. A file that cannot be read raises."""
     path = Path(path)
@@ -64,7 +64,7 @@ def read_rooms(path: Path, ctx: ReadContext, retriever: Retriever | None, warn=N
     for room in fmt.read(path, content, ctx):
         if isinstance(room, RawRoom):
             try:
-                room = furnish(room, ctx.library, retriever, warn)
+                room = furnish(room, ctx.library, retriever, ctx.warn)
             except InputError as exc:
                 room = RoomError(str(exc), room.room_type)
         out.append(room)

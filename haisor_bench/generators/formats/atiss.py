@@ -17,6 +17,8 @@ family's sampling scripts hold a generated room (``dataset.post_process(...)``):
   ``keep_empty`` samples). A slot whose class is ``empty``, ``start`` or ``end`` is empty too.
 - ``floor_plan_vertices`` (V, 3) and ``floor_plan_faces`` (F, 3): the floor mesh, in absolute
   coordinates (not relative to the centroid); ``floor_plan_centroid`` (3,), zero if absent.
+  A file without them (InstructScene's rooms are not conditioned on a floor) takes the floor
+  of its ``scene_uid`` from ``floors=DIR``, as PhyScene's and LayoutGPT's files do.
 - ``scene_type`` (``bedroom``, ``livingroom``, or 3D-FRONT's room types), else the file's name
   or the ``room_type=`` option says the room type; ``scene_uid`` or ``scene_id`` its id.
 - ``doors`` and ``windows`` (optional, (k, 6)): each opening's box centre relative to the
@@ -39,14 +41,18 @@ from haisor_bench.generators.formats.base import (
 from haisor_bench.scene.model import Scene, triangulate
 from haisor_bench.scene.categories import CATEGORIES
 
-KEYS = ("class_labels", "translations", "sizes", "angles", "floor_plan_vertices", "floor_plan_faces")
+BOXES = ("class_labels", "translations", "sizes", "angles")
+FLOOR = ("floor_plan_vertices", "floor_plan_faces")
 
 
 def read(path: Path, data: dict, ctx: ReadContext) -> list[RawRoom]:
     source, options = str(path), ctx.options
-    missing = [k for k in KEYS if k not in data]
-    if missing:
-        raise InputError(f"{source}: no {', '.join(missing)} (an ATISS box file has {', '.join(KEYS)})")
+    room_id = _text(data.get("scene_uid")) or _text(data.get("scene_id")) or path.stem
+    missing = [k for k in BOXES + FLOOR if k not in data]
+    named = all(k not in data for k in FLOOR) and options.floors is not None  # InstructScene's: no floor
+    if missing and not (named and not [k for k in missing if k in BOXES]):
+        raise InputError(f"{source}: no {', '.join(missing)} (an ATISS box file has {', '.join(BOXES + FLOOR)}; "
+                         "one without its floor needs floors=DIR)")
     labels = class_labels(path, data["class_labels"], data.get("class_names"), options)
     translations = rows(source, data["translations"], 3, "translations")
     sizes = rows(source, data["sizes"], 3, "sizes") * 2.0
@@ -55,17 +61,22 @@ def read(path: Path, data: dict, ctx: ReadContext) -> list[RawRoom]:
         raise InputError(f"{source}: class_labels, translations, sizes and angles have different lengths "
                          f"({len(labels)}, {len(translations)}, {len(sizes)}, {len(angles)})")
     empty = empty_slots(source, data.get("objectness"), len(labels))
-    centroid = rows(source, data.get("floor_plan_centroid", np.zeros(3)), 3, "floor_plan_centroid")[0]
-    floor = mesh_floor(source, data["floor_plan_vertices"], data["floor_plan_faces"])
+    if named:
+        known = ctx.floor(room_id, source)
+        floor, openings = known.floor, list(known.openings)
+        centroid = np.array([known.centroid[0], 0.0, known.centroid[1]])
+    else:
+        centroid = rows(source, data.get("floor_plan_centroid", np.zeros(3)), 3, "floor_plan_centroid")[0]
+        floor = mesh_floor(source, data["floor_plan_vertices"], data["floor_plan_faces"])
+        openings = box_openings(source, data, centroid)
     models = [str(m) for m in np.asarray(data["model_ids"]).reshape(-1)] if "model_ids" in data else []
     boxes = [RawBox(label, tuple(t + centroid), tuple(s), float(a), models[i] if i < len(models) else None)
              for i, (label, t, s, a) in enumerate(zip(labels, translations, sizes, angles)) if not empty[i]]
-    openings = box_openings(source, data, centroid)
-    kind = options.room_type or declared_room_type(_text(data.get("scene_type")), path.stem)
+    kind = options.room_type or declared_room_type(_text(data.get("scene_type")), path.stem) or (
+        known.room_type if named else None)
     if kind is None:
         raise InputError(f"{source}: scene_type {_text(data.get('scene_type'))!r} and the file's name say no "
                          "room type; add scene_type='bedroom' or 'livingroom' to the file, or room_type=")
-    room_id = _text(data.get("scene_uid")) or _text(data.get("scene_id")) or path.stem
     return [RawRoom(room_id, kind, floor, boxes, openings, source, (float(centroid[0]), float(centroid[2])))]
 
 

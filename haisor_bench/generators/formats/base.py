@@ -131,11 +131,13 @@ class Floor:
 
 
 class ReadContext:
-    """What readers share across the files of one source: the options, the library and the
-    floors of ``options.floors``, indexed once by every id a room is known by."""
+    """What readers share across the files of one source: the options, the library, where
+    warnings go and the floors of ``options.floors``, indexed once by every id a room is
+    known by."""
 
-    def __init__(self, options: ImportOptions, library: AssetLibrary):
+    def __init__(self, options: ImportOptions, library: AssetLibrary, warn=None):
         self.options, self.library = options, library
+        self.warn = warn or (lambda message: print(f"warning: {message}", file=sys.stderr))
         self._floors: dict[str, Floor] | None = None
 
     def floor(self, room_id: str, source: str) -> Floor:
