@@ -300,3 +300,21 @@ def test_a_holodeck_house_with_a_sizes_map(tmp_path, library):
         read(tmp_path / "house.json", library, sizes=tmp_path / "sizes.json")
     with pytest.raises(InputError, match="give sizes=FILE"):
         read(tmp_path / "house.json", library)
+
+
+def test_an_instructscene_box_dump_takes_its_floor_from_the_room_it_names(tmp_path, library):
+    # InstructScene's rooms have no floor: the lines docs/importing.md gives write its boxes
+    # (one-hot over the object types and the empty node) with the room's scene_uid.
+    floors = tmp_path / "data_output"
+    write_atiss_room(floors)
+    labels = np.zeros((len(KNOWN), len(CLASSES) + 1))
+    labels[np.arange(len(KNOWN)), [CLASSES.index(c) for c, *_ in KNOWN]] = 1
+    np.savez(tmp_path / "0000_00@52e1f54c_Bedroom-803.npz", class_labels=labels,
+             translations=np.array([np.subtract(c, CENTROID) for _, c, _, _ in KNOWN]),
+             sizes=np.array([np.divide(s, 2) for _, _, s, _ in KNOWN]), angles=np.array([[y] for *_, y in KNOWN]),
+             class_names=np.array(CLASSES), scene_uid="52e1f54c_Bedroom-803")
+    (scene,) = read(tmp_path / "0000_00@52e1f54c_Bedroom-803.npz", library, floors=floors)
+    assert scene.room_type == "bedroom"
+    assert_known(scene)
+    with pytest.raises(InputError, match="needs floors=DIR"):
+        read(tmp_path / "0000_00@52e1f54c_Bedroom-803.npz", library)

@@ -170,7 +170,7 @@ def _state(scene: Scene, library: AssetLibrary, models: dict, out: Path) -> dict
                          "holes": holes})
     objects = []
     for index, obj in enumerate(scene.objects):
-        model_id = f"{PREFIX}.{obj.category}.{obj.asset or 'box'}"
+        model_id = f"{PREFIX}.{obj.category}-{obj.asset or 'box'}"  # one dot: SceneEval splits the prefix at it
         if model_id not in models:
             _write_model(out / "models", model_id, obj, library)
             models[model_id] = {"size": [1.0, 1.0, 1.0], "category": obj.category, "origin": "bottom",
