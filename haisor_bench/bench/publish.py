@@ -23,6 +23,7 @@ import pandas as pd
 
 from haisor_bench.bench.report import ROOM_TITLES
 from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
+from haisor_bench.bench.runner import slug
 from haisor_bench.errors import InputError
 from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_DEPTH
 from haisor_bench.metrics import table_metrics
@@ -52,6 +53,12 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     """Write ``report.md``, ``report.html``, ``results.csv`` and ``figures/`` into ``out``
     from the tidy rows ``df`` of the runs in ``paths``, with each of ``second_tables`` (keys
     of ``SECOND_TABLES``) after the main one; returns the files written."""
+    fidelities = sorted(map(str, df["manip"].dropna().unique()))
+    if len(fidelities) > 1:
+        by = {f: sorted(set(df.loc[df["manip"] == f, "run"])) for f in fidelities}
+        raise InputError("the runs measure movable manipulation differently (" + "; ".join(
+            f"{f}: {', '.join(runs[:2])}{' …' if len(runs) > 2 else ''}" for f, runs in by.items())
+            + "): a table compares one fidelity, so report them apart")
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
@@ -66,7 +73,8 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     board = leaderboard(table)
     against_input = paired(df, "input")
     against_reference = paired(df, reference) if reference not in (None, "input") else None
-    figures = _bar_charts(table, agents, out / "figures")
+    figures = {generator: _bar_charts(table[table["generator"] == generator], agents, out / "figures", generator)
+               for generator in dict.fromkeys(df["generator"])}
     csv = out / "results.csv"
     df.to_csv(csv, index=False)
 
@@ -76,6 +84,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     md += [_intro(df), "", data, ""]
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
+        md += [f"![{p.stem}](figures/{p.name})" for p in figures[generator]] + [""]
     notes = _agent_notes(runs)
     if notes:
         md += ["## About the agents", "", notes, ""]
@@ -86,19 +95,20 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
         md += [f"## {heading}", "", note, ""]
         for generator in dict.fromkeys(df["generator"]):
             md += [f"### {generator}", "", _table(theirs, generator, agents, name), ""]
-    md += ["## Leaderboard", "", "Mean rank over every generator, room and metric cell (1 the best).", "",
+    md += ["## Leaderboard", "", f"Mean rank (1 the best) over the {int(board['cells'].max()) if len(board) else 0} "
+           "generator, room and metric cells that every ranked agent ran.", "",
            _markdown(board.assign(mean_rank=board["mean_rank"].round(2)), ["agent", "mean_rank", "cells"]), ""]
     md += ["## Against the input", "", _paired_table(against_input), ""]
     if against_reference is not None:
         md += [f"## Against {reference}", "", _paired_table(against_reference), ""]
     md += ["## Failed scenes and illegal actions", "", _failures(df), ""]
-    md += ["## Figures", ""] + [f"![{p.stem}](figures/{p.name})" for p in figures] + [""]
     md += ["## Runs", "", _provenance(runs), "", f"Per-scene rows: [{csv.name}]({csv.name}).", ""]
     report = out / "report.md"
     write_text_atomic(report, "\n".join(md))
     page = out / "report.html"
-    write_text_atomic(page, _html(title, "\n".join(md), figures, _pictures(df, agents)))
-    return [report, page, csv, *figures]
+    drawn = [p for paths in figures.values() for p in paths]
+    write_text_atomic(page, _html(title, "\n".join(md), drawn, _gallery(df, agents)))
+    return [report, page, csv, *drawn]
 
 
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
@@ -238,7 +248,9 @@ def _markdown(frame: pd.DataFrame, columns: list[str]) -> str:
     return "\n".join(lines)
 
 
-def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path) -> list[Path]:
+def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path, generator: str) -> list[Path]:
+    """One bar chart per metric of ``generator``'s cells (``table`` holds only them), the
+    agents side by side in each room type, with their intervals."""
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -246,7 +258,7 @@ def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path) -> list[Pa
     groups = list(dict.fromkeys(zip(table["generator"], table["room_type"])))
     paths = []
     for m in table_metrics():
-        fig, ax = plt.subplots(figsize=(1.6 + 1.4 * len(groups), 3.2))
+        fig, ax = plt.subplots(figsize=(2.2 + 1.6 * len(groups), 3.2))
         width = 0.8 / max(1, len(agents))
         for k, agent in enumerate(agents):
             mine = table[(table["agent"] == agent) & (table["metric"] == m.name)].set_index(["generator", "room_type"])
@@ -255,84 +267,144 @@ def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path) -> list[Pa
             hi = np.array([mine["hi"].get(g, np.nan) for g in groups], dtype=float)
             x = np.arange(len(groups)) + (k - (len(agents) - 1) / 2) * width
             ax.bar(x, means, width, yerr=np.nan_to_num(np.vstack([means - lo, hi - means])), label=agent, capsize=2)
-        ax.set_xticks(np.arange(len(groups)), [f"{g}\n{ROOM_TITLES[r].lower()}" for g, r in groups], fontsize=8)
-        ax.set_title(m.heading)
-        ax.legend(fontsize=7, ncol=2)
+        ax.set_xticks(np.arange(len(groups)), [ROOM_TITLES[r] for _, r in groups], fontsize=8)
+        ax.set_title(f"{generator}: {m.heading}", fontsize=9)
+        ax.legend(fontsize=6, ncol=2)
         fig.tight_layout()
-        path = folder / f"{m.name}.png"
+        path = folder / f"{slug(generator)}-{m.name}.png"
         fig.savefig(path, dpi=110)
         plt.close(fig)
         paths.append(path)
     return paths
 
 
-def _pictures(df: pd.DataFrame, agents: list[str]) -> list[tuple[str, str, list[tuple[str, str]]]]:
-    """(cell title, scene id, [(agent, base64 PNG of its before/after picture)]) for the
-    first scenes of every cell that every agent's run drew."""
+def _gallery(df: pd.DataFrame, agents: list[str]) -> list[tuple[str, str, list[tuple[str, str, str]]]]:
+    """(cell title, scene id, [(who, base64 PNG, its four metrics)]) for the first scenes of
+    every cell that the agents' runs drew: the input once (the left half of the first
+    picture), then each agent's result (the right half of its own)."""
     out = []
-    ran = df[(df["agent"] != "input") & (df["status"] == "ok")]
+    ok = df[df["status"] == "ok"]
+    ran = ok[ok["agent"] != "input"]
     for (generator, room), group in ran.groupby(["generator", "room_type"], sort=False):
         for scene in list(dict.fromkeys(group["scene_id"]))[:PICTURES_PER_CELL]:
             shots = []
             for agent in agents[1:]:
                 hit = group[(group["agent"] == agent) & (group["scene_id"] == scene)]
                 picture = Path(hit["run"].iloc[0]) / "images" / f"{scene}.png" if len(hit) else None
-                if picture is not None and picture.is_file():
-                    shots.append((agent, _small_png(picture)))
+                if picture is None or not picture.is_file():
+                    continue
+                before, after = _halves(picture)
+                if not shots:
+                    given = ok[(ok["agent"] == "input") & (ok["scene_id"] == scene) & (ok["generator"] == generator)]
+                    shots.append(("input", _png(before), _metric_line(given)))
+                shots.append((agent, _png(after), _metric_line(hit)))
             if shots:
                 out.append((f"{generator} · {ROOM_TITLES[room].lower()}", scene, shots))
     return out
 
 
-def _small_png(path: Path, width: int = 640) -> str:
+def _halves(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The input's and the result's panels of a run's before/after picture (``scenes_png``
+    of two scenes: two panels of equal width, then the legend's 1.7 inches)."""
     image = cv2.imread(str(path))
-    scale = min(1.0, width / image.shape[1])
-    small = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
-    return base64.b64encode(cv2.imencode(".png", small)[1].tobytes()).decode()
+    width_in = 5.2 * 2 + 1.8
+    panels = int(image.shape[1] * (1 - 1.7 / width_in))
+    return image[:, : panels // 2], image[:, panels // 2: panels]
 
 
-def _html(title: str, markdown: str, figures: list[Path], pictures) -> str:
-    """A page that needs no other file: the report's text and tables, the figures and the
-    pictures inline."""
+def _png(image: np.ndarray) -> str:
+    return base64.b64encode(cv2.imencode(".png", image)[1].tobytes()).decode()
+
+
+def _metric_line(rows: pd.DataFrame) -> str:
+    if rows.empty:
+        return ""
+    row = rows.iloc[0]
+    return " · ".join(f"{m.heading.split(' (')[0]} {row[m.name]:.{m.digits}f}" if pd.notna(row[m.name])
+                      else f"{m.heading.split(' (')[0]} n/a" for m in table_metrics())
+
+
+STYLE = """
+body{font-family:system-ui,sans-serif;max-width:1500px;margin:auto;padding:0 16px;color:#222}
+h1{font-size:24px}h2{margin-top:32px;border-bottom:2px solid #ddd;padding-bottom:4px}
+table{border-collapse:collapse;font-size:13px;margin:8px 0}
+th{background:#2f4f6f;color:#fff;cursor:pointer;position:sticky;top:0;padding:5px 8px;text-align:left}
+th:after{content:" \\2195";opacity:.5}td{border-bottom:1px solid #e3e3e3;padding:4px 8px;white-space:nowrap}
+tbody tr:nth-child(even){background:#f6f8fa}tbody tr:hover{background:#e8f0fe}
+.pair{display:flex;gap:24px;align-items:flex-start;flex-wrap:wrap}.pair>.figs{display:grid;
+grid-template-columns:repeat(2,minmax(0,330px));gap:6px}.figs img{width:100%}
+.scene{margin:18px 0}.row{display:flex;gap:10px;overflow-x:auto;padding-bottom:6px}
+.row figure{margin:0;flex:0 0 440px}.row img{width:440px;border:1px solid #ddd}
+figcaption{font-size:12px;line-height:1.35}figcaption b{font-size:13px}code{font-size:12px}
+"""
+SORT = """
+document.querySelectorAll('table').forEach(function(t){
+  Array.from(t.tHead.rows[0].cells).forEach(function(th,i){th.addEventListener('click',function(){
+    var up=th.dataset.up!=='1';th.dataset.up=up?'1':'0';var body=t.tBodies[0];
+    var rows=Array.from(body.rows).sort(function(a,b){var x=a.cells[i].innerText,y=b.cells[i].innerText;
+      var nx=parseFloat(x.replace(/[^0-9eE+.-].*$/,'')),ny=parseFloat(y.replace(/[^0-9eE+.-].*$/,''));
+      var d=(isNaN(nx)||isNaN(ny))?x.localeCompare(y):nx-ny;return up?d:-d;});
+    rows.forEach(function(r){body.appendChild(r);});});});});
+"""
+
+
+def _html(title: str, markdown: str, figures: list[Path], gallery) -> str:
+    """A page that needs no other file: the report's text, its tables (sorted by a click on
+    a column), each generator's figures beside its table and a before/after gallery of one
+    row per scene."""
     inline_figures = {f"figures/{p.name}": base64.b64encode(p.read_bytes()).decode() for p in figures}
-    grid = "".join(
-        f"<h3>{html.escape(cell)}: {html.escape(scene)}</h3><div class='grid'>"
-        + "".join(f"<figure><img src='data:image/png;base64,{png}'><figcaption>{html.escape(agent)}</figcaption>"
-                  "</figure>" for agent, png in shots) + "</div>"
-        for cell, scene, shots in pictures)
-    style = ("body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse;font-size:13px}"
-             "td,th{border:1px solid #ccc;padding:2px 6px}.grid{display:flex;flex-wrap:wrap;gap:8px}figure{margin:0}"
-             "img{max-width:100%}")
+    rows = "".join(
+        f"<div class='scene'><h3>{html.escape(cell)}: {html.escape(scene)}</h3><div class='row'>"
+        + "".join(f"<figure><img alt='{html.escape(who)}' src='data:image/png;base64,{png}'>"
+                  f"<figcaption><b>{html.escape(who)}</b><br>{html.escape(metrics)}</figcaption></figure>"
+                  for who, png, metrics in shots) + "</div></div>"
+        for cell, scene, shots in gallery)
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-            f"<style>{style}</style></head><body>{_markdown_to_html(markdown, inline_figures)}"
-            f"<h2>Before and after</h2>{grid or '<p>No pictures in these runs.</p>'}</body></html>\n")
+            f"<style>{STYLE}</style></head><body>{_markdown_to_html(markdown, inline_figures)}"
+            f"<h2 id='gallery'>Before and after</h2>{rows or '<p>No pictures in these runs.</p>'}"
+            f"<script>{SORT}</script></body></html>\n")
 
 
 def _markdown_to_html(markdown: str, inline_figures: dict[str, str]) -> str:
-    """The report's own Markdown (headings, paragraphs, lists, pipe tables, bold) as HTML;
-    its figure links become the figures themselves (``inline_figures``: link → base64 PNG)."""
-    out, table = [], []
+    """The report's own Markdown (headings, paragraphs, lists, pipe tables, bold, code,
+    links) as HTML; figure links become the figures themselves (``inline_figures``: link →
+    base64 PNG), and a table followed by figures is laid out beside them."""
+    out, table, figs = [], [], []
 
     def inline(text: str) -> str:
-        text = html.escape(text)
-        return re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", re.sub(r"`(.+?)`", r"<code>\1</code>", text))
+        text = re.sub(r"`(.+?)`", r"<code>\1</code>", html.escape(text, quote=False))
+        text = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", text)
+        return re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', text)
+
+    def table_html() -> str:
+        cells = [[c.strip() for c in line.strip().strip("|").split(" | ")] for line in table
+                 if not line.startswith("|---")]
+        head = "".join(f"<th>{inline(c)}</th>" for c in cells[0])
+        body = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in row) + "</tr>" for row in cells[1:])
+        return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
     def flush():
-        if table:
-            cells = [[c.strip() for c in line.strip("|").split(" | ")] for line in table if not line.startswith("|---")]
-            head = "".join(f"<th>{inline(c)}</th>" for c in cells[0])
-            body = "".join("<tr>" + "".join(f"<td>{inline(c)}</td>" for c in row) + "</tr>" for row in cells[1:])
-            out.append(f"<table><tr>{head}</tr>{body}</table>")
-            table.clear()
+        if table and figs:
+            out.append(f"<div class='pair'><div>{table_html()}</div><div class='figs'>{''.join(figs)}</div></div>")
+        elif table:
+            out.append(table_html())
+        else:
+            out.extend(figs)
+        table.clear()
+        figs.clear()
 
     for line in markdown.splitlines():
         if line.startswith("|"):
+            if figs:
+                flush()
             table.append(line)
             continue
-        flush()
         if figure := re.fullmatch(r"!\[(.*)\]\((.+)\)", line):
-            out.append(f'<img alt="{html.escape(figure[1])}" src="data:image/png;base64,{inline_figures[figure[2]]}">')
+            figs.append(f'<img alt="{html.escape(figure[1])}" src="data:image/png;base64,{inline_figures[figure[2]]}">')
             continue
+        if not line.strip() and table and not figs:
+            continue  # a blank line between a table and its figures
+        flush()
         if line.startswith("#"):
             level = len(line) - len(line.lstrip("#"))
             out.append(f"<h{level}>{inline(line[level:].strip())}</h{level}>")

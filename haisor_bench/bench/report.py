@@ -1,5 +1,6 @@
 """Tables from result rows: the paper's Table 1 layout (one column group per room type,
-one row per agent with the input scenes first), mean ± 95% confidence half-width."""
+one row per agent with the input scenes first), mean [95% bootstrap interval], the interval
+every report of the suite gives."""
 
 from __future__ import annotations
 
@@ -7,7 +8,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
@@ -16,32 +16,34 @@ from haisor_bench.scene.io import write_text_atomic
 ROOM_TITLES = {"bedroom": "Bedroom", "livingroom": "Living Room"}
 
 
-def mean_ci(values) -> tuple[float, float, int]:
-    """(mean, 95% half-width by Student's t, count) of the non-null values."""
-    v = np.array([x for x in values if x is not None], dtype=float)
+BOOTSTRAP_RESAMPLES = 2000
+
+
+def bootstrap_ci(values, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0) -> tuple[float, float, float, int]:
+    """(mean, 2.5th and 97.5th percentile of the resampled means, count) of the non-null
+    values; a percentile interval stays inside the range the values have."""
+    v = np.array([x for x in values if x is not None and not (isinstance(x, float) and math.isnan(x))], dtype=float)
     if not len(v):
-        return math.nan, math.nan, 0
-    if len(v) == 1:
-        return float(v[0]), math.nan, 1
-    half = stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v))
-    return float(v.mean()), float(half), len(v)
+        return math.nan, math.nan, math.nan, 0
+    means = np.random.default_rng(seed).choice(v, (resamples, len(v))).mean(axis=1)
+    return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)), len(v)
 
 
-def summarize(rows: list[dict]) -> dict[tuple[str, str, str], tuple[float, float, int]]:
-    """(agent, room, metric) → (mean, half-width, count)."""
+def summarize(rows: list[dict]) -> dict[tuple[str, str, str], tuple[float, float, float, int]]:
+    """(agent, room, metric) → (mean, interval low, interval high, count) of the rows that ran."""
     groups: dict[tuple[str, str], list[dict]] = {}
     for row in rows:
-        groups.setdefault((row["agent"], row["room_type"]), []).append(row)
-    return {(agent, room, m.name): mean_ci(r[m.name] for r in group)
+        if row.get("status", "ok") == "ok":
+            groups.setdefault((row["agent"], row["room_type"]), []).append(row)
+    return {(agent, room, m.name): bootstrap_ci(r.get(m.name) for r in group)
             for (agent, room), group in groups.items() for m in table_metrics()}
 
 
-def _cell(stat: tuple[float, float, int], digits: int) -> str:
-    mean, half, n = stat
+def _cell(stat: tuple[float, float, float, int], digits: int) -> str:
+    mean, lo, hi, n = stat
     if n == 0:
         return "n/a"
-    text = f"{mean:.{digits}f}"
-    return text if math.isnan(half) else f"{text} ± {half:.{digits}f}"
+    return f"{mean:.{digits}f}" if n == 1 else f"{mean:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
 
 
 def table1(rows: list[dict]) -> str:
@@ -58,7 +60,7 @@ def table1(rows: list[dict]) -> str:
         cells = [agent if agent != "input" else "Original (input)"]
         for room in rooms:
             for m in columns:
-                stat = summary.get((agent, room, m.name), (math.nan, math.nan, 0))
+                stat = summary.get((agent, room, m.name), (math.nan, math.nan, math.nan, 0))
                 cells.append(_cell(stat, m.digits))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -71,24 +73,32 @@ def _first_seen(rows):
     return lambda agent: order[agent]
 
 
-def write_report(rows: list[dict], path: Path, title: str, trained_on: str | None = None) -> None:
-    """A run's ``report.md``: its table, what its models were trained on and its failures."""
+def write_report(rows: list[dict], path: Path, title: str, trained_on: str | None = None,
+                 notes: dict[str, str] | None = None) -> None:
+    """A run's ``report.md``: its table, what its models were trained on, what its agents ask a
+    reader to know (``notes``: agent → its ``report_note``) and its failures."""
     scene_ids: dict[str, set] = {}
     for row in rows:
         scene_ids.setdefault(row["room_type"], set()).add(row["scene_id"])
     scenes = ", ".join(f"{len(ids)} {ROOM_TITLES[r].lower()}s" for r, ids in scene_ids.items())
     manip = ", ".join(sorted({r["manip"] for r in rows if r.get("manip")})) or "n/a"
     text = [f"# {title}", "",
-            f"Scenes: {scenes}; manipulation measured by: {manip}. Mean ± 95% confidence",
-            "half-width (Student's t); movable manipulation averages the scenes that have movable",
+            f"Scenes: {scenes}; manipulation measured by: {manip}. Mean [95% bootstrap interval]",
+            "over the scenes that ran; movable manipulation averages the scenes that have movable",
             "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
             "of the training rooms than regressor A, which gives the agents' reward).", "",
-            *([f"Models trained on {trained_on}.", ""] if trained_on else []), table1(rows), ""]
+            *([f"Models trained on {trained_on}.", ""] if trained_on else []), table1(rows), "",
+            *([agent_notes(notes), ""] if notes else [])]
     failures = failure_table(rows)
     if failures:
         text += ["Failed scenes (left out of the means; each row's `error` and the run's `errors/` say why):", "",
                  failures, ""]
     write_text_atomic(path, "\n".join(text))
+
+
+def agent_notes(notes: dict[str, str]) -> str:
+    """What the agents ask a reader to know, one line each."""
+    return "About the agents:\n\n" + "\n".join(f"- {agent}: {note}" for agent, note in notes.items())
 
 
 def failure_table(rows: list[dict]) -> str:

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from haisor_bench.bench.report import bootstrap_ci
 from haisor_bench.bench.runner import read_rows
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
@@ -100,16 +101,6 @@ def _setting_text(value) -> str:
     return "+".join(map(str, value)) if isinstance(value, list) else str(value)
 
 
-def bootstrap_ci(values, resamples: int = 2000, seed: int = 0) -> tuple[float, float, float, int]:
-    """(mean, 2.5th and 97.5th percentile of the resampled means, count) of the non-null
-    values; a percentile interval stays inside the range the values have."""
-    v = np.asarray(pd.Series(values).dropna(), dtype=float)
-    if not len(v):
-        return np.nan, np.nan, np.nan, 0
-    means = np.random.default_rng(seed).choice(v, (resamples, len(v))).mean(axis=1)
-    return float(v.mean()), float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5)), len(v)
-
-
 def cells(df: pd.DataFrame, table: str = "haisor") -> pd.DataFrame:
     """Mean, bootstrap interval and count of every column of ``table`` per generator,
     room and agent (none for a metric the rows lack: runs made before it existed)."""
@@ -117,18 +108,23 @@ def cells(df: pd.DataFrame, table: str = "haisor") -> pd.DataFrame:
     ok = df[df["status"] == "ok"]
     for (generator, room, agent), group in ok.groupby(["generator", "room_type", "agent"], sort=False):
         for m in table_metrics(table):
-            mean, lo, hi, n = bootstrap_ci(group[m.name] if m.name in group else [])
+            mean, lo, hi, n = bootstrap_ci(group[m.name].tolist() if m.name in group else [])
             out.append({"generator": generator, "room_type": room, "agent": agent, "metric": m.name,
                         "mean": mean, "lo": lo, "hi": hi, "n": n})
     return pd.DataFrame(out)
 
 
 def leaderboard(table: pd.DataFrame) -> pd.DataFrame:
-    """Each agent's mean rank over the (generator, room, metric) cells of ``cells()``, 1 the
-    best (ties share the mean rank), and the number of cells it was ranked in."""
+    """Each agent's mean rank over the (generator, room, metric) cells of ``cells()`` that
+    every agent has, 1 the best (ties share the mean rank), and the number of those cells:
+    an agent that skipped a cell is neither ranked there nor are the others."""
     better = {m.name: m.better for m in table_metrics()}
     ranked = []
-    for _, cell in table.dropna(subset=["mean"]).groupby(["generator", "room_type", "metric"]):
+    known = table.dropna(subset=["mean"])
+    agents = set(known["agent"])
+    for _, cell in known.groupby(["generator", "room_type", "metric"]):
+        if set(cell["agent"]) != agents:
+            continue
         ascending = better[cell["metric"].iloc[0]] == "lower"
         ranked.append(cell.assign(rank=cell["mean"].rank(ascending=ascending, method="average")))
     if not ranked:
@@ -169,7 +165,7 @@ def mismatches(df: pd.DataFrame) -> list[str]:
         if len(set(scene_sets.values())) > 1:
             sizes = ", ".join(f"{a} {len(s)}" for a, s in scene_sets.items())
             problems.append(f"{generator} {room}: the agents ran on different scenes ({sizes})")
-        for column, what in (("steps_budget", "step budgets"), ("manip", "manipulation fidelities")):
+        for column, what in (("steps_budget", "step budgets"),):
             values = sorted(map(str, group[column].dropna().unique()))
             if len(values) > 1:
                 problems.append(f"{generator} {room}: different {what} ({', '.join(values)})")

@@ -299,13 +299,18 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
                 out.rmdir()
         else:  # the report of what is done
             write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)",
-                         trained_on=config["trained_on"])
+                         trained_on=config["trained_on"], notes=_notes(config))
         raise
     finally:
         bar.close()  # ends the bar's line, so that an error message starts its own
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}",
-                 trained_on=config["trained_on"])
+                 trained_on=config["trained_on"], notes=_notes(config))
     return out
+
+
+def _notes(config: dict) -> dict[str, str]:
+    """The run's agent's ``report_note``, by the agent's name."""
+    return {config["agent_name"]: config["agent_note"]} if config.get("agent_note") else {}
 
 
 def _write_files(out: Path, files: list[tuple[str, str, bytes]]) -> None:

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from haisor_bench.bench.executors import Executor
-from haisor_bench.bench.report import merge_runs, table1
+from haisor_bench.bench.report import agent_notes, merge_runs, table1
 from haisor_bench.bench.runner import RunSpec, read_rows, run_benchmark, slug
 from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
 from haisor_bench.errors import InputError
@@ -128,12 +128,19 @@ def write_suite_report(suite: Suite, out: Path) -> None:
                  for _, _, d in suite.runs(out) if (d / "config.json").is_file()} - {None}
     if described:
         text += [f"Models trained on {' / '.join(sorted(described))}.", ""]
+    notes: dict[str, str] = {}
     for task in suite.tasks:
         sources = [(run_dir, read_rows(run_dir)) for t, _, run_dir in suite.runs(out) if t.name == task.name]
+        for run_dir, _ in sources:
+            config = json.loads((run_dir / "config.json").read_text(encoding="utf-8"))
+            if config.get("agent_note"):
+                notes.setdefault(config["agent_name"], config["agent_note"])
         rooms = ", ".join(task.rooms)
         text += [f"## {task.name}", "", (f"{task.generator}, {rooms}: {task.scenes} scenes each, seed {task.seed}, "
                                          f"{task.env.steps} steps, manipulation by {task.env.manip}."),
                  "", table1(merge_runs(sources)), ""]
+    if notes:
+        text += [agent_notes(notes), ""]
     write_text_atomic(out / "report.md", "\n".join(text))
 
 

@@ -1,8 +1,13 @@
 """Tidy results, their statistics, and the report of several runs."""
 
+import base64
 import json
+import re
+import shutil
+import subprocess
 from dataclasses import replace
 
+import cv2
 import numpy as np
 import pandas as pd
 import pytest
@@ -105,12 +110,18 @@ def test_the_report_writes_markdown_html_csv_and_figures_and_refuses_mixed_runs(
                     "## Failed scenes and illegal actions", "## Runs"):
         assert heading in text
     page = (out / "report.html").read_text()
-    assert page.count("data:image/png;base64,") >= 4 + 2 and "src='images" not in page and 'src="figures' not in page
-    figures = page.split("<h2>Figures</h2>")
-    assert len(figures) == 2 and figures[1].split("<h2>")[0].count('<img alt="') == 4  # under their heading
+    assert "src='images" not in page and 'src="figures' not in page and "<script>" in page
+    beside = page.split("<h2>perturbed:designer</h2>")[1].split("<h2>")[0]  # the table, its figures beside it
+    assert beside.startswith("\n<div class='pair'><div><table><thead>") and beside.count('<img alt="') == 4
+    assert '<a href="results.csv">results.csv</a>' in page
+    gallery = page.split("<h2 id='gallery'>Before and after</h2>")[1].split("<div class='scene'>")[1:]
+    assert len(gallery) == 2  # the first two scenes of the cell, one row each
+    captions = re.findall(r"<figcaption><b>(.+?)</b><br>(.+?)</figcaption>", gallery[0])
+    assert [who for who, _ in captions] == ["input", "random", "heuristic"]
+    assert all(line.startswith("Accuracy ") and " · Collision " in line for _, line in captions)
     assert len(pd.read_csv(out / "results.csv")) == 9
     assert sorted(p.name for p in (out / "figures").iterdir()) == [
-        "accuracy.png", "collision.png", "free_space.png", "movable_manipulation.png"]
+        f"perturbed.designer-{m}.png" for m in ("accuracy", "collision", "free_space", "movable_manipulation")]
     # Another step budget for one agent: refused, unless --allow-mixed, which says so.
     other = run_benchmark(RunSpec(Task(name="t", generator="perturbed:designer", rooms=("bedroom",), scenes=3,
                                        env=EnvConfig(steps=5, manip="kinematic")), "random", tmp_path / "short",
@@ -162,3 +173,51 @@ def test_the_report_says_what_an_agent_asks_its_readers_to_know(runs, tmp_path):
     assert section.strip().startswith("- sync2gen-opt: optimises continuously (L-BFGS")
     plain = cli("report", runs["random"], runs["heuristic"], "--out", tmp_path / "plain")
     assert plain.returncode == 0 and "About the agents" not in (tmp_path / "plain" / "report.md").read_text()
+
+
+def test_runs_of_two_manipulation_fidelities_are_never_one_table(runs, tmp_path):
+    physics = run_benchmark(RunSpec(replace(TASK, env=EnvConfig(steps=15, manip="none")), "random",
+                                    tmp_path / "none", images=False), show_progress=False)
+    for extra in ([], ["--allow-mixed"]):
+        refused = cli("report", physics, runs["heuristic"], "--out", tmp_path / "mixed", *extra)
+        assert refused.returncode == 2 and "measure movable manipulation differently" in refused.stderr
+
+
+def test_the_leaderboard_ranks_only_the_cells_every_agent_ran():
+    rows = [("a", "bedroom", 60.0), ("b", "bedroom", 50.0), ("a", "livingroom", 10.0)]  # b skipped living rooms
+    table = pd.DataFrame([{"generator": "g", "room_type": r, "agent": a, "metric": "accuracy", "mean": v, "lo": v,
+                           "hi": v, "n": 30} for a, r, v in rows])
+    board = leaderboard(table).set_index("agent")
+    assert board.loc["a", "mean_rank"] == 1.0 and board.loc["b", "mean_rank"] == 2.0
+    assert set(board["cells"]) == {1}
+
+
+def test_a_runs_own_report_gives_bootstrap_intervals_and_its_agents_note(tmp_path):
+    task = replace(TASK, scenes=2)
+    run = run_benchmark(RunSpec(task, "sync2gen-opt", tmp_path / "opt", images=False), show_progress=False)
+    text = (run / "report.md").read_text()
+    assert "95% bootstrap interval" in text and "Student" not in text
+    assert "- sync2gen-opt: optimises continuously" in text
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="needs Debian's chromium")
+def test_the_html_report_shows_its_tables_and_gallery_in_a_browser(runs, tmp_path):
+    out = tmp_path / "report"
+    assert cli("report", runs["random"], runs["heuristic"], "--out", out).returncode == 0
+    page = (out / "report.html").as_uri()
+
+    shot = tmp_path / "shot.png"
+    subprocess.run(["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                    f"--user-data-dir={tmp_path / 'profile'}", "--hide-scrollbars", "--window-size=1500,7000",
+                    f"--screenshot={shot}", page], check=True, capture_output=True, timeout=120)
+    shown = cv2.imread(str(shot))
+    header = np.all(np.abs(shown[:1400].astype(int) - (111, 79, 47)) <= 2, axis=2)  # the tables' header colour, BGR
+    assert header.sum() > 5000  # the first table's header row is drawn near the top
+    html_text = (out / "report.html").read_text()
+    first = re.search(r"<img alt='input' src='data:image/png;base64,([^']+)'", html_text)[1]
+    picture = cv2.imdecode(np.frombuffer(base64.b64decode(first), np.uint8), cv2.IMREAD_COLOR)
+    small = cv2.resize(picture, (440, round(picture.shape[0] * 440 / picture.shape[1])), interpolation=cv2.INTER_AREA)
+    found = cv2.matchTemplate(shown, small[: min(small.shape[0], shown.shape[0] - 1)], cv2.TM_CCOEFF_NORMED).max()
+    assert found > 0.9  # the gallery's input picture is on screen, drawn at its width

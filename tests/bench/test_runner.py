@@ -239,7 +239,7 @@ def test_table_layout():
          "movable_manipulation": 1.0},
     ]
     table = table1(rows).splitlines()
-    assert table[2].startswith("| Original (input) | n/a | 3.00 ± 12.71 | 0.50 ± 1.27 | 0.50 |")
+    assert table[2].startswith("| Original (input) | n/a | 3.00 [2.00, 4.00] | 0.50 [0.40, 0.60] | 0.50 |")
     assert table[3].startswith("| x | n/a | 0.00 | 0.50 | 1.00 |")
 
 
