@@ -112,7 +112,73 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
 
 
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
-                "table3": "Table 3: ablations of HAISOR"}
+                "table3": "Table 3: ablations of HAISOR",
+                "generators": "Generators: how fit to live in their rooms are, as generated and once optimised"}
+GENERATOR_TABLES = ("haisor", "physcene", "sceneeval")
+"""The metric tables generators are ranked by, as generated: this paper's, PhyScene's, SceneEval's."""
+
+
+def by_generator(table: pd.DataFrame, agent: str) -> pd.DataFrame:
+    """``cells()`` of one agent with the generators in the agents' place: a table whose rows
+    are the generators (``_table`` of it, ``leaderboard`` of it)."""
+    mine = table[table["agent"] == agent]
+    return mine.assign(agent=mine["generator"], generator=agent)
+
+
+def write_generator_publication(df: pd.DataFrame, paths, out: Path, title: str,
+                                allow_mixed: bool = False) -> list[Path]:
+    """The generator leaderboard of the runs in ``paths`` (every source with the same
+    agents): the sources' rooms as generated in this paper's, PhyScene's and SceneEval's
+    metrics, the sources ranked by them, then what each optimiser makes of each source's
+    rooms, with its per-scene differences from the input."""
+    if len(set(map(str, df["manip"].dropna()))) > 1:
+        raise InputError("the runs measure movable manipulation differently: a table compares one fidelity")
+    problems = mismatches(df)
+    if problems and not allow_mixed:
+        raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
+    runs = {run: json.loads((run / "config.json").read_text(encoding="utf-8")) for run in run_folders(paths)}
+    out.mkdir(parents=True, exist_ok=True)
+    generators = list(dict.fromkeys(df["generator"]))
+    agents = [a for a in dict.fromkeys(df["agent"]) if a != "input"]
+    csv = out / "results.csv"
+    df.to_csv(csv, index=False)
+    tables = {name: cells(df, name) for name in GENERATOR_TABLES}
+    generated = pd.concat([by_generator(tables[name], "input") for name in GENERATOR_TABLES], ignore_index=True)
+    board = leaderboard(generated, [m for name in GENERATOR_TABLES for m in table_metrics(name)])
+    md = [f"# {title}", "", _intro(df, "source"), "", _data_of(runs, allow_mixed), "",
+          "Each source's rooms as generated (the input rows), then as each optimiser leaves them. A row per "
+          "source; the sources are ranked by their rooms as generated.", "",
+          "## Generator leaderboard", "",
+          f"Mean rank (1 the best) of each source over the {int(board['cells'].max()) if len(board) else 0} room "
+          "and metric cells of this paper's, PhyScene's and SceneEval's metrics, as generated.", "",
+          _markdown(board.assign(mean_rank=board["mean_rank"].round(2)).rename(columns={"agent": "source"}),
+                    ["source", "mean_rank", "cells"]), ""]
+    figures = []
+    for name in GENERATOR_TABLES:
+        heading = "This paper's metrics" if name == "haisor" else SECOND_TABLES[name][0]
+        md += [f"## As generated: {heading}", "",
+               _table(by_generator(tables[name], "input"), "input", generators, name, "Source"), ""]
+        if name == "haisor":
+            figures = _bar_charts(by_generator(tables[name], "input"), generators, out / "figures", "as generated")
+            md += [f"![{p.stem}](figures/{p.name})" for p in figures] + [""]
+    for agent in agents:
+        after = by_generator(tables["haisor"], agent)
+        ranks = leaderboard(after).rename(columns={"agent": "source"})
+        md += [f"## After {agent}", "", _table(after, agent, generators, first="Source"), "",
+               "Sources ranked by their rooms once optimised: " + ", ".join(
+                   f"{r.source} {r.mean_rank:.2f}" for r in ranks.itertuples()) + ".", "",
+               f"Mean per-scene change from the input ({agent} − input, Wilcoxon p):", "",
+               _paired_table(paired(df[df["agent"].isin(["input", agent])], "input")), ""]
+    notes = _agent_notes(runs)
+    if notes:
+        md += ["## About the agents", "", notes, ""]
+    md += ["## Failed scenes and illegal actions", "", _failures(df), ""]
+    md += ["## Runs", "", _provenance(runs), "", f"Per-scene rows: [{csv.name}]({csv.name}).", ""]
+    report = out / "report.md"
+    write_text_atomic(report, "\n".join(md))
+    page = out / "report.html"
+    write_text_atomic(page, _html(title, "\n".join(md), figures, _gallery(df, ["input", *agents])))
+    return [report, page, csv, *figures]
 
 
 def write_suite_publication(paths, suite: str | None, out: Path | None, title: str | None = None,
@@ -124,6 +190,8 @@ def write_suite_publication(paths, suite: str | None, out: Path | None, title: s
     from haisor_bench.bench.suites import load_suite
 
     df = load_results(*paths)
+    if suite and load_suite(suite).ranks == "generators":
+        return write_generator_publication(df, paths, out, title or SUITE_TITLES.get(suite, suite), allow_mixed)
     if suite:
         agents = load_suite(suite).agents
         order = {agent: k for k, agent in enumerate(("input", *agents))}
@@ -134,19 +202,19 @@ def write_suite_publication(paths, suite: str | None, out: Path | None, title: s
     return write_publication(df, paths, out, title, reference, allow_mixed, second_tables)
 
 
-def _intro(df: pd.DataFrame) -> str:
+def _intro(df: pd.DataFrame, ranked: str = "agent") -> str:
     manip = ", ".join(sorted(map(str, df["manip"].dropna().unique())))
     return (f"Mean [95% bootstrap interval] over the scenes of each cell; manipulation measured by {manip}; "
-            f"accuracy is 100 × regressor B's score. **Bold**: the best agent of a column. "
+            f"accuracy is 100 × regressor B's score. **Bold**: the best {ranked} of a column. "
             f"⚠: fewer than {FEW_SCENES} scenes. Significance: Wilcoxon signed-rank on per-scene "
             f"differences, * where p < {SIGNIFICANT}.")
 
 
-def _table(table: pd.DataFrame, generator: str, agents: list[str], name: str = "haisor") -> str:
+def _table(table: pd.DataFrame, generator: str, agents: list[str], name: str = "haisor", first: str = "Agent") -> str:
     metrics = table_metrics(name)
     mine = table[table["generator"] == generator]
     rooms = [r for r in ROOM_TITLES if (mine["room_type"] == r).any()]
-    head = ["Agent"] + [f"{ROOM_TITLES[r]}: {m.heading}" for r in rooms for m in metrics]
+    head = [first] + [f"{ROOM_TITLES[r]}: {m.heading}" for r in rooms for m in metrics]
     best = {}
     for room in rooms:
         for m in metrics:
@@ -266,7 +334,8 @@ def _bar_charts(table: pd.DataFrame, agents: list[str], folder: Path, generator:
             lo = np.array([mine["lo"].get(g, np.nan) for g in groups], dtype=float)
             hi = np.array([mine["hi"].get(g, np.nan) for g in groups], dtype=float)
             x = np.arange(len(groups)) + (k - (len(agents) - 1) / 2) * width
-            ax.bar(x, means, width, yerr=np.nan_to_num(np.vstack([means - lo, hi - means])), label=agent, capsize=2)
+            label = agent if len(agent) <= 32 else agent[:31] + "…"  # a file source's whole spec is long
+            ax.bar(x, means, width, yerr=np.nan_to_num(np.vstack([means - lo, hi - means])), label=label, capsize=2)
         ax.set_xticks(np.arange(len(groups)), [ROOM_TITLES[r] for _, r in groups], fontsize=8)
         ax.set_title(f"{generator}: {m.heading}", fontsize=9)
         ax.legend(fontsize=6, ncol=2)

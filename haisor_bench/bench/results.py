@@ -114,13 +114,14 @@ def cells(df: pd.DataFrame, table: str = "haisor") -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def leaderboard(table: pd.DataFrame) -> pd.DataFrame:
+def leaderboard(table: pd.DataFrame, metrics=None) -> pd.DataFrame:
     """Each agent's mean rank over the (generator, room, metric) cells of ``cells()`` that
     every agent has, 1 the best (ties share the mean rank), and the number of those cells:
     an agent that skipped a cell is neither ranked there nor are the others."""
-    better = {m.name: m.better for m in table_metrics()}
+    better = {m.name: m.better for m in (metrics or table_metrics()) if m.better}
     ranked = []
     known = table.dropna(subset=["mean"])
+    known = known[known["metric"].isin(better)]
     agents = set(known["agent"])
     for _, cell in known.groupby(["generator", "room_type", "metric"]):
         if set(cell["agent"]) != agents:

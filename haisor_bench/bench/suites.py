@@ -1,8 +1,12 @@
 """Suites: several agents on several tasks, in one run directory (the paper's Tables 1 and 3).
 
 A suite file is TOML in ``tasks/`` with a ``[suite]`` table: ``tasks`` (task files or
-names in ``tasks/``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``,
-which override every task's; ``[agents.NAME]`` tables hold an agent's settings. Every agent
+names in ``tasks/``) or ``sources`` (scene sources, a task each per room type of
+``rooms``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``, which override
+every task's, and ``ranks = "generators"`` for a suite that compares its sources rather than
+its agents; ``[agents.NAME]`` tables hold an agent's settings. A source of stored rooms
+(``file:``, ``3dfront:``) gives a task for each room type it holds, with all its rooms of
+that type. Every agent
 sees the same scenes and episode seeds of a task; the input scenes are evaluated once, by
 the task's first agent's run, whose input rows the other agents' runs copy. The run directory holds ``suite.json``,
 one run directory per task and agent (``TASK/AGENT/``, as ``run`` writes them) and
@@ -22,6 +26,8 @@ from haisor_bench.bench.report import agent_notes, merge_runs, table1
 from haisor_bench.bench.runner import RunSpec, read_rows, run_benchmark, slug
 from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
 from haisor_bench.errors import InputError
+from haisor_bench.generators import make_source
+from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.io import write_text_atomic
 
 
@@ -34,6 +40,16 @@ class Suite:
     agents: tuple[str, ...]
     settings: dict[str, dict[str, Any]] = field(default_factory=dict)
     """Each agent's settings (its ``[agents.NAME]`` table)."""
+    ranks: str = "agents"
+    """What its report ranks: its agents, or its scene sources (``generators``)."""
+    rooms: tuple[str, ...] = ROOM_TYPES
+    """The room types of the tasks its sources give."""
+
+    def with_sources(self, sources: list[str], scenes: int | None = None, seed: int | None = None) -> Suite:
+        """The suite with a task for each of ``sources`` and room type (see the module docstring)."""
+        seed = self.tasks[0].seed if seed is None and self.tasks else seed
+        scenes = scenes if scenes is not None else (self.tasks[0].scenes if self.tasks else None)
+        return replace(self, tasks=self.tasks + source_tasks(sources, self.rooms, scenes, seed))
 
     def with_tasks(self, **changes) -> Suite:
         """The suite with ``override(task, **changes)`` applied to every task."""
@@ -46,7 +62,7 @@ class Suite:
 
     def to_dict(self) -> dict:
         return {"name": self.name, "tasks": [t.to_dict() for t in self.tasks], "agents": list(self.agents),
-                "settings": self.settings}
+                "settings": self.settings, **({"ranks": self.ranks} if self.ranks != "agents" else {})}
 
 
 def is_suite(spec: str | Path) -> bool:
@@ -67,20 +83,53 @@ def load_suite(spec: str | Path) -> Suite:
         raise InputError(f"{source}: unknown key {next(iter(data))!r} (a suite has [suite] and [agents.NAME])")
     if not isinstance(body, dict):
         raise InputError(f"{source}: [suite] must be a table")
-    unknown = set(body) - {"tasks", "agents", "scenes", "seed"}
+    keys = ("tasks", "sources", "rooms", "agents", "scenes", "seed", "ranks")
+    unknown = set(body) - set(keys)
     if unknown:
-        raise InputError(f"{source}: [suite]: unknown key {min(unknown)!r} (known: tasks, agents, scenes, seed)")
-    names, agents = body.get("tasks"), body.get("agents")
-    if not names or not agents or not all(isinstance(x, str) for x in [*names, *agents]):
-        raise InputError(f"{source}: [suite] needs tasks and agents, lists of names")
+        raise InputError(f"{source}: [suite]: unknown key {min(unknown)!r} (known: {', '.join(keys)})")
+    names, sources, agents = body.get("tasks", []), body.get("sources", []), body.get("agents")
+    if not (names or sources) or not agents or not all(isinstance(x, str) for x in [*names, *sources, *agents]):
+        raise InputError(f"{source}: [suite] needs tasks or sources, and agents: lists of names")
+    rooms = body.get("rooms", list(ROOM_TYPES))
+    if not isinstance(rooms, list) or not rooms or not set(rooms) <= set(ROOM_TYPES):
+        raise InputError(f"{source}: [suite] rooms must be a list of room types ({', '.join(ROOM_TYPES)})")
+    rooms = tuple(rooms)
+    if body.get("ranks", "agents") not in ("agents", "generators"):
+        raise InputError(f"{source}: [suite] ranks must be agents or generators, not {body['ranks']!r}")
     if not isinstance(agents_tables, dict) or not all(isinstance(v, dict) for v in agents_tables.values()):
         raise InputError(f"{source}: [agents.NAME] must be tables of settings")
     stray = set(agents_tables) - set(agents)
     if stray:
         raise InputError(f"{source}: settings for {min(stray)!r}, which is not one of the suite's agents")
     tasks = tuple(load_task(_beside(path, name)) for name in names)
-    suite = Suite(path.stem, tasks, tuple(agents), dict(agents_tables))
-    return suite.with_tasks(scenes=body.get("scenes"), seed=body.get("seed"))
+    suite = Suite(path.stem, tasks, tuple(agents), dict(agents_tables), body.get("ranks", "agents"), rooms)
+    suite = suite.with_tasks(scenes=body.get("scenes"), seed=body.get("seed"))
+    return replace(suite, tasks=suite.tasks + source_tasks(sources, rooms, body.get("scenes"), body.get("seed")))
+
+
+def source_tasks(sources: list[str], rooms: tuple[str, ...], scenes: int | None, seed: int | None) -> tuple[Task, ...]:
+    """A task per source and room type: ``scenes`` rooms of a generator, every room of the
+    type a source of stored rooms holds (none where it holds none)."""
+    defaults = Task()
+    out = []
+    for spec in sources:
+        counts = getattr(make_source(spec), "counts", None)
+        held = counts() if callable(counts) else None
+        for room in rooms:
+            if held is not None and not held.get(room):
+                continue
+            n = held[room] if held is not None else scenes or defaults.scenes
+            out.append(Task(name=f"{source_label(spec)}-{room}", generator=spec, rooms=(room,), scenes=n,
+                            seed=defaults.seed if seed is None else seed))
+    return tuple(out)
+
+
+def source_label(spec: str) -> str:
+    """A short name of a source for its tasks: a file source by its file's or folder's name."""
+    name, _, argument = spec.partition(":")
+    if name == "file":
+        return "file-" + slug(Path(argument.partition("?")[0]).stem)
+    return slug(spec)
 
 
 def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume: bool = False,

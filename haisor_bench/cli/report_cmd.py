@@ -21,7 +21,7 @@ def configure(parser) -> None:
                         help="the agent every other is compared with, scene by scene (default: the last "
                              "agent, or haisor in a suite)")
     parser.add_argument("--allow-mixed", action="store_true",
-                        help="report runs that differ in scenes, step budget, manipulation fidelity or the data "
+                        help="report runs that differ in scenes, step budget or the data "
                              "their models were trained on, saying so")
     parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
     parser.add_argument("--metrics", action="append", choices=second_tables(), default=[],

@@ -32,6 +32,9 @@ def configure(parser) -> None:
     parser.add_argument("--seed", type=int, default=None,
                         help=f"seed of scenes and episodes (default: {DEFAULTS.seed})")
     add_env_options(parser, override=True)
+    parser.add_argument("--source", action="append", default=[], metavar="GEN",
+                        help="with a suite: one more scene source to run, repeatable (a file source runs all "
+                             "its rooms; default: the suite's own)")
     parser.add_argument("--task", default=None, metavar="FILE",
                         help="a task or suite file, or the name of one in tasks/ (table1, table3: the paper's "
                              "Tables 1 and 3); options given here override it")
@@ -52,6 +55,8 @@ def configure(parser) -> None:
 def run(args) -> int:
     if args.task and is_suite(args.task):
         return _run_suite(args)
+    if args.source:
+        raise InputError("--source adds a scene source to a suite (--task generators); a single run takes --gen")
     if not args.agent:
         raise InputError("run needs --agent NAME (or a suite: --task table1)")
     task = load_task(args.task) if args.task else DEFAULTS
@@ -101,8 +106,9 @@ def _run_suite(args) -> int:
                                       *((f"--{key}", getattr(args, f"file_{key}")) for key in FILE_OPTIONS)) if value]
     if given:
         raise InputError(f"{args.task} is a suite, which names its agents and tasks: drop {', '.join(given)}")
-    suite = load_suite(args.task).with_tasks(scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,
-                                             free_space_sampling=args.free_space_sampling)
+    suite = load_suite(args.task).with_sources(args.source).with_tasks(
+        scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,
+        free_space_sampling=args.free_space_sampling)
     out = args.out or Path("runs") / slug(f"{suite.name}-seed{suite.tasks[0].seed}")
     executor = make_executor(args.backend, args.workers, args.address)
     try:

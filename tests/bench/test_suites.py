@@ -76,9 +76,11 @@ def test_every_agent_sees_the_same_scenes_and_a_resume_adds_nothing(tmp_path):
 
 @pytest.mark.parametrize("body, message", [
     ("[suite]\ntasks = ['tiny']\nagents = ['random']\nscene = 3\n", "unknown key 'scene'"),
-    ("[suite]\ntasks = ['tiny']\n", "needs tasks and agents"),
+    ("[suite]\ntasks = ['tiny']\n", "needs tasks or sources, and agents"),
     ("[suite]\ntasks = ['tiny']\nagents = ['random']\n[agents.heuristic]\nchoice = 'deepest'\n", "not one of"),
-    ("[suite]\ntasks = ['tiny']\nagents = ['random']\nrooms = 2\n", "unknown key 'rooms'"),
+    ("[suite]\ntasks = ['tiny']\nagents = ['random']\nrooms = 2\n", "rooms must be a list of room types"),
+    ("[suite]\ntasks = ['tiny']\nagents = ['random']\nroom = ['bedroom']\n", "unknown key 'room'"),
+    ("[suite]\nsources = ['designer']\nagents = ['random']\nranks = 'rooms'\n", "ranks must be agents or generators"),
 ])
 def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message):
     path = write_suite(tmp_path, body)
@@ -87,8 +89,13 @@ def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message)
 
 
 def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
-    assert available_suites() == ["table1", "table3"]
-    assert not {"table1", "table3"} & set(available_tasks())
+    assert available_suites() == ["generators", "table1", "table3"]
+    assert not {"generators", "table1", "table3"} & set(available_tasks())
+    generators = load_suite("generators")
+    assert generators.ranks == "generators" and generators.agents == ("heuristic", "haisor")
+    assert [t.name for t in generators.tasks] == [f"{g}-{r}" for g in ("designer", "atiss", "sync2gen")
+                                                  for r in ("bedroom", "livingroom")]
+    assert all(t.scenes == 50 and t.env.manip == "physics" and t.seed == 0 for t in generators.tasks)
     table1, table3 = load_suite("table1"), load_suite("table3")
     assert [t.name for t in table1.tasks] == ["atiss-bedroom", "atiss-livingroom", "sync2gen-bedroom",
                                               "sync2gen-livingroom"]

@@ -58,21 +58,25 @@ def write_atiss_room(folder, scene_id="Bedroom-803", house="52e1f54c"):
     return room
 
 
-def test_a_diffuscene_box_dump_with_empty_slots(tmp_path, library):
-    # DiffuScene's post-processed boxes, written by the lines docs/importing.md gives: one-hot
-    # over the classes and the empty class, objectness true on empty slots.
+def diffuscene_boxes(path):
+    """DiffuScene's post-processed boxes, written by the lines docs/importing.md gives: one-hot
+    over the classes and the empty class, objectness true on empty slots."""
     names = CLASSES + ["empty"]
     rows = [(names.index(c), np.subtract(centre, CENTROID), np.divide(size, 2), yaw) for c, centre, size, yaw in KNOWN]
     rows.insert(1, (names.index("empty"), np.zeros(3), np.full(3, 0.1), 0.0))
     labels = np.full((len(rows), len(names)), -1.0)
     for k, (index, *_) in enumerate(rows):
         labels[k, index] = 1.0
-    np.savez(tmp_path / "Bedroom-803_0_000.npz", class_labels=labels,
+    np.savez(path, class_labels=labels,
              translations=np.array([r[1] for r in rows]), sizes=np.array([r[2] for r in rows]),
              angles=np.array([[r[3]] for r in rows]), objectness=labels[:, -1:] >= 0,
              class_names=np.array(CLASSES), floor_plan_vertices=np.array([[x, 0.0, z] for x, z in FLOOR]),
              floor_plan_faces=np.array([[0, 2, 1], [0, 3, 2]]), floor_plan_centroid=CENTROID,
              scene_type="bedroom", scene_id="Bedroom-803")
+
+
+def test_a_diffuscene_box_dump_with_empty_slots(tmp_path, library):
+    diffuscene_boxes(tmp_path / "Bedroom-803_0_000.npz")
     (scene,) = read(tmp_path / "Bedroom-803_0_000.npz", library)
     assert scene.id == "Bedroom-803"
     assert_known(scene)

@@ -83,6 +83,8 @@ def read(path: Path, data: dict, ctx: ReadContext) -> list[RawRoom]:
 def class_labels(path: Path, raw, names, options: ImportOptions) -> list[str]:
     """Each box's class name from names, indices, or one-hot or score rows."""
     raw = np.asarray(raw)
+    if raw.size == 0:
+        return []
     if raw.dtype.kind in "US":
         return [str(v) for v in raw.reshape(-1)]
     names = [str(v) for v in np.asarray(names).reshape(-1)] if names is not None else class_names(path, options)

@@ -1,0 +1,41 @@
+"""The generator leaderboard: every source of the suite and one imported file of each format."""
+
+import pandas as pd
+
+from tests.conftest import cli
+from tests.generators.test_formats import (
+    KNOWN, diffuscene_boxes, holodeck_house, layoutgpt_output, physcene_result, sceneeval_state, write_atiss_room)
+
+
+def test_the_generator_suite_ranks_its_sources_and_every_imported_format(tmp_path):
+    files = tmp_path / "files"
+    files.mkdir()
+    floors = tmp_path / "data_output"
+    write_atiss_room(floors)
+    diffuscene_boxes(files / "Bedroom-803_0_000.npz")
+    physcene_result(files / "physcene.json", ["Bedroom-803"])
+    layoutgpt_output(files / "gpt4.bedroom.px.json", "52e1f54c_Bedroom-803", 256 / 3.0)
+    sceneeval_state(files / "sceneeval.json", files / "sizes.json")
+    holodeck_house(files / "house.json", files / "assets.json")
+    sources = [f"file:{files / 'Bedroom-803_0_000.npz'}", f"file:{files / 'physcene.json'}?floors={floors}",
+               f"file:{files / 'gpt4.bedroom.px.json'}?floors={floors}",
+               f"file:{files / 'sceneeval.json'}?sizes={files / 'sizes.json'}",
+               f"file:{files / 'house.json'}?sizes={files / 'assets.json'}"]
+    out = tmp_path / "suite"
+    done = cli("run", "--task", "generators", "--scenes", "1", "--steps", "3", "--manip", "none", "--no-images",
+               *[arg for s in sources for arg in ("--source", s)], "--out", out)
+    assert done.returncode == 0, done.stderr
+    report = tmp_path / "report"
+    done = cli("report", out, "--suite", "generators", "--out", report)
+    assert done.returncode == 0, done.stderr
+    text = (report / "report.md").read_text()
+    board = text.split("## Generator leaderboard")[1].split("## As generated")[0]
+    names = ["designer", "atiss", "sync2gen", *sources]
+    assert all(f"| {name} |" in board for name in names)
+    for section in ("## As generated: This paper's metrics", "## As generated: PhyScene's scene metrics",
+                    "## As generated: SceneEval's scene metrics", "## After heuristic", "## After haisor"):
+        assert section in text
+    df = pd.read_csv(report / "results.csv")
+    imported = df[df["generator"].str.startswith("file:") & (df["agent"] == "input")]
+    assert len(imported) == len(sources) and set(imported["room_type"]) == {"bedroom"}
+    assert (imported["collision"] >= 0).all() and len(KNOWN) == 3
