@@ -19,9 +19,11 @@ from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS
 from haisor_bench.generators.formats import SUFFIXES, ImportOptions, ReadContext, RoomError, read_rooms
-from haisor_bench.generators.formats.base import declared_room_type
+from haisor_bench.generators.formats.base import counted, declared_room_type
 from haisor_bench.scene.model import Scene
 from haisor_bench.training.data import StoredRoom
+
+ROOM_NAMES = {"bedroom": ("bedroom", "bedrooms"), "livingroom": ("living room", "living rooms")}
 
 
 class FileSource:
@@ -44,6 +46,8 @@ class FileSource:
         self._by_type: dict[str, list[Scene]] | None = None
         self.unreadable: list[RoomError] = []
         """The rooms that could not be read, each listed once when the files are read."""
+        self.summary = ""
+        """What the files gave, once read: rooms per type, rooms left out, boxes dropped."""
 
     def scenes(self) -> dict[str, list[Scene]]:
         """The rooms per room type that can be read. Every one that cannot is one line (the
@@ -66,6 +70,9 @@ class FileSource:
                         self.warn(f"left out: {room}")
                         self.unreadable.append(room)
             self._by_type = by_type
+            self.summary = import_summary(self.name, len(self.files), by_type, len(self.unreadable), context.dropped)
+            if context.dropped or self.unreadable:
+                self.warn(self.summary)
         return self._by_type
 
     def counts(self) -> dict[str, int]:
@@ -84,6 +91,15 @@ class FileSource:
         if index >= len(rooms):
             raise InputError(f"{self.path}: has {len(rooms)} {room_type} scenes, scene {index} was asked for")
         return rooms[index]
+
+
+def import_summary(name: str, files: int, by_type: dict[str, list[Scene]], unreadable: int, dropped) -> str:
+    """``file:X: 12 bedrooms and 3 living rooms from 15 files; 1 room left out; dropped 4 'pendant_lamp' …``."""
+    rooms = " and ".join(f"{len(scenes)} {ROOM_NAMES[kind][len(scenes) != 1]}" for kind, scenes in by_type.items())
+    line = f"{name}: {rooms or 'no rooms'} from {files} file{'s' * (files != 1)}"
+    if unreadable:
+        line += f"; {unreadable} room{'s' * (unreadable != 1)} left out (unreadable)"
+    return line + (f"; dropped {counted(dropped)}" if dropped else "")
 
 
 def parse_file_spec(argument: str) -> tuple[Path, ImportOptions]:

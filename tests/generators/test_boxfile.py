@@ -52,9 +52,12 @@ def test_an_atiss_box_file_becomes_a_furnished_room(tmp_path, library):
     warnings = []
     scene = read_atiss_boxes(folder / "boxes.npz", library, warnings.append)
     assert scene.id == "boxes-uid" and scene.room_type == "bedroom"
+    from haisor_bench.generators.boxfile import FileSource
+
+    FileSource(folder, library, warn=warnings.append).scenes()  # the import summary counts what it dropped
     assert sorted(map(tuple, scene.room.vertices.tolist())) == sorted([(8, 18.5), (12, 18.5), (12, 21.5), (8, 21.5)])
     assert [o.category for o in scene.objects] == ["single_bed", "stool"]  # the ceiling lamp is dropped
-    assert len(warnings) == 1 and "ceiling_lamp" in warnings[0]
+    assert warnings == [f"file:{folder}: 1 bedroom from 1 file; dropped 1 'ceiling_lamp' (not floor furniture)"]
     bed, stool = scene.objects
     assert bed.size == (1.6, 1.0, 2.0)  # half extents doubled
     assert bed.position == pytest.approx((9.0, 0.0, 20.0))  # bottom centre: centroid + t, less half the height
@@ -115,7 +118,8 @@ def test_a_folder_with_broken_files_imports_the_good_ones_and_lists_the_bad(tmp_
     source = FileSource(tmp_path, library, warn=warnings.append)
     assert [source.scene("bedroom", 0, i).id for i in range(2)] == ["room0", "room2"]
     assert source.counts() == {"bedroom": 2}
-    assert len(warnings) == 3 and all(w.startswith("left out: ") for w in warnings)
+    assert len(warnings) == 4 and all(w.startswith("left out: ") for w in warnings[:3])
+    assert warnings[3] == f"file:{tmp_path}: 2 bedrooms from 5 files; 3 rooms left out (unreadable)"
     assert any("bedroom-1.json" in w for w in warnings) and any("nan.npz" in w and "not finite" in w for w in warnings)
     with pytest.raises(InputError, match="has 2 bedroom scenes"):
         source.scene("bedroom", 0, 2)

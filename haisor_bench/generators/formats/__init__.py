@@ -64,7 +64,7 @@ def read_rooms(path: Path, ctx: ReadContext, retriever: Retriever | None) -> lis
     for room in fmt.read(path, content, ctx):
         if isinstance(room, RawRoom):
             try:
-                room = furnish(room, ctx.library, retriever, ctx.warn)
+                room = furnish(room, ctx.library, retriever, ctx.warn, ctx.dropped)
             except InputError as exc:
                 room = RoomError(str(exc), room.room_type)
         out.append(room)

@@ -138,6 +138,8 @@ class ReadContext:
     def __init__(self, options: ImportOptions, library: AssetLibrary, warn=None):
         self.options, self.library = options, library
         self.warn = warn or (lambda message: print(f"warning: {message}", file=sys.stderr))
+        self.dropped: Counter[str] = Counter()
+        """Boxes left out of the rooms read so far, by class and why: the import summary's."""
         self._floors: dict[str, Floor] | None = None
 
     def floor(self, room_id: str, source: str) -> Floor:
@@ -234,12 +236,13 @@ def register_format(fmt: Format) -> Format:
     return fmt
 
 
-def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, warn=None) -> Scene:
+def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, warn=None,
+            dropped: Counter | None = None) -> Scene:
     """The room as a ``Scene``: labels mapped to our categories (a slot of an empty class
     skipped; a class that is not floor furniture, or that no table maps, dropped with one
-    count per name), every box standing on the floor with a model retrieved for it
-    (top-10, paper §7.1; the same models every time), doors and windows on their walls; a
-    warning when most objects stand outside the floor."""
+    count per name, added to ``dropped`` or else said in one line), every box standing on the
+    floor with a model retrieved for it (top-10, paper §7.1; the same models every time),
+    doors and windows on their walls; a warning when most objects stand outside the floor."""
     warn = warn or (lambda message: print(f"warning: {message}", file=sys.stderr))
     kind = raw.room_type
     if kind is None:
@@ -251,7 +254,7 @@ def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, wa
         floor = floor[::-1]
     room = Room(tuple(map(tuple, floor.tolist())))
     rng = scene_rng("file", kind, 0, zlib.crc32(raw.source.encode()))
-    dropped, counts, objects = Counter(), Counter(), []
+    mine, counts, objects = Counter(), Counter(), []
     for box in raw.boxes:
         values = np.array([*box.center, *box.size, box.yaw], dtype=float)
         if not np.isfinite(values).all():
@@ -261,10 +264,10 @@ def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, wa
         try:
             category = category_from_label(box.label)
         except KeyError:
-            dropped[f"{box.label!r} (no category maps it)"] += 1
+            mine[f"{box.label!r} (no category maps it)"] += 1
             continue
         if category is None:
-            dropped[f"{box.label!r} (not floor furniture)"] += 1
+            mine[f"{box.label!r} (not floor furniture)"] += 1
             continue
         size = tuple(float(v) for v in np.maximum(box.size, 0.01))
         k = counts[category]
@@ -273,8 +276,10 @@ def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, wa
             retriever.pick(category, size, rng) if retriever is not None else None)
         cx, cy, cz = (float(v) for v in box.center)
         objects.append(Object(f"{category}_{k}", category, (cx, cy - size[1] / 2, cz), float(box.yaw), size, asset))
-    if dropped:
-        warn(f"{raw.source}: dropped " + ", ".join(f"{n} {name}" for name, n in sorted(dropped.items())))
+    if dropped is not None:
+        dropped.update(mine)
+    elif mine:
+        warn(f"{raw.source}: dropped " + counted(mine))
     outside_warning(raw.source, room, objects, warn, raw.offset)
     notes: list[str] = []
     placed = tuple(o for o in raw.openings if isinstance(o, Opening))
@@ -283,6 +288,11 @@ def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, wa
     for note in notes:
         warn(note)
     return Scene(raw.id, kind, room, tuple(objects), openings)
+
+
+def counted(counts: Counter) -> str:
+    """``3 'pendant_lamp' (not floor furniture), 1 'rug' (no category maps it)``."""
+    return ", ".join(f"{n} {name}" for name, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
 
 
 def outside_warning(source: str, room: Room, objects: list[Object], warn, offset=None) -> None:
