@@ -253,7 +253,7 @@ def furnish(raw: RawRoom, library: AssetLibrary, retriever: Retriever | None, wa
     if signed_area(floor) < 0:
         floor = floor[::-1]
     room = Room(tuple(map(tuple, floor.tolist())))
-    rng = scene_rng("file", kind, 0, zlib.crc32(raw.source.encode()))
+    rng = scene_rng("file", kind, 0, zlib.crc32(raw.id.encode()))  # by the room's id: the same models wherever it lies
     mine, counts, objects = Counter(), Counter(), []
     for box in raw.boxes:
         values = np.array([*box.center, *box.size, box.yaw], dtype=float)
