@@ -3,6 +3,7 @@ writes it (the module docstrings name the script), from a known room, and read b
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -322,3 +323,32 @@ def test_an_instructscene_box_dump_takes_its_floor_from_the_room_it_names(tmp_pa
     assert_known(scene)
     with pytest.raises(InputError, match="needs floors=DIR"):
         read(tmp_path / "0000_00@52e1f54c_Bedroom-803.npz", library)
+
+
+def test_the_docs_worked_files_import_as_they_say(tmp_path, library):
+    # docs/importing.md's worked files, each the same bed: its box centred at (9, 0.5, 19.7), 1.6 × 1.0 × 2.0 m.
+    from tests.conftest import REPO
+
+    text = (REPO / "docs" / "importing.md").read_text()
+    blocks = re.findall(r"```json\n(.*?)```", text, re.S)
+    physcene, layoutgpt, sceneeval, holodeck = (json.loads(b) for b in blocks)
+    floors = tmp_path / "data_output"
+    write_atiss_room(floors)
+    (tmp_path / "dataset_stats.txt").write_text(json.dumps({"class_labels": CLASSES}))
+    (tmp_path / "result.json").write_text(json.dumps(physcene))
+    (tmp_path / "gpt4.bedroom.px.json").write_text(json.dumps(layoutgpt))
+    (tmp_path / "state.json").write_text(json.dumps(sceneeval))
+    (tmp_path / "sizes.json").write_text(json.dumps({"objaverse.bed01": {"size": [1.6, 1.0, 2.0],
+                                                                         "category": "double_bed"}}))
+    (tmp_path / "house.json").write_text(json.dumps(holodeck))
+    (tmp_path / "thor.json").write_text(json.dumps({"Bed_12": {"size": [1.6, 1.0, 2.0]}}))
+    scenes = [read(tmp_path / "result.json", library, floors=floors)[0],
+              read(tmp_path / "gpt4.bedroom.px.json", library, floors=floors)[0],
+              read(tmp_path / "state.json", library)[0],
+              read(tmp_path / "house.json", library, sizes=tmp_path / "thor.json")[0]]
+    for scene in scenes:
+        (bed,) = scene.objects
+        assert bed.category == "double_bed" and abs(bed.yaw) < 1e-4
+        assert np.abs(np.subtract(bed.position, (9.0, 0.0, 19.7))).max() < 2e-3
+        assert np.abs(np.subtract(bed.size, (1.6, 1.0, 2.0))).max() < 2e-3
+        assert sorted(map(tuple, scene.room.vertices.tolist())) == sorted(FLOOR)
