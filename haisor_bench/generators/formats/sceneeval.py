@@ -170,7 +170,8 @@ def _state(scene: Scene, library: AssetLibrary, models: dict, out: Path) -> dict
                          "holes": holes})
     objects = []
     for index, obj in enumerate(scene.objects):
-        model_id = f"{PREFIX}.{obj.category}-{obj.asset or 'box'}"  # one dot: SceneEval splits the prefix at it
+        # One dot: SceneEval's retriever splits the prefix at it; the map keeps the model's own id.
+        model_id = f"{PREFIX}.{obj.category}-{(obj.asset or 'box').replace('.', '_')}"
         if model_id not in models:
             _write_model(out / "models", model_id, obj, library)
             models[model_id] = {"size": [1.0, 1.0, 1.0], "category": obj.category, "origin": "bottom",
