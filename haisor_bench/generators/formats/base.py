@@ -200,6 +200,19 @@ def box_openings(source: str, data: dict, centroid: np.ndarray) -> list:
             for i, box in enumerate(rows(source, data[key], 6, key))]
 
 
+HOLE_DEPTH = 0.02  # m: a hole's box across its wall, for the projection onto the floor's walls
+
+
+def hole_corners(start: np.ndarray, end: np.ndarray, along: tuple[float, float],
+                 up: tuple[float, float]) -> np.ndarray:
+    """(8, 3): the box of a hole in the wall from ``start`` to ``end`` ((x, z), our frame),
+    ``along`` the wall from ``start`` and ``up`` from the floor, ``HOLE_DEPTH`` across it."""
+    direction = (end - start) / max(float(np.linalg.norm(end - start)), 1e-9)
+    across = np.array([-direction[1], direction[0]]) * HOLE_DEPTH / 2
+    return np.array([[x, y, z] for u in along for x, z in (start + direction * u - across,
+                                                            start + direction * u + across) for y in up])
+
+
 def _floor(outline, room_type, openings=()) -> Floor:
     v = np.asarray(outline, dtype=float)
     lo, hi = v.min(axis=0), v.max(axis=0)

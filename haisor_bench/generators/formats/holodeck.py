@@ -30,9 +30,8 @@ import numpy as np
 
 from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.base import (
-    Format, RawBox, RawRoom, ReadContext, declared_room_type, register_format)
+    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, register_format)
 
-HOLE_DEPTH = 0.02  # m: an opening's box across its wall, for the projection onto the floor's walls
 
 
 def read(path: Path, house: dict, ctx: ReadContext) -> list[RawRoom]:
@@ -117,11 +116,7 @@ def _openings(kind: str, hole: dict, walls: dict, room_id: str) -> list:
         if mirrored:
             u0, u1 = length - u1, length - u0
         v0, v1 = sorted(float(v["y"]) for v in (lo, hi))
-        along = (end - start) / max(length, 1e-9)
-        across = np.array([-along[1], along[0]]) * HOLE_DEPTH / 2
-        points = np.array([[x, y, z] for u in (u0, u1) for x, z in (start + along * u - across,
-                                                                      start + along * u + across) for y in (v0, v1)])
-        return [(kind, points, str(hole.get("id", kind)), None)]
+        return [(kind, hole_corners(start, end, (u0, u1), (v0, v1)), str(hole.get("id", kind)), None)]
     return []
 
 

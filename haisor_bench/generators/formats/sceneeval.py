@@ -33,14 +33,13 @@ from haisor_bench.assets.mesh import Mesh, box_mesh, write_obj
 from haisor_bench.assets.partnet import canonical_mesh
 from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.base import (
-    Format, RawBox, RawRoom, ReadContext, declared_room_type, inside_polygon, register_format, rows)
+    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, inside_polygon, register_format, rows)
 from haisor_bench.scene.io import write_text_atomic
 from haisor_bench.scene.model import Scene
 
 TO_SCENEEVAL = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 """Our frame (y up) → SceneEval's (z up)."""
 WALL_HEIGHT = 2.8  # m: the walls the export writes
-HOLE_DEPTH = 0.02  # m: an opening's box across its wall, for the projection onto the floor's walls
 PREFIX = "haisor"
 ROOM_TYPES = {"bedroom": "Bedroom", "livingroom": "LivingRoom"}
 
@@ -127,8 +126,6 @@ def _holes(source: str, wall: dict, unit: float) -> list:
     """A wall's doors and windows as thin boxes in our frame."""
     ends = rows(source, wall.get("points"), 3, "a Wall's points")[:2] * unit
     a, b = np.array([ends[0, 0], -ends[0, 1]]), np.array([ends[1, 0], -ends[1, 1]])
-    along = (b - a) / max(float(np.linalg.norm(b - a)), 1e-9)
-    across = np.array([-along[1], along[0]]) * HOLE_DEPTH / 2
     out = []
     for i, hole in enumerate(wall.get("holes") or []):
         kind = {"Door": "door", "Window": "window"}.get(str(hole.get("type")))
@@ -136,8 +133,7 @@ def _holes(source: str, wall: dict, unit: float) -> list:
         if kind is None or "min" not in box or "max" not in box:
             continue
         (u0, v0), (u1, v1) = np.asarray(box["min"], float) * unit, np.asarray(box["max"], float) * unit
-        corners = [a + along * u + side for u in (u0, u1) for side in (-across, across)]
-        points = np.array([[x, y, z] for x, z in corners for y in (v0, v1)])
+        points = hole_corners(a, b, (u0, u1), (v0, v1))
         out.append((kind, points, f"{wall.get('id', 'wall')} hole {i}", None))
     return out
 
