@@ -125,12 +125,12 @@ def by_generator(table: pd.DataFrame, agent: str) -> pd.DataFrame:
     return mine.assign(agent=mine["generator"], generator=agent)
 
 
-def write_generator_publication(df: pd.DataFrame, paths, out: Path, title: str,
-                                allow_mixed: bool = False) -> list[Path]:
+def write_generator_publication(df: pd.DataFrame, paths, out: Path, title: str, allow_mixed: bool = False,
+                                order: tuple[str, ...] = ()) -> list[Path]:
     """The generator leaderboard of the runs in ``paths`` (every source with the same
     agents): the sources' rooms as generated in this paper's, PhyScene's and SceneEval's
     metrics, the sources ranked by them, then what each optimiser makes of each source's
-    rooms, with its per-scene differences from the input."""
+    rooms (in ``order``, the suite's), with its per-scene differences from the input."""
     if len(set(map(str, df["manip"].dropna()))) > 1:
         raise InputError("the runs measure movable manipulation differently: a table compares one fidelity")
     problems = mismatches(df)
@@ -139,7 +139,8 @@ def write_generator_publication(df: pd.DataFrame, paths, out: Path, title: str,
     runs = {run: json.loads((run / "config.json").read_text(encoding="utf-8")) for run in run_folders(paths)}
     out.mkdir(parents=True, exist_ok=True)
     generators = list(dict.fromkeys(df["generator"]))
-    agents = [a for a in dict.fromkeys(df["agent"]) if a != "input"]
+    ran = [a for a in dict.fromkeys(df["agent"]) if a != "input"]
+    agents = [a for a in order if a in ran] + [a for a in ran if a not in order]
     csv = out / "results.csv"
     df.to_csv(csv, index=False)
     tables = {name: cells(df, name) for name in GENERATOR_TABLES}
@@ -191,7 +192,8 @@ def write_suite_publication(paths, suite: str | None, out: Path | None, title: s
 
     df = load_results(*paths)
     if suite and load_suite(suite).ranks == "generators":
-        return write_generator_publication(df, paths, out, title or SUITE_TITLES.get(suite, suite), allow_mixed)
+        return write_generator_publication(df, paths, out, title or SUITE_TITLES.get(suite, suite), allow_mixed,
+                                           load_suite(suite).agents)
     if suite:
         agents = load_suite(suite).agents
         order = {agent: k for k, agent in enumerate(("input", *agents))}
@@ -396,7 +398,7 @@ def _metric_line(rows: pd.DataFrame) -> str:
 STYLE = """
 body{font-family:system-ui,sans-serif;max-width:1500px;margin:auto;padding:0 16px;color:#222}
 h1{font-size:24px}h2{margin-top:32px;border-bottom:2px solid #ddd;padding-bottom:4px}
-table{border-collapse:collapse;font-size:13px;margin:8px 0}
+table{border-collapse:collapse;font-size:13px;margin:8px 0;display:block;max-width:100%;overflow-x:auto}
 th{background:#2f4f6f;color:#fff;cursor:pointer;position:sticky;top:0;padding:5px 8px;text-align:left}
 th:after{content:" \\2195";opacity:.5}td{border-bottom:1px solid #e3e3e3;padding:4px 8px;white-space:nowrap}
 tbody tr:nth-child(even){background:#f6f8fa}tbody tr:hover{background:#e8f0fe}
