@@ -352,3 +352,13 @@ def test_the_docs_worked_files_import_as_they_say(tmp_path, library):
         assert np.abs(np.subtract(bed.position, (9.0, 0.0, 19.7))).max() < 2e-3
         assert np.abs(np.subtract(bed.size, (1.6, 1.0, 2.0))).max() < 2e-3
         assert sorted(map(tuple, scene.room.vertices.tolist())) == sorted(FLOOR)
+
+
+def test_one_room_file_is_the_floor_of_a_layout_that_names_another(tmp_path, library):
+    floors = tmp_path / "data_output"
+    write_atiss_room(floors)
+    layoutgpt_output(tmp_path / "gpt4.bedroom.m.json", "my-own-room", 1.0)
+    (scene,) = read(tmp_path / "gpt4.bedroom.m.json", library, floors=floors / "52e1f54c_Bedroom-803" / "boxes.npz")
+    assert_known(scene)
+    with pytest.raises(InputError, match="no room 'my-own-room'"):
+        read(tmp_path / "gpt4.bedroom.m.json", library, floors=floors)

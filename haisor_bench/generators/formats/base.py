@@ -39,7 +39,8 @@ class ImportOptions:
     floors: Path | None = None
     """Where the rooms of formats that name their room instead of holding it are found
     (PhyScene's result JSON, LayoutGPT): a folder of ATISS's preprocessed rooms
-    (``ROOM/boxes.npz``) or of ``haisor-scene/1`` files (``import-3dfront``'s output)."""
+    (``ROOM/boxes.npz``) or of ``haisor-scene/1`` files (``import-3dfront``'s output), or one
+    such file, the room of every room the file names."""
     sizes: Path | None = None
     """A JSON map of model id → ``{"size": [x, y, z], "category": NAME}`` (full extents in
     metres, y up), for formats whose objects name a model instead of a size."""
@@ -149,20 +150,25 @@ class ReadContext:
                              "preprocessed rooms, or haisor-scene/1 rooms from import-3dfront)")
         if self._floors is None:
             self._floors = index_floors(self.options.floors, self.library)
-        if room_id not in self._floors:
-            raise InputError(f"{source}: no room {room_id!r} in {self.options.floors}")
-        return self._floors[room_id]
+        if room_id in self._floors:
+            return self._floors[room_id]
+        if Path(self.options.floors).is_file():  # one room given for the file's rooms
+            return next(iter(self._floors.values()))
+        raise InputError(f"{source}: no room {room_id!r} in {self.options.floors}")
 
 
 def index_floors(folder: Path, library: AssetLibrary) -> dict[str, Floor]:
-    """Every room of ``folder`` by its ids: ATISS's ``ROOM/boxes.npz`` by folder name,
-    ``scene_uid`` and ``scene_id``; ``haisor-scene/1`` files by scene id and, where
-    ``import-3dfront`` recorded them, by 3D-FRONT room id and ATISS's ``HOUSE_ROOM`` id."""
+    """Every room of ``folder`` (or the one room of a file) by its ids: ATISS's
+    ``ROOM/boxes.npz`` by folder name, ``scene_uid`` and ``scene_id``; ``haisor-scene/1``
+    files by scene id and, where ``import-3dfront`` recorded them, by 3D-FRONT room id and
+    ATISS's ``HOUSE_ROOM`` id."""
     folder = Path(folder)
-    if not folder.is_dir():
-        raise InputError(f"{folder}: no such folder of rooms (floors=)")
+    if not folder.exists():
+        raise InputError(f"{folder}: no such folder or file of rooms (floors=)")
     out: dict[str, Floor] = {}
-    for path in sorted(folder.glob("*/boxes.npz")):
+    boxes = [folder] if folder.suffix == ".npz" else sorted(folder.glob("*/boxes.npz")) if folder.is_dir() else []
+    scenes = [folder] if folder.suffix == ".json" else sorted(folder.glob("*.json")) if folder.is_dir() else []
+    for path in boxes:
         with np.load(path, allow_pickle=False) as npz:
             data = {k: npz[k] for k in npz.files}
         if "floor_plan_vertices" not in data or "floor_plan_faces" not in data:
@@ -174,8 +180,8 @@ def index_floors(folder: Path, library: AssetLibrary) -> dict[str, Floor]:
         floor = _floor(outline, kind, box_openings(str(path), data, centroid))
         for name in (path.parent.name, *names):
             out.setdefault(name, floor)
-    record = read_import_record(folder)
-    for path in sorted(folder.glob("*.json")):
+    record = read_import_record(folder) if folder.is_dir() else {}
+    for path in scenes:
         try:
             scene = load_scene(path, asset_ids=library.ids)
         except InputError:
