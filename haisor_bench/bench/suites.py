@@ -23,7 +23,7 @@ from typing import Any
 
 from haisor_bench.bench.executors import Executor
 from haisor_bench.bench.report import agent_notes, merge_runs, table1
-from haisor_bench.bench.runner import RunSpec, read_rows, run_benchmark, slug
+from haisor_bench.bench.runner import RunSpec, check_rooms, read_rows, run_benchmark, slug
 from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
@@ -137,6 +137,8 @@ def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume:
     """Run every agent of ``suite`` on every task into ``out``; ``resume`` continues it.
     ``spec_options`` go to every ``RunSpec`` (assets, images, checkpoints)."""
     runs = suite.runs(out)
+    for task in suite.tasks:  # a source asked for more rooms than it holds stops the suite before its first run
+        check_rooms(make_source(task.generator), task)
     config = {"suite": suite.to_dict(), "command": command or []}
     saved = out / "suite.json"
     if saved.exists():

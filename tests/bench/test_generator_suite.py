@@ -39,3 +39,14 @@ def test_the_generator_suite_ranks_its_sources_and_every_imported_format(tmp_pat
     imported = df[df["generator"].str.startswith("file:") & (df["agent"] == "input")]
     assert len(imported) == len(sources) and set(imported["room_type"]) == {"bedroom"}
     assert (imported["collision"] >= 0).all() and len(KNOWN) == 3
+
+
+def test_a_suite_asking_a_file_for_more_rooms_than_it_holds_stops_before_its_first_run(tmp_path):
+    from tests.generators.test_formats import diffuscene_boxes
+
+    diffuscene_boxes(tmp_path / "Bedroom-803_0_000.npz")
+    out = tmp_path / "suite"
+    done = cli("run", "--task", "generators", "--scenes", "2", "--steps", "3", "--manip", "none", "--no-images",
+               "--source", f"file:{tmp_path / 'Bedroom-803_0_000.npz'}", "--out", out)
+    assert done.returncode == 2 and "holds 1 bedroom, but task file-Bedroom-803_0_000-bedroom asks for 2" in done.stderr
+    assert not out.exists()
