@@ -50,3 +50,18 @@ def test_a_suite_asking_a_file_for_more_rooms_than_it_holds_stops_before_its_fir
                "--source", f"file:{tmp_path / 'Bedroom-803_0_000.npz'}", "--out", out)
     assert done.returncode == 2 and "holds 1 bedroom, but task file-Bedroom-803_0_000-bedroom asks for 2" in done.stderr
     assert not out.exists()
+
+
+def test_run_takes_a_files_own_rooms_and_refuses_to_ask_it_for_more(tmp_path):
+    from tests.generators.test_formats import diffuscene_boxes
+
+    diffuscene_boxes(tmp_path / "Bedroom-803_0_000.npz")
+    source = f"file:{tmp_path / 'Bedroom-803_0_000.npz'}"
+    done = cli("run", "--agent", "heuristic", "--gen", source, "--steps", "3", "--manip", "none", "--no-images",
+               "--out", tmp_path / "run")
+    assert done.returncode == 0, done.stderr
+    rows = (tmp_path / "run" / "results.jsonl").read_text().splitlines()
+    assert len(rows) == 2  # the file's one bedroom: its input row and the heuristic's
+    done = cli("run", "--agent", "heuristic", "--gen", source, "--room", "livingroom", "--manip", "none",
+               "--out", tmp_path / "run2")
+    assert done.returncode == 2 and "holds 1 bedroom" in done.stderr and not (tmp_path / "run2").exists()
