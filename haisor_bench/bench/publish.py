@@ -168,7 +168,6 @@ def write_generator_publication(df: pd.DataFrame, paths, out: Path, title: str, 
         md += [f"## After {agent}", "", _table(after, agent, generators, first="Source"), "",
                "Sources ranked by their rooms once optimised: " + ", ".join(
                    f"{r.source} {r.mean_rank:.2f}" for r in ranks.itertuples()) + ".", "",
-               f"Mean per-scene change from the input ({agent} − input, Wilcoxon p):", "",
                _paired_table(paired(df[df["agent"].isin(["input", agent])], "input")), ""]
     notes = _agent_notes(runs)
     if notes:
