@@ -1,9 +1,13 @@
-"""Where the embedded defaults live. Everything is found relative to the package, so a
-clone works wherever it is checked out; every command takes an option to look elsewhere."""
+"""Where the embedded defaults live, which names from data may name files, and how files
+are written (atomically, so a reader never sees half of one). Everything is found relative
+to the package, so a clone works wherever it is checked out; every command takes an option
+to look elsewhere."""
 
 from __future__ import annotations
 
+import os
 import re
+import tempfile
 from pathlib import Path
 
 from haisor_bench.errors import InputError
@@ -51,3 +55,34 @@ def within(folder: Path, relative: str) -> Path:
     if not path.is_relative_to(folder.resolve()):
         raise InputError(f"{relative!r} points outside {folder}")
     return path
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    write_bytes_atomic(path, text.encode("utf-8"))
+
+
+def write_bytes_atomic(path: Path, data: bytes) -> None:
+    """Write through a temporary file and a rename: a reader never sees a partial file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp's 0600 would hide results from everyone else
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _umask() -> int:
+    """The process's umask, read without setting it (``os.umask`` can only swap it)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except OSError:
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask

@@ -19,10 +19,6 @@ def rotate_xz(points_xz: np.ndarray, yaw: np.ndarray | float) -> np.ndarray:
     return np.stack([x * c + z * s, -x * s + z * c], axis=-1)
 
 
-def yaw_quat(yaw: float) -> np.ndarray:
-    return np.array([np.cos(yaw / 2), 0.0, np.sin(yaw / 2), 0.0])
-
-
 def axis_angle_matrix(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rodrigues' rotation about a unit ``axis``."""
     x, y, z = np.asarray(axis, float) / np.linalg.norm(axis)

@@ -28,7 +28,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_DEPTH
 from haisor_bench.metrics import table_metrics
 from haisor_bench.metrics.others import SUITE_PARAMETERS
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 from haisor_bench.training.data import dataset_key
 
 FEW_SCENES = 10

@@ -11,7 +11,7 @@ import numpy as np
 
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 
 ROOM_TITLES = {"bedroom": "Bedroom", "livingroom": "Living Room"}
 

@@ -43,7 +43,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
 from haisor_bench.scene import ROOM_TYPES
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 from haisor_bench.training.data import SPLITS, DataSettings, Split, TrainingData, plural, write_split_file
 
 RECORD = "reproduce.json"

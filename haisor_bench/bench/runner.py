@@ -49,9 +49,9 @@ from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, comput
 from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
 from haisor_bench.scene import scene_text
-from haisor_bench.scene.io import write_bytes_atomic, write_text_atomic
+from haisor_bench.paths import write_bytes_atomic, write_text_atomic
 from haisor_bench.training.data import checkpoint_dataset, trained_on
-from haisor_bench.training.state import torch_threads
+from haisor_bench.threads import torch_threads
 
 
 SCENE_THREADS = 1

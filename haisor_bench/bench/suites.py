@@ -28,7 +28,7 @@ from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.scene import ROOM_TYPES
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ from haisor_bench.env import EnvConfig, SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import Rationality, native_bfloat16
 from haisor_bench.scene import load_scene, save_scene
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 
 
 def configure(parser) -> None:

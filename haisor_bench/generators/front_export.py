@@ -31,7 +31,7 @@ from haisor_bench.assets.partnet import canonical_mesh
 from haisor_bench.generators.threedfront import OPENING_KEY
 from haisor_bench.paths import inside
 from haisor_bench.scene.categories import future_name
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 from haisor_bench.scene.model import Scene, triangulate
 
 FRONT_ROOM_TYPE = {"bedroom": "Bedroom", "livingroom": "LivingRoom"}

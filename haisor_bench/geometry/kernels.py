@@ -10,21 +10,6 @@ from numba import njit
 
 
 @njit(cache=True)
-def rect_corners(cx, cz, w, d, yaw):
-    """Counter-clockwise footprint corners of a box of width ``w`` (local x) and depth
-    ``d`` (local z) turned by ``yaw`` about +y: local (x, z) → (x c + z s, -x s + z c)."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    out = np.empty((4, 2))
-    hx, hz = 0.5 * w, 0.5 * d
-    lx = (-hx, hx, hx, -hx)
-    lz = (-hz, -hz, hz, hz)
-    for k in range(4):
-        out[k, 0] = cx + lx[k] * c + lz[k] * s
-        out[k, 1] = cz - lx[k] * s + lz[k] * c
-    return out
-
-
-@njit(cache=True)
 def polygon_area(poly, n):
     area = 0.0
     for i in range(n):

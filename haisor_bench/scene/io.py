@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from collections.abc import Collection
 from pathlib import Path
 from typing import Any
@@ -17,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from haisor_bench.errors import SceneFormatError
-from haisor_bench.paths import NAME, bundled_library_dir, library_model_ids
+from haisor_bench.paths import NAME, bundled_library_dir, library_model_ids, write_text_atomic
 from haisor_bench.scene.categories import CATEGORY_INDEX, ROOM_TYPES
 from haisor_bench.scene.model import Object, Opening, Room, Scene, polygon_is_simple, signed_area
 
@@ -116,37 +115,6 @@ def format_scene_json(data: dict[str, Any]) -> str:
         openings = ",\n".join(f"    {json.dumps(o)}" for o in data["openings"])
         tail = f',\n  "openings": [\n{openings}\n  ]'
     return f'{{\n{head},\n  "objects": {body}{tail}\n}}\n'
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    write_bytes_atomic(path, text.encode("utf-8"))
-
-
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write through a temporary file and a rename: a reader never sees a partial file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp's 0600 would hide results from everyone else
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
-def _umask() -> int:
-    """The process's umask, read without setting it (``os.umask`` can only swap it)."""
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("Umask:"):
-                return int(line.split()[1], 8)
-    except OSError:
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
 
 
 def scene_from_dict(

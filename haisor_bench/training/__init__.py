@@ -8,8 +8,8 @@ from haisor_bench.training.recipe import (
     ENTRY_POINT_GROUP, TRAINERS, TrainContext, Trainer, available_trainers, load_trainer, register_trainer,
 )
 from haisor_bench.training.schedules import cosine_with_ramp, warmup_then_cosine
-from haisor_bench.training.state import load_state, save_state, torch_threads
+from haisor_bench.training.state import load_state, save_state
 
 __all__ = ["ENTRY_POINT_GROUP", "HELD_OUT_SEED", "TRAINERS", "TRAIN_SEED", "FitResult", "Learner", "TrainContext",
            "TrainFiles", "Trainer", "available_trainers", "cosine_with_ramp", "fit", "fit_configs", "load_state", "load_trainer", "plot_curves", "refuse_held_out", "register_trainer",
-           "save_state", "torch_threads", "warmup_then_cosine", "write_history"]
+           "save_state", "warmup_then_cosine", "write_history"]

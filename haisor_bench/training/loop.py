@@ -38,7 +38,8 @@ import torch
 from torch import nn
 from tqdm import tqdm
 
-from haisor_bench.training.state import load_state, save_state, torch_threads
+from haisor_bench.training.state import load_state, save_state
+from haisor_bench.threads import torch_threads
 
 
 class Learner:

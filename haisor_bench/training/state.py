@@ -3,7 +3,6 @@ an uninterrupted one, written atomically after every validation."""
 
 from __future__ import annotations
 
-import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -48,12 +47,3 @@ def load_state(path: Path | None, model, optimizer, scheduler, rng: np.random.Ge
     return saved["progress"], saved.get("extra", {})
 
 
-@contextlib.contextmanager
-def torch_threads(n: int):
-    """Results depend on the thread count: every training fixes it."""
-    previous = torch.get_num_threads()
-    torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(previous)

@@ -28,7 +28,7 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.atiss import write as write_boxes
 from haisor_bench.generators.formats.base import (
     Format, RawBox, RawRoom, ReadContext, RoomError, declared_room_type, register_format)
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 from haisor_bench.scene.model import Scene
 
 FIELDS = ("length", "width", "height", "left", "top", "depth", "orientation")

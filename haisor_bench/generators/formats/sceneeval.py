@@ -34,7 +34,7 @@ from haisor_bench.assets.partnet import canonical_mesh
 from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.base import (
     Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, inside_polygon, register_format, rows)
-from haisor_bench.scene.io import write_text_atomic
+from haisor_bench.paths import write_text_atomic
 from haisor_bench.scene.model import Scene
 
 TO_SCENEEVAL = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
