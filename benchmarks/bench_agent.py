@@ -78,7 +78,7 @@ def main() -> None:
     torch.set_num_threads(1)
     library = AssetLibrary.bundled()
     path = qnet_checkpoint("haisor", "livingroom")
-    net = load_qnet(path)[0] if path.is_file() else HaisorQNet(QNetConfig(hidden=128, part_hidden=32))
+    net = load_qnet(path)[0] if path.is_file() else HaisorQNet(QNetConfig())
     source = make_source("designer", library)
     env = SceneOptEnv(gen=source, room="livingroom", manip="kinematic")
     states = []

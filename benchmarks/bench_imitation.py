@@ -97,7 +97,7 @@ def main() -> None:
     cfg = dataclass_from_mapping(train.HaisorTrainConfig, fields, "--set")
 
     def learner(rooms: list, val: list) -> train.DQNLearner:
-        return train.DQNLearner(rooms, val, cfg, QNetConfig(hidden=128, part_hidden=32), EnvConfig(manip="kinematic"),
+        return train.DQNLearner(rooms, val, cfg, QNetConfig(), EnvConfig(manip="kinematic"),
                                 RewardConfig(), demonstrator, library, rationality)
 
     rng = np.random.default_rng(args.seed)

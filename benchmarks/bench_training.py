@@ -150,7 +150,7 @@ def collection_speed(configs: list[str], pool: list, library, rationality, epsil
         workers, envs = (int(v) for v in spec.split("x"))
         cfg = train.HaisorTrainConfig(steps_per_round=steps, imitation_steps=0, epsilon_start=epsilon,
                                       epsilon_end=epsilon, parallel_envs=envs)
-        made = train.DQNLearner(pool, pool[:1], cfg, QNetConfig(hidden=128, part_hidden=32),
+        made = train.DQNLearner(pool, pool[:1], cfg, QNetConfig(),
                                 EnvConfig(manip="kinematic"), RewardConfig(), None, library, rationality,
                                 make_executor("local", workers))
         made.model.load_state_dict(shipped.state_dict())
@@ -204,7 +204,7 @@ def main() -> None:
                                   epsilon_steps=train.HaisorTrainConfig.epsilon_steps, val_every=args.rounds,
                                   threads=1)
     shipped, _ = load_qnet(qnet_checkpoint("haisor", "bedroom"))
-    net_cfg = QNetConfig(hidden=128, part_hidden=32)
+    net_cfg = QNetConfig()
     demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(train.HEURISTIC_DEMONSTRATION)), "")
 
     def learner():

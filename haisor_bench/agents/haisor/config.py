@@ -9,11 +9,11 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class QNetConfig:
-    """The Q-network of §6.1 (Fig. 6)."""
+    """The Q-network of §6.1 (Fig. 6); the defaults are the shipped networks'."""
 
-    hidden: int = 256
+    hidden: int = 128
     """Width of the object graph's layers and of the heads."""
-    part_hidden: int = 64
+    part_hidden: int = 32
     """Width of the part graph's layers: it has about five times the object graph's nodes and
     ten times its edges, and per-edge work is what a forward pass spends its time on."""
     part_rounds: int = 2

@@ -493,7 +493,7 @@ class HaisorTrainer(Trainer):
             raise InputError(f"train haisor: --env-steps ≥ {cfg.steps_per_round}, --pool ≥ 1 and --set n_step ≥ 1")
         if name == "haisor-no-il" and cfg.imitation_steps:
             raise InputError("train haisor --variant no-il trains without imitation: leave out --set imitation_steps")
-        net_cfg = QNetConfig(hidden=128, part_hidden=32, gcn=name != "haisor-no-gcn")
+        net_cfg = QNetConfig(gcn=name != "haisor-no-gcn")
         out = qnet_checkpoint(name, args.room, ctx.out)
         pool, val, details = self.rooms(args, ctx, cfg)
         demonstrator_args = args.demonstrator_arg
