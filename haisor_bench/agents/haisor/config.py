@@ -40,6 +40,9 @@ class SearchConfig:
     Q-network's 20 best moves, each by its own rollout. At 0.5 the root gets about 5 children
     and the tree goes deeper; on 20 rooms per cell of a development seed (2718) that had
     lower accuracy in every cell (−4.0 to −10.1, all p < 0.05; ``reports/haisor-widening``)."""
+    wave: int = 10
+    """Simulations stepped together, so that the Q-network values a wave's states in one
+    batch; the selections of a wave are made before any of them is valued."""
     use_q: bool = True
     """False: pure MCTS (the Table 3 ablation), uniform expansion and random rollouts."""
     search: bool = True

@@ -101,16 +101,15 @@ class MCTS:
     random rollouts).
 
     Args:
-        config: iterations, rollout length S, exploration constant C, widening w.
+        config: iterations, rollout length S, exploration constant C, widening w, wave size.
         q: the Q-function, or None.
         rng: the episode's random stream (ties, pure MCTS).
-        wave: simulations stepped together in one batch.
         memo: the episode's memo of evaluated states (a new one by default).
     """
 
-    def __init__(self, config: SearchConfig, q: QFunction | None, rng: np.random.Generator, wave: int = 10,
+    def __init__(self, config: SearchConfig, q: QFunction | None, rng: np.random.Generator,
                  memo: StateMemo | None = None):
-        self.config, self.q, self.rng, self.wave = config, q, rng, wave
+        self.config, self.q, self.rng = config, q, rng
         self.memo = memo if memo is not None else StateMemo()
 
     def search(self, env) -> tuple[int, Node]:
@@ -120,7 +119,8 @@ class MCTS:
         self._lo, self._hi = math.inf, -math.inf
         done = 0
         while done < self.config.iterations:
-            leaves = [self._select_and_expand(root) for _ in range(min(self.wave, self.config.iterations - done))]
+            wave = min(self.config.wave, self.config.iterations - done)
+            leaves = [self._select_and_expand(root) for _ in range(wave)]
             for leaf, value in zip(leaves, self._values(leaves)):
                 self._lo, self._hi = min(self._lo, value), max(self._hi, value)
                 node = leaf

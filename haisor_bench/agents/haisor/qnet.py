@@ -28,6 +28,7 @@ from torch_geometric.nn import MessagePassing
 from torch_geometric.utils import scatter
 
 from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.env.config import EnvConfig
 from haisor_bench.manifest import read_checkpoint, write_checkpoint
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
 
@@ -170,7 +171,7 @@ class HaisorQNet(nn.Module):
         - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
     """
 
-    def __init__(self, config: QNetConfig = QNetConfig(), max_objects: int = 24):
+    def __init__(self, config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.max_objects):
         super().__init__()
         self.config, self.max_objects = config, max_objects
         h, hp = config.hidden, config.part_hidden
@@ -217,7 +218,7 @@ class MLPQNet(nn.Module):
         - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
     """
 
-    def __init__(self, config: QNetConfig = QNetConfig(gcn=False), max_objects: int = 24):
+    def __init__(self, config: QNetConfig = QNetConfig(gcn=False), max_objects: int = EnvConfig.max_objects):
         super().__init__()
         self.config, self.max_objects = config, max_objects
         self.width = OBJECT_FEATURES + WALL_FEATURES + PART_FEATURES
@@ -242,7 +243,7 @@ class MLPQNet(nn.Module):
                                 self.max_objects)
 
 
-def make_qnet(config: QNetConfig = QNetConfig(), max_objects: int = 24) -> nn.Module:
+def make_qnet(config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.max_objects) -> nn.Module:
     """The network a config names: the GCN, or the MLP of the no-GCN ablation."""
     return (HaisorQNet if config.gcn else MLPQNet)(config, max_objects)
 
