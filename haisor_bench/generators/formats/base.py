@@ -3,6 +3,7 @@ plain room a reader makes of a file, and the furnishing that turns it into a ``S
 
 from __future__ import annotations
 
+import json
 import sys
 import zlib
 from collections import Counter
@@ -204,6 +205,22 @@ def box_openings(source: str, data: dict, centroid: np.ndarray) -> list:
     return [(kind, centroid + box[:3] + CORNERS * np.abs(box[3:]), f"{key}[{i}]", None)
             for kind, key in (("door", "doors"), ("window", "windows")) if key in data
             for i, box in enumerate(rows(source, data[key], 6, key))]
+
+
+def load_sizes(file: Path, category: bool) -> dict:
+    """A sizes map (``sizes=FILE``): model id → ``{"size": [x, y, z]}``, with a ``category``
+    name in every entry when ``category``; one line when it is not one."""
+    try:
+        table = json.loads(Path(file).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{file}: not a JSON map of model sizes ({exc})") from None
+    entry = '{"size": [x, y, z], "category": NAME}' if category else '{"size": [x, y, z]}'
+    bad = [k for k, v in table.items() if not (isinstance(v, dict) and len(v.get("size", [])) == 3
+                                                and (not category or isinstance(v.get("category"), str)))
+           ] if isinstance(table, dict) else ["(the whole file)"]
+    if bad:
+        raise InputError(f"{file}: entry {bad[0]!r} is not {entry}")
+    return table
 
 
 HOLE_DEPTH = 0.02  # m: a hole's box across its wall, for the projection onto the floor's walls

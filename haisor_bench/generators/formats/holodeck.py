@@ -20,7 +20,6 @@ other rooms (kitchens, bathrooms) are left out with a count.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from collections import Counter
@@ -30,7 +29,7 @@ import numpy as np
 
 from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.base import (
-    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, register_format)
+    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, load_sizes, register_format)
 
 
 
@@ -66,14 +65,7 @@ def _sizes(path: Path, ctx: ReadContext) -> dict:
     if ctx.options.sizes is None:
         raise InputError(f"{path}: a house names its assets, not their sizes; give sizes=FILE (a JSON map of "
                          "assetId → {\"size\": [x, y, z]}, from the asset database)")
-    try:
-        table = json.loads(Path(ctx.options.sizes).read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{ctx.options.sizes}: not a JSON map of asset sizes ({exc})") from None
-    if not isinstance(table, dict) or any(not (isinstance(v, dict) and len(v.get("size", [])) == 3)
-                                          for v in table.values()):
-        raise InputError(f"{ctx.options.sizes}: not a map of asset id → {{\"size\": [x, y, z]}}")
-    return table
+    return load_sizes(ctx.options.sizes, category=False)
 
 
 def _box(source: str, obj: dict, asset: dict) -> RawBox:

@@ -33,7 +33,8 @@ from haisor_bench.assets.mesh import Mesh, box_mesh, write_obj
 from haisor_bench.assets.partnet import canonical_mesh
 from haisor_bench.errors import InputError
 from haisor_bench.generators.formats.base import (
-    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, inside_polygon, register_format, rows)
+    Format, RawBox, RawRoom, ReadContext, declared_room_type, hole_corners, inside_polygon, load_sizes, register_format,
+    rows)
 from haisor_bench.paths import write_text_atomic
 from haisor_bench.scene.model import Scene
 
@@ -95,15 +96,7 @@ def _sizes(path: Path, ctx: ReadContext) -> dict:
     if not file.is_file():
         raise InputError(f"{path}: a scene state names models, not sizes; give sizes=FILE (a JSON map of model id "
                          f"→ {{size, category}}); {file} does not exist")
-    try:
-        table = json.loads(file.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError, OSError) as exc:
-        raise InputError(f"{file}: not a JSON map of model sizes ({exc})") from None
-    bad = [k for k, v in table.items() if not (isinstance(v, dict) and isinstance(v.get("category"), str)
-                                                 and len(v.get("size", [])) == 3)] if isinstance(table, dict) else [0]
-    if bad:
-        raise InputError(f"{file}: entry {bad[0]!r} is not {{\"size\": [x, y, z], \"category\": NAME}}")
-    return table
+    return load_sizes(file, category=True)
 
 
 def _box(source: str, obj: dict, model: dict, unit: float) -> RawBox:
