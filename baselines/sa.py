@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -58,8 +57,7 @@ class SimulatedAnnealingAgent(PlannedAgent):
         taken. Proposals valued beyond that point are dropped as if never drawn. A batch
         holds about the proposals one rejection (or one acceptance) takes, as recently
         measured."""
-        state = env.clone()
-        state.config = replace(state.config, manip="kinematic" if state.config.manip != "none" else "none")
+        state = env.search_copy()
         budget = state.config.steps - state.steps
         energy = -final_rewards([state])[0]
         path: list[int] = []
@@ -119,7 +117,7 @@ class SimulatedAnnealingAgent(PlannedAgent):
                 out.append((action, None, None))
                 continue
             candidate = here.clone()
-            candidate.move(action)
+            candidate.simulate(action)
             out.append((action, new_path, candidate))
             if chain:
                 here, here_path = candidate, new_path

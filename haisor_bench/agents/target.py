@@ -48,7 +48,7 @@ def moves_toward(env, targets: np.ndarray, budget: int | None = None) -> list[in
                 break
         if taken is None:
             break
-        twin.move(taken)
+        twin.simulate(taken)
         moves.append(taken)
     return moves
 

@@ -39,8 +39,9 @@ class SceneOptEnv(gym.Env):
     reset). Action ``a = i·4 + d`` moves object ``i`` by 0.1 m in direction ``d`` (0: +x,
     1: −x, 2: +z, 3: −z; Eq. 3); after the ``n`` real objects a virtual stop object has the
     four actions ``4n … 4n + 3`` (``stop_actions``), which end the episode. Moves that
-    would push an object through a wall are illegal (``action_mask``); an illegal or
-    out-of-range action leaves the scene as it is.
+    would push an object through a wall are illegal (``action_mask``), as are the padded
+    actions of objects beyond ``n``: they leave the scene as it is. An action outside
+    ``action_space`` is an ``InputError``.
 
     **Observation.** A dict: ``objects`` and ``parts``, graphs of the two-layer scene graph
     (§4.1: node features, edge features p₁ − p₂, edge links), ``part_owner`` (the object of
@@ -90,8 +91,8 @@ class SceneOptEnv(gym.Env):
             raise InputError("SceneOptEnv takes assets (a folder) or library, not both")
         self.library = library or (AssetLibrary(assets) if assets is not None else AssetLibrary.bundled())
         words = {"steps": steps, "manip": manip, "free_space_sampling": free_space_sampling}
-        self.config = replace(config, **{k: v for k, v in words.items() if v is not None})
-        self.reward_config = reward
+        self._config = replace(config, **{k: v for k, v in words.items() if v is not None})
+        self._reward_config = reward
         self.physics = physics
         self.trial = trial
         self.rationality = rationality if rationality is not None else Rationality("A", bfloat16=native_bfloat16())
@@ -135,7 +136,7 @@ class SceneOptEnv(gym.Env):
             raise InputError(f"{scene.id}: {len(scene.objects)} objects, the action space has room "
                              f"for {self.config.max_objects} (EnvConfig.max_objects)")
         self._rebuild(scene)
-        self.steps = 0
+        self._steps = 0
         self._collisions = self.geometry.collision
         self._cleared = False
         self._phi_collision = self._collision_potential()
@@ -146,15 +147,15 @@ class SceneOptEnv(gym.Env):
     def step(self, action):
         if self.geometry is None:
             raise RuntimeError("call reset() before step()")
-        action = int(action)
-        self.steps += 1
+        action = self._checked(action)
+        self._steps += 1
         rc = self.reward_config
         terms = {"collision": 0.0, "free_space": 0.0, "first_clear": 0.0}
         terminated = action in self.stop_actions
         legal = True
         if not terminated:
             cost = self.extension_cost(action)
-            legal = self.move(action)
+            legal = self._move(action)
             if legal and cost:
                 terms["extension"] = cost
             phi_c, phi_f = self._collision_potential(), self._free_potential()
@@ -178,11 +179,8 @@ class SceneOptEnv(gym.Env):
         info["illegal"] = not legal
         return self.observation(), float(sum(terms.values())), terminated, truncated, info
 
-    def move(self, action: int) -> bool:
-        """Apply a move (or an extension's) action if it is legal, with no reward, step
-        count or observation: what ``step`` does to the scene, for searches that only need
-        the state. Returns whether it was legal (an illegal or stop action changes nothing)."""
-        action = int(action)
+    def _move(self, action: int) -> bool:
+        """Apply a move's (or an extension's) action if it is legal; whether it was."""
         if not (0 <= action < self.per_object * self.n_objects) or not self.action_mask()[action]:
             return False
         i, d = divmod(action, self.per_object)
@@ -196,6 +194,16 @@ class SceneOptEnv(gym.Env):
         else:
             self._rebuild(replace(self._scene, objects=tuple(o for k, o in enumerate(self.scene.objects) if k != i)))
         return True
+
+    def _checked(self, action) -> int:
+        """``action`` as an int of the action space; anything else is bad input naming both."""
+        try:
+            number = int(action)
+        except (TypeError, ValueError):
+            number = None
+        if number is None or number != action or not self.action_space.contains(number):
+            raise InputError(f"action {action!r} is not in the action space Discrete({self.action_space.n})")
+        return number
 
     def extension_cost(self, action: int) -> float:
         """The reward of an extension's action (§7.5), 0 for the rest."""
@@ -221,7 +229,7 @@ class SceneOptEnv(gym.Env):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
         if rc.rationality and rationality:
-            terms["rationality"] = rc.rationality_weight * float(self.rationality(self.geometry.layout, self.room))
+            terms["rationality"] = rc.rationality_weight * self.rationality_score()
         return terms
 
     def potential(self) -> float:
@@ -235,7 +243,57 @@ class SceneOptEnv(gym.Env):
         """Whether this episode has earned its first-clear bonus (§5.2 (4))."""
         return self._cleared
 
+    # -- the search interface ---------------------------------------------------------
+    def clone(self) -> SceneOptEnv:
+        """An independent copy in the same state (step count, first-clear bonus, random
+        stream included), for look-ahead and tree search."""
+        twin = copy.copy(self)
+        twin.geometry = self.geometry.copy()
+        twin._np_random = copy.deepcopy(self._np_random)
+        return twin
+
+    def simulate(self, action: int) -> bool:
+        """What ``step`` does to the state, counting the step, without rewards or an
+        observation: a search's move. Returns whether the action was legal (an illegal or
+        stop action leaves the scene as it is)."""
+        action = self._checked(action)
+        self._steps += 1
+        return self._move(action)
+
+    def replace(self, *, reward: RewardConfig | None = None, **config: Any) -> SceneOptEnv:
+        """A clone with other reward terms and ``EnvConfig`` fields (``manip``, ``steps`` …),
+        e.g. a search valuing states by its own reward. The action space stays the same."""
+        changed = replace(self.config, **config)
+        if (changed.extensions, changed.max_objects) != (self.config.extensions, self.config.max_objects):
+            raise InputError("SceneOptEnv.replace keeps the action space: extensions and max_objects stay")
+        twin = self.clone()
+        twin._config = changed
+        twin._reward_config = self.reward_config if reward is None else reward
+        return twin
+
+    def search_copy(self) -> SceneOptEnv:
+        """A clone whose final reward uses the kinematic proxy instead of physics (a search
+        values thousands of states; a physics trial takes about a second)."""
+        return self.replace(manip="kinematic" if self.config.manip != "none" else "none")
+
+    def rationality_score(self) -> float:
+        """p_real of the current state by the env's rationality scorer (regressor A by default)."""
+        return float(self.rationality(self.geometry.layout, self.room))
+
     # -- what agents read -------------------------------------------------------------
+    @property
+    def config(self) -> EnvConfig:
+        return self._config
+
+    @property
+    def reward_config(self) -> RewardConfig:
+        return self._reward_config
+
+    @property
+    def steps(self) -> int:
+        """Actions taken (``step`` and ``simulate``) since the reset."""
+        return self._steps
+
     def observation(self) -> dict[str, Any]:
         """What ``reset`` and ``step`` return: the two-layer scene graph of the current
         state (§4.1), as described in the class docstring."""
@@ -294,13 +352,6 @@ class SceneOptEnv(gym.Env):
                         for i, o in enumerate(self._scene.objects))
         return replace(self._scene, objects=objects)
 
-    def clone(self) -> SceneOptEnv:
-        """An independent copy in the same state, for look-ahead and tree search."""
-        twin = copy.copy(self)
-        twin.geometry = self.geometry.copy()
-        twin._np_random = copy.deepcopy(self._np_random)
-        return twin
-
     # -- internals --------------------------------------------------------------------
     def _rebuild(self, scene: Scene) -> None:
         """The geometry and graphs of ``scene`` (at reset, and after an object turns or is
@@ -342,7 +393,7 @@ def final_rewards(envs: list[SceneOptEnv]) -> list[float]:
             by_room.setdefault(env.room, []).append(k)
     for room, ks in by_room.items():
         rationality = envs[ks[0]].rationality
-        if hasattr(rationality, "regressor"):  # the shipped regressors score a batch at once
+        if isinstance(rationality, Rationality):  # the shipped regressors score a batch at once
             scores = rationality.regressor(room).score_layouts([envs[k].geometry.layout for k in ks])
         else:
             scores = [rationality(envs[k].geometry.layout, room) for k in ks]

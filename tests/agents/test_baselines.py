@@ -108,7 +108,7 @@ def test_annealing_plays_the_moves_to_the_best_state_it_met():
     start = final_rewards([env])[0]
     replay = env.clone()
     for action in agent.actions:
-        assert replay.action_mask()[action] and replay.move(action)
+        assert replay.action_mask()[action] and replay.simulate(action)
     assert final_rewards([replay])[0] >= start
 
 

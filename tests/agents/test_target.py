@@ -17,7 +17,7 @@ def env_of(objects, steps=80):
 def play(env, moves):
     twin = env.clone()
     for action in moves:
-        assert twin.action_mask()[action] and twin.move(action)
+        assert twin.action_mask()[action] and twin.simulate(action)
     return twin.geometry.layout.obj_pos[:, [0, 2]]
 
 

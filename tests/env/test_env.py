@@ -167,8 +167,15 @@ def test_observation_and_action_descriptions():
     assert env.describe_action(env.encode(1, 3)) == ("cabinet_1", "-z")
     assert env.describe_action(env.stop_actions[1]) == ("stop", None)
     assert env.describe_action(env.stop_actions[-1] + 1) == (None, None)
-    _, _, terminated, _, info = env.step(10_000)  # beyond the action space: an illegal no-op
+    _, _, terminated, _, info = env.step(env.stop_actions[-1] + 1)  # a padded object's: an illegal no-op
     assert info["illegal"] and not terminated
+    for outside in (10_000, -1, 2.5, "3"):
+        with pytest.raises(InputError, match=r"not in the action space Discrete\(100\)"):
+            env.step(outside)
+    steps = env.steps
+    with pytest.raises(InputError):
+        env.simulate(10_000)
+    assert env.steps == steps
 
 
 def test_too_many_objects_is_bad_input():

@@ -115,9 +115,7 @@ class HaisorAgent:
     def act(self, env) -> int:
         if not self.search.search:
             return int(np.argmax(self.q([env])[0]))
-        searching = env.clone()
-        searching.reward_config = self.reward
-        action, _ = MCTS(self.search, self.q, self.rng, memo=self.memo).search(searching)
+        action, _ = MCTS(self.search, self.q, self.rng, memo=self.memo).search(env.replace(reward=self.reward))
         return action
 
 

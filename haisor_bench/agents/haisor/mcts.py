@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -114,7 +114,7 @@ class MCTS:
 
     def search(self, env) -> tuple[int, Node]:
         """The action to take from ``env``'s state, and the search tree."""
-        root = Node(_searching_copy(env))
+        root = Node(env.search_copy())
         self._root_collision = env.geometry.collision
         self._lo, self._hi = math.inf, -math.inf
         done = 0
@@ -148,8 +148,7 @@ class MCTS:
         stop = action in node.env.stop_actions
         child_env = node.env if stop else node.env.clone()
         if not stop:
-            child_env.move(action)
-            child_env.steps += 1
+            child_env.simulate(action)
         child = Node(child_env, node, action, stopped=stop or child_env.steps >= child_env.config.steps, pending=1)
         node.children[action] = child  # its actions are ranked with the rest of the wave's (``_values``)
         return child
@@ -189,8 +188,7 @@ class MCTS:
             for k, action in zip(active, actions):
                 if action in envs[k].stop_actions:
                     continue
-                envs[k].move(action)
-                envs[k].steps += 1
+                envs[k].simulate(action)
                 still.append(k)
             active = still
         return [max(a, b) for a, b in zip(here, final_values(envs, self._root_collision, self.memo))]
@@ -220,14 +218,6 @@ class MCTS:
 
     def _q(self, envs: list) -> list[np.ndarray]:
         return self.memo.lookup(self.memo.q, envs, lambda missing: list(self.q(missing)))
-
-
-def _searching_copy(env):
-    """A copy of ``env`` whose final reward uses the kinematic proxy: a search evaluates
-    thousands of states."""
-    twin = env.clone()
-    twin.config = replace(twin.config, manip="kinematic" if twin.config.manip != "none" else "none")
-    return twin
 
 
 def final_values(envs: list, root_collision: int = 0, memo: StateMemo | None = None) -> list[float]:
