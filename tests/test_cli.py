@@ -72,3 +72,11 @@ def test_every_help_has_examples_that_parse_and_every_option_says_what_it_does()
             args = top.parse_args(argv)  # an example that does not parse raises InputError
             if argv[0] == "train" and len(argv) > 1:
                 model_parser(argv[1], load_trainer(argv[1])()).parse_args(args.options)
+
+
+def test_run_help_lists_the_scene_sources():
+    from haisor_bench.generators import GENERATORS
+
+    result = run_cli("run", "--help")
+    listed = result.stdout.split("scene sources (--gen):")[1]
+    assert [line.split()[0] for line in listed.strip().splitlines()] == list(GENERATORS)

@@ -12,6 +12,8 @@ from haisor_bench.errors import InputError
 from haisor_bench.registry import Registry
 
 ENTRY_POINT_GROUP = "haisor_bench.agents"
+BUILT_IN_DISTRIBUTION = "haisor-bench"
+"""The distribution whose entry points are the built-in agents (the baselines, HAISOR)."""
 
 
 def _check_agent_class(cls) -> None:
@@ -27,28 +29,62 @@ def register_agent(name: str, description: str | None = None):
     return AGENTS.register(name, description)
 
 
-def _entry_points() -> dict:
-    return {ep.name: ep for ep in entry_points(group=ENTRY_POINT_GROUP)}
+def _entry_points() -> tuple[dict, dict[str, str]]:
+    """The agents' entry points by name, and the names refused for a collision with their
+    one-line reasons: a plug-in may not take a built-in's name, nor one another plug-in has."""
+    by_name: dict[str, list] = {}
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        by_name.setdefault(ep.name, []).append(ep)
+    usable, refused = {}, {}
+    for name, eps in by_name.items():
+        dists = {_distribution(ep) for ep in eps}
+        built_in = name in AGENTS or BUILT_IN_DISTRIBUTION in dists
+        if len(dists) == 1 and name not in AGENTS:
+            usable[name] = eps[0]
+            continue
+        others = ", ".join(sorted(f"{ep.value} of {_distribution(ep)}" for ep in eps
+                                  if _distribution(ep) != BUILT_IN_DISTRIBUTION))
+        refused[name] = (f"agent plug-in {others} takes the built-in name {name!r}: rename its entry point"
+                         if built_in else f"agent name {name!r} is taken by several plug-ins ({others}): "
+                                          "rename all but one's entry point")
+        if BUILT_IN_DISTRIBUTION in dists:
+            usable[name] = next(ep for ep in eps if _distribution(ep) == BUILT_IN_DISTRIBUTION)
+    return usable, refused
+
+
+def _distribution(ep) -> str:
+    dist = getattr(ep, "dist", None)
+    return dist.metadata["Name"] if dist is not None else "an unnamed distribution"
+
+
+def name_collisions() -> list[str]:
+    """One line per agent name that plug-ins contest (``agents`` and ``run`` refuse them)."""
+    return sorted(_entry_points()[1].values())
 
 
 def load_agent(spec: str) -> type:
     """The agent class named by ``spec``: a built-in, an installed plug-in, or
-    ``package.module:ClassName``."""
+    ``package.module:ClassName``. A module that fails to import, a missing class and a name
+    that plug-ins contest are bad input, one line naming the plug-in and its own error."""
+    eps, refused = _entry_points()
+    if spec in refused:
+        raise InputError(refused[spec])
     if ":" in spec:
         module_name, _, attr = spec.partition(":")
         try:
             cls = getattr(importlib.import_module(module_name), attr)
-        except (ImportError, AttributeError) as exc:
-            raise InputError(f"cannot load agent {spec!r}: {exc}") from None
+        except Exception as exc:  # noqa: BLE001 - a broken plug-in module is the user's input
+            raise InputError(f"cannot load agent {spec!r}: {type(exc).__name__}: {exc}") from exc
     elif spec in AGENTS:
         return AGENTS.get(spec)
-    elif spec in (eps := _entry_points()):
+    elif spec in eps:
         try:
             cls = eps[spec].load()
         except Exception as exc:  # noqa: BLE001 - a broken plug-in is the user's input
-            raise InputError(f"cannot load agent plug-in {spec!r} ({eps[spec].value}): {exc}") from None
+            raise InputError(f"cannot load agent plug-in {spec!r} ({eps[spec].value}): "
+                             f"{type(exc).__name__}: {exc}") from exc
     else:
-        known = sorted(set(AGENTS) | set(_entry_points()))
+        known = sorted(set(AGENTS) | set(eps))
         close = difflib.get_close_matches(spec, known, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise InputError(f"unknown agent {spec!r}{hint} (known: {', '.join(known)}; "
@@ -68,7 +104,7 @@ def agent_name(cls: type, spec: str) -> str:
 def available_agents() -> dict[str, str]:
     """Every agent that can be named, with a one-line description."""
     out = {name: AGENTS.description(name) for name in AGENTS}
-    for name, ep in _entry_points().items():
+    for name, ep in _entry_points()[0].items():
         if name in out:
             continue
         try:

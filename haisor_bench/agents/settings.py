@@ -102,7 +102,13 @@ def make_agent(cls: type, values: Mapping[str, Any] | None = None, label: str | 
         if name in configs:
             kwargs[name] = (annotation(**configs[name]) if default is inspect.Parameter.empty
                             else dataclasses.replace(default, **configs[name]))
-    return cls(**kwargs)
+    try:
+        return cls(**kwargs)
+    except InputError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a plug-in's failing constructor is the user's input
+        raise InputError(f"agent {getattr(cls, 'name', None) or cls.__name__}: its constructor failed: "
+                         f"{type(exc).__name__}: {exc}") from exc
 
 
 def describe_settings(cls: type) -> list[str]:

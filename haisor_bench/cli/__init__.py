@@ -1,6 +1,6 @@
 """The command line: ``python -m haisor_bench SUBCOMMAND ...``.
 
-Exit status 0 on success, 2 on bad input (one line on stderr, no traceback), 3 when a run
+Exit status 0 on success, 2 on bad input (one line on stderr; its traceback with ``--debug``), 3 when a run
 finished but some scenes failed, 1 on an internal failure, 130 on interrupt, 141 (quietly,
 as a command stopped by SIGPIPE) when the reader of its output has gone, as ``| head`` does.
 """
@@ -69,6 +69,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m haisor_bench",
                      description="haisor-bench: human-aware indoor scene optimization benchmark")
     parser.add_argument("--version", action="version", version=f"haisor-bench {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="print the traceback of an error that is bad input too (a plug-in's own error)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, description, module, lines in COMMANDS:
         cmd = sub.add_parser(name, help=description, description=description, epilog=examples(lines),
@@ -81,6 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else list(argv)
+    command_at = next((i for i, word in enumerate(argv) if not word.startswith("-")), len(argv))
+    debug = "--debug" in argv[:command_at]
     try:
         args = parser.parse_args(argv)
         args.command_line = ["python", "-m", "haisor_bench", *argv]  # what manifests and run configs record
@@ -92,6 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         return status
     except InputError as exc:
         _end_progress_bars()
+        if debug:
+            traceback.print_exception(exc)
         print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
         return 2
     except HaisorError as exc:

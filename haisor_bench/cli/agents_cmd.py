@@ -4,8 +4,10 @@ settings."""
 from __future__ import annotations
 
 import inspect
+import sys
 
 from haisor_bench.agents import available_agents, describe_settings, load_agent
+from haisor_bench.agents.registry import name_collisions
 from haisor_bench.cli.common import print_names
 
 
@@ -25,4 +27,7 @@ def run(args) -> int:
         return 0
     print_names(available_agents(),
                 "Any agent class can also be named as package.module:ClassName; `agents NAME` lists its settings.")
-    return 0
+    collisions = name_collisions()
+    for line in collisions:
+        print(f"error: {line}", file=sys.stderr)
+    return 2 if collisions else 0

@@ -10,6 +10,7 @@ from tqdm import tqdm
 
 from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
+from haisor_bench.generators import GENERATORS
 from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
 
 
@@ -107,6 +108,14 @@ def _rounded(value, digits: int = 6):
     if isinstance(value, (list, tuple)):
         return [_rounded(v, digits) for v in value]
     return value
+
+
+def add_source_list(parser) -> None:
+    """Append every scene source ``--gen`` can name, with what it is, to the parser's epilog."""
+    width = max(map(len, GENERATORS))
+    listed = "\n".join(f"  {name:{width}s}  {GENERATORS.description(name)}" for name in GENERATORS)
+    parser.epilog = f"{parser.epilog}\n\nscene sources (--gen):\n{listed}" if parser.epilog else \
+        f"scene sources (--gen):\n{listed}"
 
 
 def examples(lines) -> str:

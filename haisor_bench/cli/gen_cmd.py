@@ -5,16 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.cli.common import add_assets_option, add_file_options, file_spec, progress
+from haisor_bench.cli.common import add_assets_option, add_file_options, add_source_list, file_spec, progress
 from haisor_bench.errors import InputError
-from haisor_bench.generators import GENERATORS, make_source
+from haisor_bench.generators import make_source
 from haisor_bench.paths import inside
 from haisor_bench.scene import ROOM_TYPES, save_scene
 
 
 def configure(parser) -> None:
     parser.add_argument("--gen", required=True, metavar="NAME",
-                        help=f"scene source: {', '.join(GENERATORS)} (NAME:ARG for sources that read files)")
+                        help="scene source, listed below (NAME:ARG for sources that read files)")
+    add_source_list(parser)
     parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="room type of the scenes")
     parser.add_argument("--scenes", "-n", type=int, required=True, metavar="N", help="number of scenes")
     parser.add_argument("--seed", type=int, default=0, help="seed of the run (default: 0)")

@@ -13,7 +13,7 @@ from haisor_bench.bench.runner import slug
 from haisor_bench.bench.suites import is_suite, load_suite, run_suite
 from haisor_bench.bench.executors import BACKENDS, make_executor
 from haisor_bench.cli.common import (
-    FILE_OPTIONS, add_agent_options, add_assets_option, add_checkpoints_option, add_env_options, add_file_options,
+    FILE_OPTIONS, add_agent_options, add_source_list, add_assets_option, add_checkpoints_option, add_env_options, add_file_options,
     file_spec)
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
@@ -24,7 +24,9 @@ DEFAULTS = Task()
 
 def configure(parser) -> None:
     add_agent_options(parser, required=False)
-    parser.add_argument("--gen", default=None, metavar="NAME", help=f"scene source (default: {DEFAULTS.generator})")
+    parser.add_argument("--gen", default=None, metavar="NAME",
+                        help=f"scene source, listed below (default: {DEFAULTS.generator})")
+    add_source_list(parser)
     parser.add_argument("--room", choices=ROOM_TYPES, default=None,
                         help="one room type (default: both)")
     parser.add_argument("--scenes", "-n", type=int, default=None, metavar="N",

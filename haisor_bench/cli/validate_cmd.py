@@ -1,5 +1,5 @@
-"""``validate SCENE.json...``: check scene files, every file and every problem in each
-(one line per problem; status 2 when any file is invalid)."""
+"""``validate SCENE.json|DIR...``: check scene files (a folder: every ``*.json`` under it),
+every file and every problem in each (one line per problem; status 2 when any is invalid)."""
 
 from __future__ import annotations
 
@@ -8,19 +8,36 @@ from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_assets_option
-from haisor_bench.errors import SceneFormatError
+from haisor_bench.errors import InputError, SceneFormatError
 from haisor_bench.scene import load_scene
 
 
 def configure(parser) -> None:
-    parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json", help="haisor-scene/1 files to check")
+    parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json|DIR",
+                        help="haisor-scene/1 files to check, or folders of them (every *.json under each)")
     add_assets_option(parser)
+
+
+def scene_files(paths: list[Path]) -> list[Path]:
+    """The files named, a folder's ``*.json`` files (at any depth) in place of the folder;
+    a folder without any is bad input."""
+    files = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(path.rglob("*.json"))
+            if not found:
+                raise InputError(f"validate: {path} is a folder without .json files")
+            files += found
+        else:
+            files.append(path)
+    return files
 
 
 def run(args) -> int:
     ids = AssetLibrary(args.assets).ids
+    files = scene_files(args.scenes)
     invalid = 0
-    for path in args.scenes:
+    for path in files:
         try:
             scene = load_scene(path, asset_ids=ids)
         except SceneFormatError as exc:
@@ -30,6 +47,6 @@ def run(args) -> int:
             continue
         print(f"{path}: ok ({scene.room_type}, {len(scene.objects)} objects)")
     if invalid:
-        print(f"{invalid} of {len(args.scenes)} files invalid", file=sys.stderr)
+        print(f"{invalid} of {len(files)} files invalid", file=sys.stderr)
         return 2
     return 0

@@ -1,6 +1,7 @@
 """The three ways an agent is found: built-in registration, an installed package's entry
 point, and package.module:ClassName. The installed package is the README's example agent."""
 
+import json
 import os
 import re
 import subprocess
@@ -23,35 +24,80 @@ def readme_agent() -> str:
     return code
 
 
-@pytest.fixture(scope="module")
-def plugin_path(tmp_path_factory):
-    """The README's example agent, built and installed (into a private folder) as a
-    package that declares a haisor_bench.agents entry point."""
-    src = tmp_path_factory.mktemp("plugin-src")
-    (src / "greedy_plugin.py").write_text(readme_agent())
+def install_plugin(tmp_path_factory, name: str, module: str, entry_points: dict[str, str]):
+    """The README's example agent as module ``module`` of a package ``name`` declaring
+    ``entry_points`` in the haisor_bench.agents group, installed into a private folder."""
+    src = tmp_path_factory.mktemp(f"{name}-src")
+    (src / f"{module}.py").write_text(readme_agent())
+    declared = "\n".join(f'{key} = "{value}"' for key, value in entry_points.items())
     (src / "pyproject.toml").write_text(textwrap.dedent("""
         [build-system]
         requires = ["setuptools"]
         build-backend = "setuptools.build_meta"
 
         [project]
-        name = "greedy-plugin"
+        name = "{name}"
         version = "0.0.1"
 
         [tool.setuptools]
-        py-modules = ["greedy_plugin"]
+        py-modules = ["{module}"]
 
         [project.entry-points."haisor_bench.agents"]
-        greedy = "greedy_plugin:GreedyAgent"
-    """))
-    target = tmp_path_factory.mktemp("plugin-site")
+    """).format(name=name, module=module) + declared + "\n")
+    target = tmp_path_factory.mktemp(f"{name}-site")
     subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--no-build-isolation",
                     "--target", str(target), str(src)], check=True, capture_output=True)
     return target
 
 
-def _with_path(path):
-    return {**os.environ, "PYTHONPATH": f"{path}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+@pytest.fixture(scope="module")
+def plugin_path(tmp_path_factory):
+    """The README's example agent installed as a package with a haisor_bench.agents entry point."""
+    return install_plugin(tmp_path_factory, "greedy-plugin", "greedy_plugin", {"greedy": "greedy_plugin:GreedyAgent"})
+
+
+def _with_path(*paths):
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([*map(str, paths), os.environ.get("PYTHONPATH", "")])}
+
+
+def test_plugin_names_that_collide_are_refused(plugin_path, tmp_path_factory, tmp_path):
+    shadow = install_plugin(tmp_path_factory, "shadow-plugin", "shadow_plugin",
+                            {"random": "shadow_plugin:GreedyAgent", "greedy": "shadow_plugin:GreedyAgent"})
+    env = _with_path(plugin_path, shadow)
+    listing = subprocess.run([sys.executable, "-m", "haisor_bench", "agents"], capture_output=True, text=True,
+                             env=env, cwd=REPO)
+    assert listing.returncode == 2 and "heuristic" in listing.stdout
+    lines = listing.stderr.strip().splitlines()
+    assert len(lines) == 2
+    assert "shadow_plugin:GreedyAgent of shadow-plugin takes the built-in name 'random'" in lines[1]
+    assert "'greedy' is taken by several plug-ins" in lines[0] and "greedy-plugin" in lines[0]
+    for name in ("random", "greedy"):
+        result = subprocess.run([sys.executable, "-m", "haisor_bench", "run", "--agent", name, "--gen", "designer",
+                                 "--scenes", "1", "--manip", "kinematic", "--no-images", "--out", str(tmp_path / name)],
+                                capture_output=True, text=True, env=env, cwd=REPO)
+        assert result.returncode == 2 and result.stderr.count("\n") == 1 and "rename" in result.stderr
+        assert not (tmp_path / name).exists()
+
+
+BROKEN = {"syntax": ("def broken(:\n", "SyntaxError"),
+          "constructor": ("class Agent:\n    def __init__(self):\n        raise RuntimeError('no weights here')\n"
+                          "    def reset(self, env, seed):\n        pass\n    def act(self, env):\n        return 0\n",
+                          "its constructor failed: RuntimeError: no weights here")}
+
+
+@pytest.mark.parametrize("kind", sorted(BROKEN))
+def test_a_broken_plugin_is_bad_input(kind, tmp_path):
+    code, message = BROKEN[kind]
+    (tmp_path / "broken_agent.py").write_text(code)
+    command = ["run", "--agent", "broken_agent:Agent", "--gen", "designer", "--scenes", "1", "--manip", "kinematic",
+               "--no-images", "--out", str(tmp_path / "run")]
+    result = subprocess.run([sys.executable, "-m", "haisor_bench", *command], capture_output=True, text=True,
+                            env=_with_path(tmp_path), cwd=REPO)
+    assert result.returncode == 2 and result.stderr.count("\n") == 1 and message in result.stderr, result.stderr
+    debug = subprocess.run([sys.executable, "-m", "haisor_bench", "--debug", *command], capture_output=True,
+                           text=True, env=_with_path(tmp_path), cwd=REPO)
+    assert debug.returncode == 2 and "Traceback" in debug.stderr and debug.stderr.rstrip().endswith(
+        result.stderr.rstrip())
 
 
 def test_installed_plugin_is_listed_and_runs(plugin_path, tmp_path):
@@ -113,3 +159,18 @@ def test_bad_agent_on_the_command_line():
     result = run_cli("run", "--agent", "randon", "--gen", "designer", "--scenes", "1")
     assert result.returncode == 2 and "did you mean 'random'" in result.stderr
     assert result.stderr.count("\n") == 1
+
+
+def test_an_action_outside_the_space_fails_the_scene(tmp_path):
+    (tmp_path / "wild_agent.py").write_text("class Agent:\n    def reset(self, env, seed):\n        pass\n"
+                                            "    def act(self, env):\n        return 10**6\n")
+    out = tmp_path / "run"
+    result = subprocess.run([sys.executable, "-m", "haisor_bench", "run", "--agent", "wild_agent:Agent", "--gen",
+                             "designer", "--room", "bedroom", "--scenes", "1", "--manip", "kinematic", "--no-images",
+                             "--out", str(out)], capture_output=True, text=True, env=_with_path(tmp_path), cwd=REPO)
+    assert result.returncode == 3, result.stderr
+    rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    failed = [r for r in rows if r["agent"] == "wild_agent:Agent"]
+    assert len(failed) == 1 and failed[0]["status"] == "failed" and failed[0]["stage"] == "episode"
+    assert failed[0]["error"] == "haisor_bench.errors.InputError: action 1000000 is not in the action space " \
+                                 "Discrete(100)"

@@ -251,3 +251,17 @@ def test_other_asset_library_is_honoured(tmp_path, fixtures):
         load_scene(path)
     assert load_scene(path, asset_ids={"92001"}).object("nightstand_0").asset == "92001"
     assert main(["validate", str(path), "--assets", str(fixtures / "partnet_mobility")]) == 0
+
+
+def test_validate_takes_folders(tmp_path, capsys):
+    (tmp_path / "rooms" / "more").mkdir(parents=True)
+    (tmp_path / "rooms" / "a.json").write_text(json.dumps(GOOD))
+    (tmp_path / "rooms" / "more" / "b.json").write_text(json.dumps(_with(obj_yaw=90.0)))
+    (tmp_path / "rooms" / "notes.txt").write_text("not a scene")
+    assert main(["validate", str(tmp_path / "rooms")]) == 2
+    out = capsys.readouterr()
+    assert out.out.strip() == f"{tmp_path / 'rooms' / 'a.json'}: ok (bedroom, 2 objects)"
+    assert out.err.strip().splitlines()[-1] == "1 of 2 files invalid"
+    (tmp_path / "empty").mkdir()
+    assert main(["validate", str(tmp_path / "empty")]) == 2
+    assert "a folder without .json files" in capsys.readouterr().err
