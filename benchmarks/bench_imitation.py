@@ -27,7 +27,9 @@ import time
 import numpy as np
 import torch
 
-from haisor_bench.agents.haisor import train
+from haisor_bench.agents.haisor import dqn
+from haisor_bench.agents.haisor.config import HaisorTrainConfig
+from haisor_bench.agents.haisor.train import HEURISTIC_DEMONSTRATION
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.losses import large_margin_loss
 from haisor_bench.agents.haisor.qnet import collate
@@ -44,7 +46,7 @@ SOURCES = ("atiss", "sync2gen", "perturbed:designer")
 POOL_SAMPLE = 3000
 
 
-def demonstrations(learner: train.DQNLearner, steps: int, rng: np.random.Generator) -> list:
+def demonstrations(learner: dqn.DQNLearner, steps: int, rng: np.random.Generator) -> list:
     """The demonstrator's transitions of ``steps`` environment steps on the learner's pool."""
     while learner.env_steps < steps:
         learner.start_epoch(0, rng)
@@ -71,9 +73,9 @@ def agreement(model, items: list, margin: float) -> tuple[float, float, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--pool", type=int, default=train.HaisorTrainConfig.pool_rooms, help="pool rooms per source")
+    ap.add_argument("--pool", type=int, default=HaisorTrainConfig.pool_rooms, help="pool rooms per source")
     ap.add_argument("--heldout", type=int, default=10, help="held-out rooms per source")
-    ap.add_argument("--demo-steps", type=int, default=train.HaisorTrainConfig.imitation_steps)
+    ap.add_argument("--demo-steps", type=int, default=HaisorTrainConfig.imitation_steps)
     ap.add_argument("--heldout-steps", type=int, default=3000)
     ap.add_argument("--updates", type=int, default=20_000)
     ap.add_argument("--every", type=int, default=2000)
@@ -91,13 +93,13 @@ def main() -> None:
     pool = [s for rooms in made for s in rooms[:args.pool]]
     heldout = [s for rooms in made for s in rooms[args.pool:]]
     print(f"{len(pool)} pool and {len(heldout)} held-out bedrooms in {time.perf_counter() - start:.0f} s")
-    demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(train.HEURISTIC_DEMONSTRATION)), "")
+    demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(HEURISTIC_DEMONSTRATION)), "")
     fields = {"imitation_steps": args.demo_steps + args.heldout_steps, "env_steps": args.demo_steps,
               "seed": args.seed, **parse_agent_args(args.set)}
-    cfg = dataclass_from_mapping(train.HaisorTrainConfig, fields, "--set")
+    cfg = dataclass_from_mapping(HaisorTrainConfig, fields, "--set")
 
-    def learner(rooms: list, val: list) -> train.DQNLearner:
-        return train.DQNLearner(rooms, val, cfg, QNetConfig(), EnvConfig(manip="kinematic"),
+    def learner(rooms: list, val: list) -> dqn.DQNLearner:
+        return dqn.DQNLearner(rooms, val, cfg, QNetConfig(), EnvConfig(manip="kinematic"),
                                 RewardConfig(), demonstrator, library, rationality)
 
     rng = np.random.default_rng(args.seed)

@@ -38,7 +38,9 @@ import numpy as np
 
 import torch
 
-from haisor_bench.agents.haisor import train
+from haisor_bench.agents.haisor import dqn, rollout
+from haisor_bench.agents.haisor.config import HaisorTrainConfig
+from haisor_bench.agents.haisor.train import HEURISTIC_DEMONSTRATION
 from haisor_bench.agents.haisor.agent import qnet_checkpoint
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import load_qnet
@@ -148,9 +150,9 @@ def collection_speed(configs: list[str], pool: list, library, rationality, epsil
     learners = {}
     for spec in configs:
         workers, envs = (int(v) for v in spec.split("x"))
-        cfg = train.HaisorTrainConfig(steps_per_round=steps, imitation_steps=0, epsilon_start=epsilon,
+        cfg = HaisorTrainConfig(steps_per_round=steps, imitation_steps=0, epsilon_start=epsilon,
                                       epsilon_end=epsilon, parallel_envs=envs)
-        made = train.DQNLearner(pool, pool[:1], cfg, QNetConfig(),
+        made = dqn.DQNLearner(pool, pool[:1], cfg, QNetConfig(),
                                 EnvConfig(manip="kinematic"), RewardConfig(), None, library, rationality,
                                 make_executor("local", workers))
         made.model.load_state_dict(shipped.state_dict())
@@ -171,7 +173,7 @@ def collection_speed(configs: list[str], pool: list, library, rationality, epsil
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3, help="rounds: the first imitates, the rest act ε-greedily")
-    ap.add_argument("--steps-per-round", type=int, default=train.HaisorTrainConfig.steps_per_round)
+    ap.add_argument("--steps-per-round", type=int, default=HaisorTrainConfig.steps_per_round)
     ap.add_argument("--pool", type=int, default=20, help="rooms per source (ATISS, Sync2Gen, perturbed designer)")
     ap.add_argument("--curves", nargs="*", default=[], metavar="NAME=CSV,CSV",
                     help="learning curves of training histories, a group of seeds each")
@@ -200,31 +202,31 @@ def main() -> None:
               f"a process, fastest of {args.passes} passes:")
         collection_speed(args.collection, pool, library, rationality, args.epsilon, steps, args.passes)
         return
-    cfg = train.HaisorTrainConfig(env_steps=steps * args.rounds, steps_per_round=steps, imitation_steps=steps,
-                                  epsilon_steps=train.HaisorTrainConfig.epsilon_steps, val_every=args.rounds,
+    cfg = HaisorTrainConfig(env_steps=steps * args.rounds, steps_per_round=steps, imitation_steps=steps,
+                                  epsilon_steps=HaisorTrainConfig.epsilon_steps, val_every=args.rounds,
                                   threads=1)
     shipped, _ = load_qnet(qnet_checkpoint("haisor", "bedroom"))
     net_cfg = QNetConfig()
-    demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(train.HEURISTIC_DEMONSTRATION)), "")
+    demonstrator = make_agent(load_agent("heuristic"), parse_agent_args(list(HEURISTIC_DEMONSTRATION)), "")
 
     def learner():
-        made = train.DQNLearner(pool, val, cfg, net_cfg, EnvConfig(manip="kinematic"), RewardConfig(), demonstrator,
+        made = dqn.DQNLearner(pool, val, cfg, net_cfg, EnvConfig(manip="kinematic"), RewardConfig(), demonstrator,
                                 library, rationality)
         made.model.load_state_dict(shipped.state_dict())
         return made
 
     env = scene_opt.SceneOptEnv
-    targets = [(train.DQNLearner, "start_epoch", "collection, other"),
-               (train.DQNLearner, "_actions", "network's actions"),
+    targets = [(dqn.DQNLearner, "start_epoch", "collection, other"),
+               (dqn.DQNLearner, "_actions", "network's actions"),
                (type(demonstrator), "act", "demonstrator's actions"),
                (env, "step", "environment step"),
                (env, "reset", "episode reset"),
                (env, "observation", "scene graph"),
-               (train, "observation_data", "observation to tensors"),
+               (rollout, "observation_data", "observation to tensors"),
                (scene_opt, "manipulation_trials", "final reward: kinematic proxy"),
                (Rationality, "__call__", "final reward: regressor A"),
-               (train.DQNLearner, "training_step", "updates: batch and forward"),
-               (train.DQNLearner, "validate", "validation")]
+               (dqn.DQNLearner, "training_step", "updates: batch and forward"),
+               (dqn.DQNLearner, "validate", "validation")]
     with Clock().installed(targets) as clock:
         start = time.perf_counter()
         result = fit_configs(learner, net_cfg, cfg, progress=False)

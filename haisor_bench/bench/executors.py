@@ -5,10 +5,8 @@ An executor maps ``fn(state, job)`` over jobs. ``state`` is what a worker builds
 keeps for all its jobs. ``setup``, ``fn`` and their arguments must be importable
 module-level objects (they travel to other processes by reference).
 
-For work that must return to the same worker (environments that step in lockstep, as a
-vectorized environment's), ``actors(n, setup, setup_arg)`` gives ``n`` addressed workers:
-``group.call(fn, args)`` runs ``fn(state_i, args[i])`` on every worker ``i`` at once and
-returns the results in worker order.
+For work that must return to the same worker, ``actors(n, setup, setup_arg)`` gives ``n``
+addressed workers (``haisor_bench.actors``).
 
 - ``serial``: in this process, in order.
 - ``process``: ``workers`` fresh interpreters on this machine (spawned: no state or threads
@@ -26,26 +24,12 @@ from __future__ import annotations
 import multiprocessing
 import pickle
 import socket
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from typing import Any, Protocol
 
+from haisor_bench.actors import ActorGroup, Job, LocalActors, Setup
 from haisor_bench.errors import InputError
 from haisor_bench.registry import Registry
-
-Setup = Callable[[Any], Any]
-Job = Callable[[Any, Any], Any]
-
-
-class ActorGroup(Protocol):
-    size: int
-
-    def call(self, fn: Job, args: list) -> list:
-        """``fn(state_i, args[i])`` on every worker ``i``, all at once; results in worker order."""
-        ...
-
-    def close(self) -> None:
-        ...
-
 
 class Executor(Protocol):
     workers: int
@@ -59,20 +43,6 @@ class Executor(Protocol):
     def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
         """``n`` long-lived workers, each with its own ``setup(setup_arg)``."""
         ...
-
-
-class _LocalActors:
-    """Actors as objects of this process (the serial executor's)."""
-
-    def __init__(self, n: int, setup: Setup, setup_arg: Any):
-        self.states = [setup(setup_arg) for _ in range(n)]
-        self.size = n
-
-    def call(self, fn: Job, args: list) -> list:
-        return [fn(state, arg) for state, arg in zip(self.states, args)]
-
-    def close(self) -> None:
-        self.states = []
 
 
 class SerialExecutor:
@@ -90,7 +60,7 @@ class SerialExecutor:
             yield fn(state, job)
 
     def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
-        return _LocalActors(n, setup, setup_arg)
+        return LocalActors(n, setup, setup_arg)
 
 
 _STATE: dict[str, Any] = {}  # the worker state of a process executor's worker process

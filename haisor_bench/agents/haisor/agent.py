@@ -110,6 +110,9 @@ class HaisorAgent:
     def reset(self, env, seed: int) -> None:
         self.rng = np.random.default_rng(seed)
         self.q = self._network(env.room)
+        if self.q is not None and self.q.net.max_objects != env.config.max_objects:
+            raise InputError(f"{self._checkpoint_path(env.room)} acts on rooms of up to {self.q.net.max_objects} "
+                             f"objects, the task on {env.config.max_objects} (EnvConfig.max_objects)")
         self.memo = StateMemo()  # the states this episode's searches evaluate, shared by its steps
 
     def act(self, env) -> int:

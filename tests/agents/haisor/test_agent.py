@@ -84,3 +84,13 @@ def test_search_settings_out_of_range_are_refused_with_their_ranges():
         with pytest.raises(InputError, match="widening in \\[0, 1\\]"):
             HaisorAgent(**bad)
     assert HaisorAgent(widening=0.5).search.widening == 0.5 and HaisorAgent().search.widening == 1.0
+
+
+def test_a_network_for_another_action_space_says_so():
+    from haisor_bench.env import EnvConfig
+
+    env = SceneOptEnv(scene=SCENE, config=EnvConfig(max_objects=30), manip="kinematic", steps=12,
+                      rationality=lambda layout, room: 0.5)
+    env.reset(seed=0)
+    with pytest.raises(InputError, match="up to 24 objects, the task on 30"):
+        HaisorAgent().reset(env, 0)

@@ -11,7 +11,8 @@ import torch
 from baselines.heuristic import HeuristicAgent
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import load_qnet, observation_data
-from haisor_bench.agents.haisor.train import DQNLearner, HaisorTrainConfig
+from haisor_bench.agents.haisor.config import HaisorTrainConfig
+from haisor_bench.agents.haisor.dqn import DQNLearner
 from haisor_bench.bench import make_executor
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.training import fit_configs

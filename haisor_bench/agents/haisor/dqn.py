@@ -1,0 +1,240 @@
+"""The HAISOR Q-network's training (paper §6.2): a dueling double DQN with prioritized replay
+and imitation of a demonstrator, as a ``Learner`` of the shared training loop.
+
+Every round of the loop (an "epoch"):
+
+1. **Collection** (``start_epoch``). ``parallel_envs`` environments step together on random
+   rooms of the training pool, the final reward with the kinematic proxy. For the first
+   ``imitation_steps`` steps the demonstrator acts and its transitions are demonstrations;
+   then the network acts ε-greedily, ε falling linearly. A transition carries the discounted
+   rewards of its next ``n_step`` steps. Every episode a round starts ends in that round, so a
+   round's end is a clean state to save and resume from.
+2. **Updates** (``training_step``). Prioritized batches are fitted to the double-DQN target
+   (Eq. 11) by an importance-weighted Huber loss, plus the large-margin loss (Eq. 12) on
+   demonstrations; the target network is a hard copy every ``target_update`` updates.
+3. **Validation** (``validate``, every ``val_every`` rounds). The network acts greedily on
+   fixed rooms; the return and the four metrics go into the history, and the loop keeps the
+   weights of the best mean return.
+
+The learner draws every random number and takes every decision of the collection, so the
+training is the same on any number of rollout workers (``rollout``).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from haisor_bench.agents.episode import run_episode
+from haisor_bench.agents.haisor.config import HaisorTrainConfig, QNetConfig
+from haisor_bench.agents.haisor.losses import double_dqn_target, large_margin_loss, td_loss
+from haisor_bench.agents.haisor.qnet import QEvaluator, collate, make_qnet
+from haisor_bench.agents.haisor.replay import PrioritizedReplay
+from haisor_bench.agents.haisor.rollout import RolloutEnvs, RolloutSetup, reset_job, step_job
+from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
+from haisor_bench.metrics import compute_metrics
+from haisor_bench.training import Learner
+
+
+@dataclass
+class Transition:
+    state: object  # SceneGraphData
+    action: int
+    reward: float
+    """The n-step return: the rewards of the ``n_step`` steps from ``state``, discounted."""
+    next_state: object  # SceneGraphData (the state itself when done)
+    done: bool
+    demo: bool
+    discount: float
+    """γ^k for the k steps to ``next_state`` (Eq. 11's bootstrap factor)."""
+
+
+class DQNLearner(Learner):
+    """Args: the training pool and validation rooms, the training and network configs, the
+    environments' config and reward, the demonstrator (an agent), the asset library, the
+    reward's rationality regressors, and the executor whose actors hold the rollout workers
+    (None: all in this process)."""
+
+    monitor = "val_return"
+    maximize = True
+    title = "haisor: DQN"
+
+    def __init__(self, pool: list, val: list, cfg: HaisorTrainConfig, net_cfg: QNetConfig, env_config: EnvConfig,
+                 reward: RewardConfig, demonstrator, library, rationality, executor=None):
+        self.model = make_qnet(net_cfg, env_config.max_objects)
+        self.target = copy.deepcopy(self.model)
+        self.cfg, self.pool, self.val = cfg, pool, val
+        self.epochs = max(1, cfg.env_steps // cfg.steps_per_round)
+        self.steps_per_epoch, self.val_every = cfg.updates_per_round, cfg.val_every
+        self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
+        self.clip_grad_norm = cfg.clip_grad_norm
+        demonstrations = cfg.imitation_steps + cfg.parallel_envs if cfg.keep_demonstrations else 0
+        self.replay = PrioritizedReplay(cfg.replay_capacity + demonstrations, cfg.per_alpha)
+        self.template = SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
+                                    rationality=rationality)
+        self.rollout = RolloutSetup(cfg.parallel_envs, env_config, reward, demonstrator, pool[0],
+                                    str(library.directory), rationality)
+        self.executor, self.library, self.rationality = executor, library, rationality
+        self.envs: RolloutEnvs | None = None  # started at the first collection (again after a resume)
+        self.env_steps = self.updates = 0
+        self.returns: list[float] = []
+
+    def end(self) -> None:
+        if self.envs is not None:
+            self.envs.close()
+            self.envs = None
+
+    # -- 1. collection ----------------------------------------------------------------------
+    def epsilon(self) -> float:
+        cfg = self.cfg
+        progress = min(1.0, max(0, self.env_steps - cfg.imitation_steps) / max(1, cfg.epsilon_steps))
+        return cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * progress
+
+    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
+        """Collect a round of experience: episodes on random pool rooms, to their end."""
+        if self.envs is None:
+            self.envs = RolloutEnvs.start(self.rollout, self.executor, self.library, self.rationality)
+        envs = self.envs
+        target = self.env_steps + self.cfg.steps_per_round
+        state = envs.call(reset_job, {i: self._begin(rng) for i in range(envs.count)})
+        returns = dict.fromkeys(state, 0.0)
+        recent = {i: deque() for i in state}  # each environment's steps whose n-step return is not complete
+        live = list(state)
+        while live:
+            demo = self.env_steps < self.cfg.imitation_steps
+            results = envs.call(step_job, dict(zip(live, self._actions([state[i] for i in live], rng, demo))))
+            still, begins = [], {}
+            for i in live:
+                action, reward, done, nxt = results[i]
+                returns[i] += reward
+                nxt = state[i] if done else nxt
+                recent[i].append((state[i], action, reward, demo))
+                self._store(recent[i], nxt, done)
+                self.env_steps += 1
+                state[i] = nxt
+                if not done:
+                    still.append(i)
+                else:
+                    self.returns.append(returns[i])
+                    if self.env_steps < target:
+                        begins[i], returns[i] = self._begin(rng), 0.0
+                        still.append(i)
+            state.update(envs.call(reset_job, begins) if begins else {})
+            live = still
+        self.model.train()
+
+    def _begin(self, rng: np.random.Generator) -> tuple:
+        """An episode's start: a pool room, its seed and, while imitating, the demonstrator's."""
+        scene = self.pool[int(rng.integers(len(self.pool)))]
+        seed = int(rng.integers(2**31))
+        demo_seed = int(rng.integers(2**31)) if self.env_steps < self.cfg.imitation_steps else None
+        return scene, seed, demo_seed
+
+    def _actions(self, states: list, rng: np.random.Generator, demo: bool) -> list[int | None]:
+        """The network's ε-greedy actions; ``None`` each (the demonstrator's) while imitating."""
+        if demo:
+            return [None] * len(states)
+        self.model.eval()
+        with torch.inference_mode():
+            q = self.model(collate(states)).numpy()
+        out = []
+        for data, values in zip(states, q):
+            if rng.random() < self.epsilon():
+                legal = np.flatnonzero(data.mask[0].numpy())
+                if not self.cfg.explore_stop:
+                    moves = legal[legal < self.template.per_object * data.x_obj.size(0)]
+                    legal = moves if len(moves) else legal
+                out.append(int(rng.choice(legal)))
+            else:
+                out.append(int(np.argmax(values)))
+        return out
+
+    def _store(self, recent: deque, nxt, done: bool) -> None:
+        """Store the transitions of ``recent`` (an environment's latest steps, oldest first)
+        whose n-step return is complete: the oldest once it has ``n_step`` steps, all of them
+        when the episode has ended (each then its own state as the next)."""
+        cfg = self.cfg
+        while recent and (done or len(recent) == cfg.n_step):
+            s, action, ret, demo = recent[0]
+            discount = cfg.gamma
+            for _, _, reward, _ in list(recent)[1:]:
+                ret += discount * reward
+                discount *= cfg.gamma
+            self.replay.add(Transition(s, action, ret, s if done else nxt, done, demo, discount),
+                            keep=demo and cfg.keep_demonstrations)
+            recent.popleft()
+
+    # -- 2. updates (Eq. 11, Eq. 12) ----------------------------------------------------------
+    def training_step(self, epoch: int, step: int, rng: np.random.Generator):
+        cfg = self.cfg
+        progress = min(1.0, self.env_steps / max(1, cfg.env_steps))
+        beta = cfg.per_beta_start + (cfg.per_beta_end - cfg.per_beta_start) * progress
+        sample = self.replay.sample(cfg.batch_size, beta, rng)
+        items = sample.items
+        reward = torch.tensor([t.reward for t in items], dtype=torch.float32)
+        done = torch.tensor([t.done for t in items])
+        discount = torch.tensor([t.discount for t in items], dtype=torch.float32)
+        action = torch.tensor([t.action for t in items])
+        demo = torch.tensor([t.demo for t in items], dtype=torch.float32)
+        q = self.model(collate([t.state for t in items]))
+        q_taken = q.gather(1, action[:, None]).squeeze(1)
+        with torch.no_grad():
+            nxt = collate([t.next_state for t in items])
+            target = double_dqn_target(reward, done, self.model(nxt), self.target(nxt), discount)
+        loss_td = td_loss(q_taken, target, torch.from_numpy(sample.weights).float())
+        loss_margin = (demo * large_margin_loss(q, action, cfg.margin)).sum() / demo.sum().clamp(min=1.0)
+        self.replay.update_priorities(sample.indices, (target - q_taken).detach().numpy())
+        self.updates += 1
+        if self.updates % cfg.target_update == 0:
+            self.target.load_state_dict(self.model.state_dict())
+        loss = loss_td + cfg.margin_weight * loss_margin
+        return loss, {"td_loss": loss_td.item(), "margin_loss": loss_margin.item()}
+
+    # -- 3. validation ----------------------------------------------------------------------
+    def validate(self, epoch: int) -> dict[str, float]:
+        greedy = _Greedy(QEvaluator(self.model))
+        rows = []
+        for k, scene in enumerate(self.val):
+            t = self.template
+            env = SceneOptEnv(scene=scene, library=t.library, config=t.config, reward=t.reward_config,
+                              rationality=t.rationality)
+            episode = run_episode(env, greedy, seed=k)
+            metrics = compute_metrics(env.scene, manip="kinematic", library=self.library)
+            rows.append((episode.total_return, metrics["collision"], metrics["free_space"],
+                         metrics["movable_manipulation"], metrics["accuracy"], episode.moves))
+        self.model.train()
+        ret, col, fs, manip, acc, moves = zip(*rows)
+        recent = self.returns[-100:]
+        return {"train_return": float(np.mean(recent)) if recent else float("nan"),
+                "val_return": float(np.mean(ret)), "val_collision": float(np.mean(col)),
+                "val_free_space": float(np.mean(fs)),
+                "val_manipulation": float(np.mean([m for m in manip if m is not None] or [np.nan])),
+                "val_accuracy": float(np.mean(acc)), "val_moves": float(np.mean(moves)),
+                "epsilon": self.epsilon(), "env_steps": float(self.env_steps)}
+
+    # -- resuming ---------------------------------------------------------------------------
+    def extra_state(self) -> dict:
+        return {"target": self.target.state_dict(), "replay": self.replay, "env_steps": self.env_steps,
+                "updates": self.updates, "returns": self.returns}
+
+    def load_extra_state(self, state: dict) -> None:
+        self.target.load_state_dict(state["target"])
+        self.replay, self.env_steps, self.updates = state["replay"], state["env_steps"], state["updates"]
+        self.returns = state["returns"]
+
+
+class _Greedy:
+    """Acts on the network's best Q-value (validation)."""
+
+    def __init__(self, q: QEvaluator):
+        self.q = q
+
+    def reset(self, env, seed: int) -> None:
+        pass
+
+    def act(self, env) -> int:
+        return int(np.argmax(self.q([env])[0]))
