@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import make_executor
-from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, print_json
+from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_source_list, print_json
 from haisor_bench.errors import InputError
-from haisor_bench.generators import GENERATORS, make_source
+from haisor_bench.generators import make_source
 from haisor_bench.generators.batch import make_scenes
 from haisor_bench.generators.learned import LearnedGenerator, training_rooms
 from haisor_bench.generators.stats import compare
@@ -27,7 +27,8 @@ ROWS = [("objects per room", "objects_per_room", "{:.1f}"), ("distinct rooms", "
 
 def configure(parser) -> None:
     parser.add_argument("--gen", required=True, metavar="NAME",
-                        help=f"scene source to measure: {', '.join(GENERATORS)}")
+                        help="scene source to measure, listed below")
+    add_source_list(parser)
     parser.add_argument("--ref", default="designer", metavar="NAME", help="reference source (default: designer)")
     parser.add_argument("--room", required=True, choices=ROOM_TYPES, help="room type of the rooms compared")
     parser.add_argument("--scenes", "-n", type=int, default=40, metavar="N",

@@ -26,10 +26,11 @@ from torch.nn import functional as F
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators.learned import (
     ATTRIBUTES, FLOOR_RES, FloorEncoder, FloorEncoding, FourierFeatures, LearnedGenerator,
-    LearnedGeneratorTrainer, MixtureOfLogistics, RoomArrays, register_learned, save_generator, transformed,
+    LearnedGeneratorTrainer, MixtureOfLogistics, RoomArrays, register_learned, save_generator, small_variant,
+    transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
-from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
+from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs
 
 N_CATEGORIES = len(CATEGORIES)
 END = N_CATEGORIES  # the category index that ends a room
@@ -170,13 +171,7 @@ def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.ra
     return categories, boxes
 
 
-class AtissSmallGenerator(AtissGenerator):
-    """``--gen atiss-small``: the first shipped ATISS networks (``ATISS_SMALL``), which the
-    reports published before the fidelity networks were made from."""
-
-    name = "atiss-small"
-
-
+AtissSmallGenerator = small_variant(AtissGenerator)
 register_learned(AtissGenerator, "ATISS-style autoregressive transformer trained on designer rooms")
 register_learned(AtissSmallGenerator, "the first, small ATISS-style networks (d_model 128, a CNN over a 32² floor)")
 
@@ -283,21 +278,7 @@ ATISS_SMALL_TRAINING = AtissTrainConfig(epochs=400, batch_size=128, learning_rat
                                         val_fraction=0.05, val_every=10)
 
 
-@register_trainer("atiss")
-class AtissTrainer(LearnedGeneratorTrainer):
-    description = "the ATISS-style autoregressive transformer (--gen atiss)"
-    examples = ("train atiss --room bedroom", "train atiss --room livingroom --out assets/checkpoints")
-    generator = AtissGenerator
-    network = AtissConfig()
-    train_config = AtissTrainConfig()
-    train = staticmethod(train_atiss)
-    save = staticmethod(save_atiss)
-
-
-@register_trainer("atiss-small")
-class AtissSmallTrainer(AtissTrainer):
-    description = "the first, small ATISS-style networks (--gen atiss-small)"
-    examples = ("train atiss-small --room bedroom",)
-    generator = AtissSmallGenerator
-    network = ATISS_SMALL
-    train_config = ATISS_SMALL_TRAINING
+AtissTrainer, AtissSmallTrainer = LearnedGeneratorTrainer.family(train_atiss, save_atiss, {
+    "atiss": ("the ATISS-style autoregressive transformer", AtissGenerator, AtissConfig(), AtissTrainConfig()),
+    "atiss-small": ("the first, small ATISS-style networks", AtissSmallGenerator, ATISS_SMALL, ATISS_SMALL_TRAINING),
+})

@@ -36,7 +36,9 @@ from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_po
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
 from haisor_bench.scene.model import Object, Room, Scene
-from haisor_bench.training import HELD_OUT_SEED, FitResult, TrainContext, Trainer, TrainFiles, refuse_held_out
+from haisor_bench.training import (
+    HELD_OUT_SEED, FitResult, TrainContext, Trainer, TrainFiles, refuse_held_out, register_trainer,
+)
 from haisor_bench.training.data import SPLITS, DataSettings, TrainingData
 from haisor_bench.typed import dataclass_from_mapping, parse_pairs
 
@@ -387,6 +389,15 @@ class LearnedGenerator:
         return furnish(scene_id, room_type, floor, objects, self.retriever, rng)
 
 
+def small_variant(cls: type[LearnedGenerator]) -> type[LearnedGenerator]:
+    """``--gen NAME-small``: the first shipped networks of ``cls``'s family, smaller, which the
+    reports published before the fidelity networks were made from."""
+    name = f"{cls.name}-small"
+    doc = f"``--gen {name}``: the first, smaller shipped networks of ``--gen {cls.name}``'s family."
+    return type(f"{cls.__name__.removesuffix('Generator')}SmallGenerator", (cls,),
+                {"name": name, "__module__": cls.__module__, "__doc__": doc})
+
+
 def register_learned(cls: type[LearnedGenerator], description: str) -> type[LearnedGenerator]:
     """``--gen NAME`` (the shipped checkpoints), ``--gen NAME:CHECKPOINT`` (a file or a
     folder) and ``--gen NAME:CHECKPOINT@SPLIT`` (the floor plans of another split of the
@@ -424,6 +435,21 @@ class LearnedGeneratorTrainer(Trainer):
     measure_every=])`` on the shared loop."""
     save: ClassVar[Callable[[nn.Module, str, Path], None]]
     """``save(network, room type, path)``: the checkpoint."""
+
+    @classmethod
+    def family(cls, train: Callable, save: Callable, sizes: dict[str, tuple]) -> list[type]:
+        """The registered trainers of one network family, ``train NAME`` for each of ``sizes``:
+        ``{name: (what it is, generator class, network config, training config)}``."""
+        made = []
+        for size, (what, generator, network, train_config) in sizes.items():
+            attributes = {"description": f"{what} (--gen {size})", "generator": generator, "network": network,
+                          "train_config": train_config, "train": staticmethod(train), "save": staticmethod(save),
+                          "examples": (f"train {size} --room bedroom",
+                                       f"train {size} --room livingroom --out assets/checkpoints"),
+                          "__module__": generator.__module__, "__doc__": f"Train {what}."}
+            name = f"{generator.__name__.removesuffix('Generator')}Trainer"
+            made.append(register_trainer(size)(type(name, (cls,), attributes)))
+        return made
 
     def add_arguments(self, parser) -> None:
         parser.description = f"Train {self.description} of one room type on the rooms of --data (designer by default)."

@@ -32,10 +32,10 @@ from torch.nn import functional as F
 from haisor_bench.errors import InputError
 from haisor_bench.generators.learned import (
     FloorEncoder, FloorEncoding, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, register_learned,
-    save_generator, transformed,
+    save_generator, small_variant, transformed,
 )
 from haisor_bench.scene.categories import CATEGORIES
-from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs, register_trainer
+from haisor_bench.training import FitResult, Learner, TrainFiles, cosine_with_ramp, fit_configs
 
 SLOT_FEATURES = 8  # exists, x, z, w, h, d, cos yaw, sin yaw
 
@@ -295,13 +295,7 @@ def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.r
     return net.layout.devectorize(out)
 
 
-class Sync2GenSmallGenerator(Sync2GenGenerator):
-    """``--gen sync2gen-small``: the first shipped Sync2Gen networks (``SYNC2GEN_SMALL``),
-    which the reports published before the fidelity networks were made from."""
-
-    name = "sync2gen-small"
-
-
+Sync2GenSmallGenerator = small_variant(Sync2GenGenerator)
 register_learned(Sync2GenGenerator, "Sync2Gen-style VAE over fixed object slots trained on designer rooms")
 register_learned(Sync2GenSmallGenerator, "the first, small Sync2Gen-style VAEs (a CNN over a 32² floor)")
 
@@ -413,21 +407,8 @@ SYNC2GEN_SMALL_TRAINING = Sync2GenTrainConfig(epochs=300, batch_size=128, learni
                                               kl_warmup=0.3, val_every=10)
 
 
-@register_trainer("sync2gen")
-class Sync2GenTrainer(LearnedGeneratorTrainer):
-    description = "the Sync2Gen-style slot VAE (--gen sync2gen)"
-    examples = ("train sync2gen --room bedroom", "train sync2gen --room livingroom --out assets/checkpoints")
-    generator = Sync2GenGenerator
-    network = Sync2GenConfig()
-    train_config = Sync2GenTrainConfig()
-    train = staticmethod(train_sync2gen)
-    save = staticmethod(save_sync2gen)
-
-
-@register_trainer("sync2gen-small")
-class Sync2GenSmallTrainer(Sync2GenTrainer):
-    description = "the first, small Sync2Gen-style VAEs (--gen sync2gen-small)"
-    examples = ("train sync2gen-small --room bedroom",)
-    generator = Sync2GenSmallGenerator
-    network = SYNC2GEN_SMALL
-    train_config = SYNC2GEN_SMALL_TRAINING
+Sync2GenTrainer, Sync2GenSmallTrainer = LearnedGeneratorTrainer.family(train_sync2gen, save_sync2gen, {
+    "sync2gen": ("the Sync2Gen-style slot VAE", Sync2GenGenerator, Sync2GenConfig(), Sync2GenTrainConfig()),
+    "sync2gen-small": ("the first, small Sync2Gen-style VAEs", Sync2GenSmallGenerator, SYNC2GEN_SMALL,
+                       SYNC2GEN_SMALL_TRAINING),
+})
