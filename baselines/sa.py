@@ -55,8 +55,8 @@ class SimulatedAnnealingAgent(PlannedAgent):
         and walked through until the first rejection. Otherwise they are drawn from the one
         current state, independent until one is accepted, and the first accepted one is
         taken. Proposals valued beyond that point are dropped as if never drawn. A batch
-        holds about the proposals one rejection (or one acceptance) takes, as recently
-        measured."""
+        holds about the proposals one rejection (or one acceptance) takes, by the running
+        acceptance rate."""
         state = env.search_copy()
         budget = state.config.steps - state.steps
         energy = -final_rewards([state])[0]

@@ -40,11 +40,8 @@ class Sync2GenOptAgent(TargetLayoutAgent):
     follow.
 
     Args:
-        prior_weight: w_p, the prior's share against the added terms. Tuned on rooms of seed
-            4242 (6 per generator and room type, kinematic manipulation) over w_p 0, 0.1, 0.3, 1
-            and w_f 0, 10: accuracy falls as w_p grows (ATISS bedrooms 38.6, 31.6, 23.2, 20.8
-            at w_f 0); 0.1 is the best weight that keeps the prior, and w_f 10 ranks with
-            w_f 0 within the noise of 6 rooms, so the free-space term stays.
+        prior_weight: w_p, the prior's share against the added terms (how 0.1 and w_f = 10
+            were chosen: ``docs/results.md``, "The baselines' settings").
         collision_weight: w_c, per m² of overlap.
         wall_weight: w_w, per m² of squared distance outside the floor.
         free_space_weight: w_f, per m² of the narrow-gap term.

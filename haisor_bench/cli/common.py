@@ -42,7 +42,7 @@ def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
                              f"the cell centres (default: {env.free_space_sampling})")
 
 
-FILE_OPTIONS = {"format": "a file's format when its content is ambiguous (see `export --help` and the README)",
+FILE_OPTIONS = {"format": "a file's format when its content is ambiguous (see `export --help` and docs/importing.md)",
                 "floors": "where the rooms that a file only names are (ATISS's preprocessed rooms, import-3dfront's)",
                 "sizes": "JSON map of model id → {size, category}, for files that name models, not sizes",
                 "classes": "class names of index or one-hot labels (ATISS's dataset_stats.txt, or a JSON list)",

@@ -28,7 +28,7 @@ from haisor_bench.geometry.kernels import ellipse_hits_convex, ellipse_inside_po
 FreeSpaceSampling = Literal["random", "center"]
 FREE_SPACE_SAMPLING: tuple[str, ...] = get_args(FreeSpaceSampling)
 GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
-FREE_SPACE_DRAWS = 8  # random samplings averaged (one draw's standard deviation over √8: README, Free space)
+FREE_SPACE_DRAWS = 8  # random samplings averaged (one draw's standard deviation over √8: docs/metrics.md, Free space)
 HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
 HUMAN_DEPTH = 0.55  # m
 HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person

@@ -13,8 +13,28 @@ from haisor_bench.geometry.walls import wall_distances
 from haisor_bench.scene.categories import CATEGORIES
 from haisor_bench.spatial import rotate_xz
 
-PART_FEATURES = 11  # [p (3), e (3), o (4), f (1)]
-OBJECT_FEATURES = PART_FEATURES + len(CATEGORIES)  # ... + one-hot category (C)
+NODE_COLUMNS = {
+    "p_x": "box centre x (m, world frame; an object's box centre is at half its height)",
+    "p_y": "box centre y (m, up)",
+    "p_z": "box centre z (m)",
+    "e_x": "box extent along its own x (m, full width)",
+    "e_y": "box extent along its own y (m, full height)",
+    "e_z": "box extent along its own z (m, full depth)",
+    "o_w": "orientation quaternion w (a turn about +y: cos(yaw/2) for an object)",
+    "o_x": "orientation quaternion x",
+    "o_y": "orientation quaternion y (sin(yaw/2) for an object)",
+    "o_z": "orientation quaternion z",
+    "f": "an object: 1 if it has a movable part; a part: 1 if it is movable",
+}
+"""The columns [p, e, o, f] of every node of both graphs (§4.1), in order."""
+PART_FEATURES = len(NODE_COLUMNS)
+OBJECT_FEATURES = PART_FEATURES + len(CATEGORIES)  # ... then l, the one-hot category (C)
+
+
+def observation_columns() -> list[tuple[str, str, str]]:
+    """(column, the graphs that have it, meaning) of every node feature column, in order."""
+    rows = [(name, "objects, parts", meaning) for name, meaning in NODE_COLUMNS.items()]
+    return rows + [(f"l_{c}", "objects", f"1 if the object is a {c}") for c in CATEGORIES]
 
 
 @dataclass(frozen=True)
@@ -27,7 +47,8 @@ class SceneGraph:
             one-hot category.
         obj_edge_index: (2, E) both directions of every undirected edge.
         obj_edge_attr: (E, 3) p_source − p_target.
-        part_x: (M, 11) part nodes; a movable part appears as its three sampled states.
+        part_x: (M, 11) part nodes: a fixed part once, a movable part three times, at its
+            joint's lower limit, middle and upper limit (§4.2), so M ≥ the layout's parts.
         part_edge_index, part_edge_attr: as for objects.
         part_owner: (M,) the object each part node belongs to (Eq. 2, zero-based).
         wall: (N, 4) object–wall distances in +x, −x, +z, −z (§4.3).

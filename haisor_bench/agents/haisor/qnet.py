@@ -8,11 +8,8 @@ over the objects (Eq. 8) and four move advantages per object (Eq. 9), combined b
 a third head gives the value of stopping, the virtual stop object's four actions (§5.2).
 Illegal actions are −∞.
 
-Every hidden ReLU, of the graph layers and of the heads, follows a LayerNorm. Without it the
-first trainings' bedroom network ended with a dead advantage head: its hidden units were
-negative for every object, so every object's four advantages were the same numbers, the
-large-margin loss (Eq. 12) stayed at its margin c for the whole training and the greedy
-policy agreed with its demonstrator on 1% of states.
+Every hidden ReLU, of the graph layers and of the heads, follows a LayerNorm, which keeps
+the advantage head alive (``docs/haisor.md``).
 """
 
 from __future__ import annotations
