@@ -15,6 +15,10 @@ action-space extensions of §7.5); and ``checkpoints(self, rooms) -> list[Path]`
 it loads for those room types, whose SHA-256 the run's ``config.json`` records beside the
 regressors'; and ``report_note``, a sentence a reader of its results should know (how it
 differs from the others), which the run records and reports print beside its name.
+
+An agent reads the env and looks ahead on copies of it (``clone``, ``simulate``, ``replace``,
+``search_copy``: the env's search interface, ``docs/agent-api.md``); it never writes an
+attribute of an env.
 """
 
 from __future__ import annotations

@@ -1,3 +1,4 @@
-"""The HAISOR agent (paper §6): a dueling double DQN on the two-layer scene graph
-(``qnet``), trained with prioritized replay (``replay``) and imitation of the heuristic,
-acting by Monte Carlo Tree Search over its Q-values."""
+"""The HAISOR agent (paper §6): a dueling double DQN on the two-layer scene graph, acting by
+Monte Carlo Tree Search over its Q-values. ``config`` holds its constants, ``qnet`` the
+network, ``dqn`` the training algorithm (with ``replay``, ``losses`` and the ``rollout``
+workers), ``mcts`` the search, ``agent`` the agents, ``train`` the ``train haisor`` recipe."""

@@ -94,3 +94,16 @@ def test_a_network_for_another_action_space_says_so():
     env.reset(seed=0)
     with pytest.raises(InputError, match="up to 24 objects, the task on 30"):
         HaisorAgent().reset(env, 0)
+
+
+@pytest.mark.parametrize("room, actions", [("bedroom", [19, 19, 19, 19, 19, 19, 19, 14]),
+                                           ("livingroom", [30, 13, 13, 13, 13, 13, 39, 45])])
+def test_the_shipped_networks_take_their_actions(room, actions):
+    """The shipped Q-networks, acting greedily on the first ATISS room of seed 0, take the
+    actions recorded for them (a change of the network's code or of its inputs shows here)."""
+    from haisor_bench.generators import make_source
+
+    env = SceneOptEnv(scene=make_source("atiss").scene(room, 0, 0), manip="none", steps=8)
+    agent = load_agent("haisor-no-mcts")()
+    agent.setup((room,))
+    assert [s.action for s in run_episode(env, agent, seed=3).steps] == actions
