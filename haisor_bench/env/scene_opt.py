@@ -201,7 +201,7 @@ class SceneOptEnv(gym.Env):
             number = int(action)
         except (TypeError, ValueError):
             number = None
-        if number is None or number != action or not self.action_space.contains(number):
+        if number is None or number != action or not 0 <= number < self.action_space.n:
             raise InputError(f"action {action!r} is not in the action space Discrete({self.action_space.n})")
         return number
 

@@ -40,3 +40,13 @@ def test_the_first_two_atiss_bedrooms_give_the_published_rows(agent, tmp_path):
         assert row["scene_id"] == expected["scene_id"] and str(row["seed"]) == expected["seed"]
         differing = {k: (expected[k], row.get(k)) for k in COMPARED if k in expected and not same(expected[k], row.get(k))}
         assert differing == {}, (row["agent"], row["scene_index"])
+
+
+@pytest.mark.slow
+def test_the_readme_first_command_gives_the_published_table(tmp_path):
+    out = tmp_path / "run"
+    result = cli("run", "--agent", "haisor", "--gen", "atiss", "--no-images", "--out", out)
+    assert result.returncode == 0, result.stderr
+    table = lambda text: [line for line in text.splitlines() if line.startswith("| ")]  # noqa: E731
+    published = (REPO / "reports" / "haisor-atiss" / "report.md").read_text()
+    assert table((out / "report.md").read_text()) == table(published)
