@@ -71,8 +71,8 @@ def test_the_pages_have_commands():
 
 def test_the_readme_has_its_commands():
     commands = [" ".join(w[3:5]) for w in command_lines(REPO / "README.md")]
-    assert {"run --agent", "report runs/haisor-atiss-all-seed0", "optimize runs/quick/scenes/atiss-bedroom-0-00000.json",
-            "metrics optimized.json", "render optimized.json"} <= set(commands)
+    assert {"run --agent", "report runs/haisor-atiss-all-seed0", "metrics optimized.json", "render optimized.json",
+            "optimize runs/quick/scenes/atiss-bedroom-0-00000.json"} <= set(commands)
 
 
 @pytest.mark.parametrize("page", PAGES, ids=page_id)

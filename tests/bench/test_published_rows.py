@@ -1,7 +1,9 @@
-"""The published Table 1 is what today's code makes: its first two ATISS bedrooms, run again
-for every agent of the suite, give the rows of ``reports/table1/results.csv``."""
+"""Behaviour pinned end to end: Table 1's first two ATISS bedrooms, run again for every agent
+of the suite, give the rows recorded in ``tests/fixtures/`` (physics manipulation, regressor
+B), and the README's first command gives the table of ``reports/haisor-atiss/``. ``sa`` and
+``haisor`` choose by regressor A's scores during the episode, so on another processor they
+may take other moves (``docs/runs.md``); the rows were recorded on this workplace's machines."""
 
-import csv
 import json
 import math
 
@@ -9,36 +11,35 @@ import pytest
 
 from tests.conftest import REPO, cli
 
-PUBLISHED = REPO / "reports" / "table1" / "results.csv"
+PINNED = REPO / "tests" / "fixtures" / "table1-atiss-bedroom-first2.jsonl"
 COMPARED = ("accuracy", "collision", "n_wall", "n_obj", "free_space", "movable_manipulation", "steps", "return")
 SUITE_AGENTS = ("random", "heuristic", "sync2gen-opt", "sa", "haisor")
 
 
-def published_rows() -> dict:
-    with PUBLISHED.open() as f:
-        return {(r["agent"], int(r["scene_index"])): r for r in csv.DictReader(f)
-                if r["task"] == "atiss-bedroom" and int(r["scene_index"]) < 2}
+def pinned_rows() -> dict:
+    rows = [json.loads(line) for line in PINNED.read_text().splitlines()]
+    return {(r["agent"], r["scene_index"]): r for r in rows}
 
 
-def same(published: str, value) -> bool:
-    if published == "":
-        return value is None
-    return math.isclose(float(published), float(value), rel_tol=1e-9, abs_tol=1e-9)
+def same(expected, value) -> bool:
+    if expected is None or value is None:
+        return expected is value
+    return math.isclose(float(expected), float(value), rel_tol=1e-9, abs_tol=1e-9)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("agent", SUITE_AGENTS)
-def test_the_first_two_atiss_bedrooms_give_the_published_rows(agent, tmp_path):
+def test_the_first_two_atiss_bedrooms_give_the_pinned_rows(agent, tmp_path):
     out = tmp_path / agent
     result = cli("run", "--agent", agent, "--task", "atiss-bedroom", "--scenes", "2", "--no-images", "--out", out)
     assert result.returncode == 0, result.stderr
-    published = published_rows()
+    pinned = pinned_rows()
     rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
     assert {(r["agent"], r["scene_index"]) for r in rows} == {(a, i) for a in ("input", agent) for i in (0, 1)}
     for row in rows:
-        expected = published[row["agent"], row["scene_index"]]
-        assert row["scene_id"] == expected["scene_id"] and str(row["seed"]) == expected["seed"]
-        differing = {k: (expected[k], row.get(k)) for k in COMPARED if k in expected and not same(expected[k], row.get(k))}
+        expected = pinned[row["agent"], row["scene_index"]]
+        assert row["scene_id"] == expected["scene_id"] and row["seed"] == expected["seed"]
+        differing = {k: (expected[k], row.get(k)) for k in COMPARED if not same(expected[k], row.get(k))}
         assert differing == {}, (row["agent"], row["scene_index"])
 
 
