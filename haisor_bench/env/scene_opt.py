@@ -273,7 +273,7 @@ class SceneOptEnv(gym.Env):
 
     def search_copy(self) -> SceneOptEnv:
         """A clone whose final reward uses the kinematic proxy instead of physics (a search
-        values thousands of states; a physics trial takes about a second)."""
+        values thousands of states; a physics trial takes 0.1–0.3 s a part)."""
         return self.replace(manip="kinematic" if self.config.manip != "none" else "none")
 
     def rationality_score(self) -> float:
