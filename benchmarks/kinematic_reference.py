@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE
-from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH
+from haisor_bench.geometry.body import ADULT
 from haisor_bench.geometry.kernels import box_overlap_volume, clip_area, ellipse_hits_convex, polygon_area
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
@@ -58,9 +58,9 @@ def reference_trial(layout: Layout, k: int, part: Part, samples: int = PATH_SAMP
         human[s] = root[0], root[1], facing + math.pi / 2  # the long axis runs across the facing
         handles[s] = (obj_rot @ (rot @ handle0 + t) + obj_pos)[[0, 2]]
     blocked = _first_blocked_reference(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
-                             HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
+                             ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
-                             WALL_TOLERANCE, HUMAN_HEIGHT)
+                             WALL_TOLERANCE, ADULT.height)
     if blocked > samples:
         return PartTrial(i, k, True, 1.0, "opened")
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")

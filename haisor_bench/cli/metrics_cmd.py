@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
+from haisor_bench.geometry import BODIES, body_named
 from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
 from haisor_bench.metrics import METRIC_SUITES, Rationality, compute_metrics, metric_suite
 from haisor_bench.metrics.others import SUITE_PARAMETERS
@@ -16,6 +17,9 @@ def configure(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_env_options(parser, steps=False)
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
+    parser.add_argument("--body", choices=list(BODIES), default="adult",
+                        help="whose free space: the paper's adult, a wheelchair user or a child (docs/metrics.md, "
+                             "Bodies; another body than the adult takes --manip none; default: %(default)s)")
     parser.add_argument("--suite", choices=list(METRIC_SUITES), default="haisor",
                         help="whose metrics: this suite's, or PhyScene's or SceneEval's scene metrics, "
                              "re-implemented (default: %(default)s)")
@@ -28,7 +32,8 @@ def run(args) -> int:
     scene = load_scene(args.scene, asset_ids=library.ids)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
                               library=library, accuracy=not args.no_accuracy,
-                              rationality=Rationality("B", args.checkpoints), suite=args.suite)
+                              rationality=Rationality("B", args.checkpoints), suite=args.suite,
+                              body=body_named(args.body))
     if args.json:
         print_json(metrics)
         return 0
@@ -43,7 +48,8 @@ def run(args) -> int:
     accuracy = metrics["accuracy"]
     print(f"{scene.id} ({scene.room_type}, {len(scene.objects)} objects)")
     print(f"  collision              {metrics['collision']:d}  (3 × {metrics['n_wall']} wall + {metrics['n_obj']} object)")
-    print(f"  free space             {metrics['free_space']:.3f}  ({metrics['free_area']:.2f} m² reachable)")
+    print(f"  free space             {metrics['free_space']:.3f}  ({metrics['free_area']:.2f} m² reachable, "
+          f"{args.body})")
     print(f"  movable manipulation   {'n/a' if manip is None else f'{manip:.3f}'}  "
           f"({metrics['n_movable']} movable parts, {args.manip})")
     print(f"  accuracy               {'n/a' if accuracy is None else f'{accuracy:.1f}'}")

@@ -1,10 +1,12 @@
 """Free space for human activity (paper §5.1, Fig. 5; DESIGN.md).
 
 The floor's bounding box is cut into 30 × 30 cells with one point each (uniform random,
-or the cell centre). A cell is valid when its point is inside the floor and the human
-footprint ellipse centred there, at yaw 0 or at yaw π/2, lies inside the floor and
-overlaps no part whose bottom is below 1.80 m. The largest 8-connected component of valid
-cells is ``A_free``; ``free_space = A_free / (A_floor − Σ_i A_i)``.
+or the cell centre). A cell is valid when its point is inside the floor and the body's
+footprint ellipse centred there (``geometry.body``; the paper's adult: 0.75 × 0.55 m), at
+yaw 0 or at yaw π/2, lies inside the floor and overlaps no part whose bottom is below the
+body's height (1.80 m). The largest 8-connected component of valid cells is ``A_free``;
+``free_space = A_free / (A_floor − Σ_i A_i)``. A body that needs room to turn (a
+wheelchair) counts only the components where its turning disc fits at some cell.
 
 Random sampling draws the points ``FREE_SPACE_DRAWS`` times and averages ``A_free`` over
 the draws: one draw's value moves with the points by as much as the effects the tables
@@ -23,15 +25,13 @@ from numba import njit
 from scipy import ndimage
 
 from haisor_bench.errors import InputError
+from haisor_bench.geometry.body import ADULT, Body
 from haisor_bench.geometry.kernels import ellipse_hits_convex, ellipse_inside_polygon
 
 FreeSpaceSampling = Literal["random", "center"]
 FREE_SPACE_SAMPLING: tuple[str, ...] = get_args(FreeSpaceSampling)
 GRID_CELLS = 30  # 30 × 30 = 900 cells (§5.1)
 FREE_SPACE_DRAWS = 8  # random samplings averaged (one draw's standard deviation over √8: docs/metrics.md, Free space)
-HUMAN_WIDTH = 0.75  # m, ellipse axis along x at yaw 0 (§5.1)
-HUMAN_DEPTH = 0.55  # m
-HUMAN_HEIGHT = 1.80  # m: parts whose bottom is higher do not block a person
 EIGHT_CONNECTED = np.ones((3, 3), dtype=int)  # ndimage.label's structure for 8-connectivity
 DRAW_BY_DRAW = np.stack([np.zeros((3, 3), int), EIGHT_CONNECTED, np.zeros((3, 3), int)])  # 8-connected within a draw
 
@@ -46,6 +46,8 @@ class Grid:
     dz: float
     points: np.ndarray  # (draws, cells, cells, 2): the sample point of cell (i along x, j along z)
     stand: np.ndarray  # (draws, 2, cells, cells): the ellipse at yaw 0 / π/2 fits inside the floor
+    body: Body = ADULT
+    turn: np.ndarray | None = None  # (draws, cells, cells): the body's turning disc fits inside the floor
 
     @property
     def cell_area(self) -> float:
@@ -63,10 +65,10 @@ def floor_seed(floor: np.ndarray) -> int:
 
 
 def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: int | None = None,
-              cells: int = GRID_CELLS, draws: int = FREE_SPACE_DRAWS) -> Grid:
-    """Grid over the floor's bounding box. Random sampling draws ``draws`` uniform points
-    per cell from ``np.random.default_rng(seed).random((draws, cells, cells, 2))``, the seed
-    by default the floor's (``floor_seed``); the cell centres are one draw."""
+              cells: int = GRID_CELLS, draws: int = FREE_SPACE_DRAWS, body: Body = ADULT) -> Grid:
+    """Grid over the floor's bounding box for ``body``. Random sampling draws ``draws``
+    uniform points per cell from ``np.random.default_rng(seed).random((draws, cells, cells,
+    2))``, the seed by default the floor's (``floor_seed``); the cell centres are one draw."""
     lo, hi = floor.min(axis=0), floor.max(axis=0)
     dx, dz = (hi - lo) / cells
     if sampling == "center":
@@ -77,9 +79,12 @@ def make_grid(floor: np.ndarray, sampling: FreeSpaceSampling = "random", seed: i
         raise InputError(f"unknown free-space sampling {sampling!r} (random or center)")
     i, j = np.meshgrid(np.arange(cells), np.arange(cells), indexing="ij")
     points = np.stack([lo[0] + (i + offsets[..., 0]) * dx, lo[1] + (j + offsets[..., 1]) * dz], axis=-1)
-    stand = _stand_mask(np.ascontiguousarray(points), np.ascontiguousarray(floor, dtype=float),
-                        HUMAN_WIDTH / 2, HUMAN_DEPTH / 2)
-    return Grid(float(lo[0]), float(lo[1]), float(dx), float(dz), points, stand)
+    points, floor = np.ascontiguousarray(points), np.ascontiguousarray(floor, dtype=float)
+    stand = _stand_mask(points, floor, body.width / 2, body.depth / 2)
+    turn = None
+    if body.turning_diameter is not None:
+        turn = _stand_mask(points, floor, body.turning_diameter / 2, body.turning_diameter / 2)[:, 0]
+    return Grid(float(lo[0]), float(lo[1]), float(dx), float(dz), points, stand, body, turn)
 
 
 @njit(cache=True)
@@ -140,6 +145,16 @@ def largest_components(valid: np.ndarray) -> np.ndarray:
         owner[labels] = np.arange(len(valid))[:, None, None]
         np.maximum.at(best, owner[1:], np.bincount(labels.ravel(), minlength=n + 1)[1:])
     return best
+
+
+def components_holding(valid: np.ndarray, anchors: np.ndarray) -> np.ndarray:
+    """The cells of ``valid`` (draws, cells, cells) whose 8-connected component holds a cell
+    of ``anchors``: where a body that needs room to turn can go and turn round."""
+    labels, n = ndimage.label(valid, structure=DRAW_BY_DRAW)
+    kept = np.zeros(n + 1, dtype=bool)
+    kept[labels[anchors & valid]] = True
+    kept[0] = False
+    return kept[labels]
 
 
 def free_space_ratio(free_area: float, floor_area: float, footprint_area: float) -> float:

@@ -40,7 +40,7 @@ import numpy as np
 from numba import njit
 
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE
-from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH
+from haisor_bench.geometry.body import ADULT
 from haisor_bench.geometry.kernels import (
     box_overlap_volume, clip_area, ellipse_hits_convex, ellipse_inside_polygon, point_in_polygon, polygon_area,
 )
@@ -177,8 +177,8 @@ def footprint_clear(layout: Layout, root: np.ndarray, facing: float, exclude: in
     """The person's footprint at ``root`` facing angle ``facing`` lies inside the floor and
     over no part lower than the person (``exclude``: a part index left out)."""
     return not _footprint_hits(float(root[0]), float(root[1]), facing + math.pi / 2,
-                               HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
-                               -1 if exclude is None else exclude, layout.floor, HUMAN_HEIGHT)
+                               ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
+                               -1 if exclude is None else exclude, layout.floor, ADULT.height)
 
 
 def body_plan(part: Part, obj_rot: np.ndarray, obj_pos: np.ndarray, root: np.ndarray,
@@ -322,7 +322,7 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
     carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
     # Every root the person takes (standing, grasping, carried along rigidly with the
     # handle) lies within STANCE_RADIUS of a handle sample; the footprint adds its corner.
-    margin = STANCE_RADIUS + math.hypot(HUMAN_WIDTH, HUMAN_DEPTH) / 2 + 1e-6
+    margin = STANCE_RADIUS + math.hypot(ADULT.width, ADULT.depth) / 2 + 1e-6
     xz = np.concatenate([corners.reshape(-1, 3)[:, [0, 2]], handles[:, [0, 2]]])
     lo = np.minimum(xz.min(axis=0), handles[:, [0, 2]].min(axis=0) - margin)
     hi = np.maximum(xz.max(axis=0), handles[:, [0, 2]].max(axis=0) + margin)
@@ -359,9 +359,9 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
         human[:] = rx, rz, facing + math.pi / 2
     handles = np.ascontiguousarray((path.handles + pos)[:, [0, 2]])
     blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
-                             HUMAN_WIDTH / 2, HUMAN_DEPTH / 2, layout.part_poly, layout.part_y,
+                             ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
-                             WALL_TOLERANCE, HUMAN_HEIGHT)
+                             WALL_TOLERANCE, ADULT.height)
     if blocked > samples:
         return PartTrial(i, k, True, 1.0, "opened")
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")

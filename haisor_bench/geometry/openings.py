@@ -23,7 +23,8 @@ from numba import njit
 from scipy import ndimage
 
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE
-from haisor_bench.geometry.freespace import EIGHT_CONNECTED, HUMAN_WIDTH, Grid
+from haisor_bench.geometry.body import ADULT
+from haisor_bench.geometry.freespace import EIGHT_CONNECTED, Grid
 from haisor_bench.geometry.kernels import box_overlap_volume
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import openable, part_world_frame, standing_pose
@@ -31,7 +32,7 @@ from haisor_bench.scene.model import Opening, Room, signed_area
 
 DOOR_MIN_DEPTH = 1.0  # m a door's clearance box reaches into the room at least (SceneEval)
 WINDOW_DEPTH = 0.5  # m a window's clearance box reaches into the room (SceneEval)
-ENTRY_DEPTH = HUMAN_WIDTH  # m in front of a door where a person entering stands
+ENTRY_DEPTH = ADULT.width  # m in front of a door where a person entering stands
 SWING_ARC_POINTS = 16  # vertices on the arc of a door's swing sector
 
 

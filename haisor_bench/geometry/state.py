@@ -9,9 +9,10 @@ import math
 import numpy as np
 
 from haisor_bench.geometry import collision as col
+from haisor_bench.geometry.body import ADULT, Body
 from haisor_bench.geometry.freespace import (
-    HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH, FreeSpaceSampling, Grid, free_space_ratio, largest_components, make_grid,
-    stamp_blocked, valid_cells,
+    FreeSpaceSampling, Grid, components_holding, free_space_ratio, largest_components, make_grid, stamp_blocked,
+    valid_cells,
 )
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.walls import wall_distances
@@ -27,7 +28,7 @@ class SceneGeometry:
 
     Args:
         layout: the scene's parts in the world frame (this object takes ownership).
-        grid: the free-space sampling grid of the floor.
+        grid: the free-space sampling grid of the floor, for its body.
     """
 
     def __init__(self, layout: Layout, grid: Grid):
@@ -38,6 +39,8 @@ class SceneGeometry:
         self.inter = np.zeros((n, n))
         self.outside = np.zeros(n)
         self._counts = np.zeros((grid.draws, 2) + grid.points.shape[1:3], dtype=np.int32)
+        # where the body's turning disc is blocked, for a body that needs room to turn
+        self._turn_counts = None if grid.turn is None else np.zeros_like(self._counts)
         self._update_rows(rows)
         self._stamped_poly = layout.part_poly.copy()  # the footprints ``counts`` holds
         self._stamp(rows, self._stamped_poly, +1)
@@ -47,11 +50,11 @@ class SceneGeometry:
 
     @classmethod
     def from_scene(cls, scene, parts_of, sampling: FreeSpaceSampling = "random",
-                   seed: int | None = None) -> SceneGeometry:
+                   seed: int | None = None, body: Body = ADULT) -> SceneGeometry:
         """The scene's geometry; the free-space points drawn from ``seed``, by default the
-        floor's (``freespace.floor_seed``)."""
+        floor's (``freespace.floor_seed``), free space measured for ``body``."""
         layout = Layout(scene, parts_of)
-        return cls(layout, make_grid(layout.floor, sampling, seed))
+        return cls(layout, make_grid(layout.floor, sampling, seed, body=body))
 
     def move(self, i: int, dx: float, dz: float) -> None:
         """Translate object ``i`` and refresh what its parts touch (the free-space grid
@@ -70,6 +73,7 @@ class SceneGeometry:
         new.inter = self.inter.copy()
         new.outside = self.outside.copy()
         new._counts = self._counts.copy()
+        new._turn_counts = None if self._turn_counts is None else self._turn_counts.copy()
         new._stamped_poly = self._stamped_poly.copy()
         new._unstamped = set(self._unstamped)
         new._walls = self._walls.copy()
@@ -130,8 +134,12 @@ class SceneGeometry:
 
     # -- free space ---------------------------------------------------------------------
     def valid_cells(self) -> np.ndarray:
-        """(draws, cells, cells): ``freespace.valid_cells``."""
-        return valid_cells(self.grid, self.counts)
+        """(draws, cells, cells): where the body can stand (``freespace.valid_cells``), and
+        for a body that needs room to turn, only in the regions where it can turn."""
+        valid = valid_cells(self.grid, self.counts)
+        if self._turn_counts is None:
+            return valid
+        return components_holding(valid, self.grid.turn & (self._turn_counts[:, 0] == 0))
 
     @property
     def free_area(self) -> float:
@@ -170,6 +178,10 @@ class SceneGeometry:
         self._unstamped.clear()
 
     def _stamp(self, rows: np.ndarray, polygons: np.ndarray, sign: int) -> None:
-        g = self.grid
-        stamp_blocked(self._counts, g.points, g.x0, g.z0, g.dx, g.dz, HUMAN_WIDTH / 2,
-                      HUMAN_DEPTH / 2, rows, polygons, self.layout.part_y, HUMAN_HEIGHT, sign)
+        g, body = self.grid, self.grid.body
+        stamp_blocked(self._counts, g.points, g.x0, g.z0, g.dx, g.dz, body.width / 2, body.depth / 2, rows,
+                      polygons, self.layout.part_y, body.height, sign)
+        if self._turn_counts is not None:
+            r = body.turning_diameter / 2
+            stamp_blocked(self._turn_counts, g.points, g.x0, g.z0, g.dx, g.dz, r, r, rows, polygons,
+                          self.layout.part_y, body.height, sign)

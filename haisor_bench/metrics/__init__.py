@@ -11,7 +11,7 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.errors import InputError
 from haisor_bench.geometry import (
-    FREE_SPACE_SAMPLING, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, kinematic_trials, openable,
+    ADULT, FREE_SPACE_SAMPLING, Body, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, kinematic_trials, openable,
 )
 from haisor_bench.geometry.freespace import free_space_ratio
 from haisor_bench.geometry.openings import reached_objects
@@ -125,7 +125,8 @@ def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = N
 def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_sampling: FreeSpaceSampling = "random",
                     library: AssetLibrary | None = None, accuracy: bool = True,
                     rationality: Rationality | None = None, physics: PhysicsConfig = PhysicsConfig(),
-                    trial: TrialConfig = TrialConfig(), suite: str | tuple[str, ...] = "haisor") -> dict[str, Any]:
+                    trial: TrialConfig = TrialConfig(), suite: str | tuple[str, ...] = "haisor",
+                    body: Body = ADULT) -> dict[str, Any]:
     """Every metric of one scene of a metric suite or of several.
 
     Args:
@@ -142,6 +143,8 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         physics, trial: the physical trial's settings (``manip="physics"``).
         suite: "haisor" (this suite's metrics, below), "physcene" or "sceneeval" (those
             benchmarks' scene metrics, ``metrics.others``), or a tuple of them.
+        body: whose free space (``geometry.body``: the paper's adult by default); the
+            manipulation trials are the adult's, so another body takes ``manip="none"``.
     Returns:
         One value per metric of ``METRICS`` (``n_wall``, ``n_obj``, ``collision`` =
         3·n_wall + n_obj, ``free_space``, ``free_area`` in m², ``movable_manipulation``,
@@ -156,8 +159,11 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
     registries = [metric_suite(name) for name in suites]
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
+    if body != ADULT and manip != "none":
+        raise InputError(f"manipulation is measured for the adult only so far: the {body.name} body takes manip "
+                         "'none' (--manip none)")
     library = library or AssetLibrary.bundled()
-    geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling)
+    geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, body=body)
     layout = geo.layout
     ours = "haisor" in suites
     trials = manipulation_trials(layout, manip, scene, library, physics, trial) if ours else []

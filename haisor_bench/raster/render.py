@@ -19,7 +19,7 @@ from matplotlib.patches import Ellipse, Patch, Polygon, Wedge  # noqa: E402
 import numpy as np  # noqa: E402
 
 from haisor_bench.geometry import Layout, handle_point, kinematic_trials, openable  # noqa: E402
-from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_WIDTH  # noqa: E402
+from haisor_bench.geometry.body import ADULT  # noqa: E402
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame  # noqa: E402
 from haisor_bench.geometry.openings import clearance_prism, opening_states  # noqa: E402
 from haisor_bench.scene.categories import CATEGORIES  # noqa: E402
@@ -254,7 +254,7 @@ def render_trace(scene: Scene, parts_of, part_index: int, trace: dict, p: float,
 def _footprint(ax, pose, color: str, ls: str) -> None:
     """The person's elliptic footprint at (x, z, facing): narrow along the facing."""
     x, z, facing = (float(v) for v in pose)
-    ax.add_patch(Ellipse((x, z), HUMAN_DEPTH, HUMAN_WIDTH, angle=math.degrees(facing), fill=False,
+    ax.add_patch(Ellipse((x, z), ADULT.depth, ADULT.width, angle=math.degrees(facing), fill=False,
                          edgecolor=color, lw=1.4, ls=ls, zorder=13))
     ax.arrow(x, z, 0.25 * math.cos(facing), 0.25 * math.sin(facing), color=color, width=0.01,
              head_width=0.06, zorder=13, length_includes_head=True)

@@ -26,7 +26,7 @@ import numpy as np
 import sapien
 
 from haisor_bench.assets.mesh import Mesh, frustum_mesh, write_obj
-from haisor_bench.geometry.freespace import HUMAN_DEPTH, HUMAN_HEIGHT, HUMAN_WIDTH
+from haisor_bench.geometry.body import ADULT
 from haisor_bench.sim.world import FURNITURE, HAND, HUMANOID, WALL
 from haisor_bench.spatial import quat_to_matrix
 
@@ -66,10 +66,10 @@ def _g1_urdf() -> Path:
 def _footprint_obj(path: str) -> None:
     """An elliptic prism, long axis across the body (SAPIEN y), from 5 cm above the floor
     (clear of the ground) to the person's height."""
-    prism = frustum_mesh((0.0, 0.0), 0.05, HUMAN_HEIGHT, 1.0, 1.0, axis="y", segments=24)
+    prism = frustum_mesh((0.0, 0.0), 0.05, ADULT.height, 1.0, 1.0, axis="y", segments=24)
     # frustum_mesh builds about y; here z is up and the ellipse spans x (depth) and y (width).
     x, height, z = prism.vertices.T
-    vertices = np.column_stack([x * HUMAN_DEPTH / 2, z * HUMAN_WIDTH / 2, height])
+    vertices = np.column_stack([x * ADULT.depth / 2, z * ADULT.width / 2, height])
     write_obj(Path(path), Mesh(vertices, prism.faces[:, ::-1]), "humanoid footprint")
 
 

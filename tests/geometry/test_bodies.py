@@ -1,0 +1,111 @@
+"""Free space for the three bodies on hand-made rooms: a gap narrower than the wheelchair's
+0.8 m passage splits the room for it and not for the adult, a corridor without room to turn
+is no free space for the wheelchair, a high shelf blocks the adult and not the child, and
+the adult's numbers are the paper's."""
+
+import json
+
+import numpy as np
+import pytest
+
+from haisor_bench.errors import InputError
+from haisor_bench.geometry import ADULT, BODIES, SceneGeometry, body_named
+from haisor_bench.metrics import compute_metrics
+from tests.conftest import make_scene
+
+ROOM = [(0.0, 0.0), (6.0, 0.0), (6.0, 4.0), (0.0, 4.0)]
+
+
+def barrier(gap: float):
+    """A 0.4 m thick barrier across the room at x = 3 with a ``gap`` in it, centred at z = 2."""
+    low, high = 2.0 - gap / 2, 2.0 + gap / 2
+    return make_scene(ROOM, [("cabinet", None, (3.0, low / 2), 0.0, (0.4, 1.0, low)),
+                             ("cabinet", None, (3.0, (4.0 + high) / 2), 0.0, (0.4, 1.0, 4.0 - high))])
+
+
+def geometry(scene, body, sampling="center"):
+    from haisor_bench.assets import AssetLibrary
+
+    return SceneGeometry.from_scene(scene, AssetLibrary.bundled().parts, sampling, 0, body=BODIES[body])
+
+
+def sides_connected(geo) -> bool:
+    """Whether the free region (largest component) has cells on both sides of the barrier."""
+    from scipy import ndimage
+
+    valid = geo.valid_cells()[0]
+    labels, _ = ndimage.label(valid, structure=np.ones((3, 3), int))
+    largest = np.argmax(np.bincount(labels.ravel())[1:]) + 1
+    xs = geo.grid.points[0, ..., 0][labels == largest]
+    return xs.min() < 2.5 and xs.max() > 3.5
+
+
+def test_a_gap_narrower_than_the_wheelchairs_passage_blocks_it_and_not_the_adult():
+    narrow = barrier(0.70)
+    adult, wheelchair, child = (geometry(narrow, b) for b in ("adult", "wheelchair", "child"))
+    assert sides_connected(adult) and sides_connected(child) and not sides_connected(wheelchair)
+    # The wheelchair keeps one side: at most half of what it has in the empty room.
+    assert wheelchair.free_area < 0.5 * geometry(make_scene(ROOM, []), "wheelchair").free_area
+    wide = geometry(barrier(1.00), "wheelchair")
+    assert sides_connected(wide) and wide.free_area > 1.8 * wheelchair.free_area
+
+
+def test_a_corridor_without_room_to_turn_is_no_free_space_for_the_wheelchair():
+    corridor = make_scene([(0.0, 0.0), (6.0, 0.0), (6.0, 0.9), (0.0, 0.9)], [])
+    assert geometry(corridor, "adult").free_space > 0.3
+    assert geometry(corridor, "wheelchair").free_space == 0.0
+    square = make_scene([(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0)], [])
+    assert geometry(square, "wheelchair").free_space > 0.2  # a 1.5 m circle fits in a 2 m room
+
+
+def test_an_empty_room_by_hand():
+    """6 × 4 m, the cell centres of 30 × 30 cells of 0.2 × 0.133 m: a cell counts where the
+    footprint centred there stays inside the floor. Adult: 0.375 × 0.275 m half-axes, 26 × 26
+    cells square on and 28 × 24 turned, 724 in all; wheelchair: a 0.4 m radius, 26 × 24 = 624,
+    and its 1.5 m circle fits; child: 0.225 × 0.165 m, 28 × 28 = 784."""
+    room = make_scene(ROOM, [])
+    cell = 24.0 / 900
+    for body, cells in (("adult", 724), ("wheelchair", 624), ("child", 784)):
+        assert geometry(room, body).free_area == pytest.approx(cells * cell), body
+
+
+def test_a_high_shelf_blocks_the_adult_and_not_the_child():
+    # A shelf across the room, its bottom 1.5 m above the floor: under the adult's 1.80 m, over the child's 1.25 m.
+    shelf = make_scene(ROOM, [("shelf", None, (3.0, 2.0), 0.0, (0.4, 0.3, 4.0), 1.5)])
+    assert not sides_connected(geometry(shelf, "adult")) and sides_connected(geometry(shelf, "child"))
+
+
+def test_the_adult_is_the_papers_ellipse_and_the_default():
+    assert (ADULT.width, ADULT.depth, ADULT.height, ADULT.turning_diameter) == (0.75, 0.55, 1.80, None)
+    scene = barrier(0.7)
+    from haisor_bench.assets import AssetLibrary
+
+    default = SceneGeometry.from_scene(scene, AssetLibrary.bundled().parts, "random")
+    assert default.free_area == SceneGeometry.from_scene(scene, AssetLibrary.bundled().parts, "random",
+                                                         body=ADULT).free_area
+    assert compute_metrics(scene, manip="none", accuracy=False)["free_space"] == default.free_space
+    moved = default.copy()
+    moved.move(0, 0.0, -0.3)
+    assert moved.free_area != default.free_area  # the body's stamps follow the moves
+
+
+def test_bodies_by_name_and_bad_names():
+    assert body_named("wheelchair").turning_diameter == 1.5
+    with pytest.raises(InputError, match="unknown body 'giant' \\(one of adult, wheelchair, child\\)"):
+        body_named("giant")
+    with pytest.raises(InputError, match="adult only so far"):
+        compute_metrics(barrier(0.7), manip="kinematic", accuracy=False, body=BODIES["child"])
+
+
+def test_metrics_for_a_body_on_the_command_line(tmp_path):
+    from haisor_bench.scene import save_scene
+    from tests.conftest import run_cli
+
+    path = tmp_path / "barrier.json"
+    save_scene(barrier(0.7), path)
+    ok = run_cli("metrics", path, "--body", "wheelchair", "--manip", "none", "--no-accuracy", "--json")
+    assert ok.returncode == 0, ok.stderr
+    assert 0 < json.loads(ok.stdout)["free_space"] < 0.5
+    for args, message in ((("--body", "wheelchair"), "adult only so far"), (("--body", "giant"), "invalid choice")):
+        bad = run_cli("metrics", path, "--no-accuracy", *args)
+        assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and message in bad.stderr
