@@ -59,6 +59,10 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
         raise InputError("the runs measure movable manipulation differently (" + "; ".join(
             f"{f}: {', '.join(runs[:2])}{' …' if len(runs) > 2 else ''}" for f, runs in by.items())
             + "): a table compares one fidelity, so report them apart")
+    bodies = sorted(set(df["body"]))
+    if len(bodies) > 1:
+        raise InputError(f"the runs measure free space for different bodies ({', '.join(bodies)}): a table "
+                         "compares one body, so report them apart")
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))

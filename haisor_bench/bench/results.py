@@ -56,8 +56,9 @@ def load_results(*paths) -> pd.DataFrame:
         raise InputError("no runs given")
     _name_by_settings(frames, settings)
     df = pd.concat(frames, ignore_index=True)
+    df["body"] = df["body"].fillna("adult") if "body" in df else "adult"  # runs made before bodies were the adult's
     agents = df[df["agent"] != "input"]
-    twice = agents[agents.duplicated(KEYS + ["manip", "agent"], keep=False)]
+    twice = agents[agents.duplicated(KEYS + ["manip", "body", "agent"], keep=False)]
     if len(twice):
         first = twice.iloc[0]
         same = twice[(twice["agent"] == first["agent"]) & (twice["scene_id"] == first["scene_id"])]
@@ -66,11 +67,11 @@ def load_results(*paths) -> pd.DataFrame:
                          "with the same settings")
     inputs = df[df["agent"] == "input"]
     metrics = [m.name for m in table_metrics()]
-    varied = inputs.groupby(KEYS + ["manip"])[metrics].nunique(dropna=False).max(axis=1) > 1
+    varied = inputs.groupby(KEYS + ["manip", "body"])[metrics].nunique(dropna=False).max(axis=1) > 1
     if varied.any():
-        generator, room, scene, _ = varied[varied].index[0]
+        generator, room, scene, *_ = varied[varied].index[0]
         raise InputError(f"the input scene {scene} ({generator} {room}) differs between runs: not runs of one task")
-    first_inputs = inputs.drop_duplicates(KEYS + ["manip"])
+    first_inputs = inputs.drop_duplicates(KEYS + ["manip", "body"])
     rows = pd.concat([first_inputs, df[df["agent"] != "input"]], ignore_index=True)
     # Scenes finish in any order with several workers; sorted by scene (generators, rooms and
     # agents in the order they came), the statistics do not depend on it.

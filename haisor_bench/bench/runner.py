@@ -45,6 +45,7 @@ from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
+from haisor_bench.geometry import body_named
 from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, compute_metrics, native_bfloat16
 from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
@@ -157,7 +158,7 @@ class RunContext:
         task = self.spec.task
         values = compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
                                  library=self.library, rationality=self.accuracy, physics=task.physics,
-                                 trial=task.trial, suite=tuple(METRIC_SUITES))
+                                 trial=task.trial, suite=tuple(METRIC_SUITES), body=body_named(task.env.body))
         bad = [name for name, value in _metrics(values).items()
                if isinstance(value, float) and not math.isfinite(value)]
         if bad:
@@ -187,7 +188,8 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
     task = ctx.spec.task
     seed = episode_seed(task.seed, room, index)
     common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
-              "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip}
+              "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip,
+              "body": task.env.body}
     try:
         scene = ctx.source.scene(room, task.seed, index)
         inside(ctx.spec.out / "scenes", scene.id, ".json")  # its files stay in the run directory

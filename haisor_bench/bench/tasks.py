@@ -136,10 +136,10 @@ def available_tasks() -> dict[str, str]:
 
 def override(task: Task, **changes) -> Task:
     """The task with the given fields replaced (None leaves a field as it is); ``steps``,
-    ``manip`` and ``free_space_sampling`` go to its ``env``, ``agent`` settings are added
-    to the task's own."""
+    ``manip``, ``free_space_sampling`` and ``body`` go to its ``env``, ``agent`` settings are
+    added to the task's own."""
     changes = {k: v for k, v in changes.items() if v is not None}
-    env = {k: changes.pop(k) for k in ("steps", "manip", "free_space_sampling") if k in changes}
+    env = {k: changes.pop(k) for k in ("steps", "manip", "free_space_sampling", "body") if k in changes}
     if env:
         changes["env"] = replace(task.env, **env)
     if "agent" in changes:

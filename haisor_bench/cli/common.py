@@ -10,6 +10,7 @@ from tqdm import tqdm
 
 from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
+from haisor_bench.geometry import BODIES
 from haisor_bench.generators import GENERATORS
 from haisor_bench.metrics import FREE_SPACE_SAMPLING, MANIPULATION_LEVELS
 
@@ -23,7 +24,7 @@ def add_agent_options(parser, required: bool = True) -> None:
 
 
 def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
-    """``--steps``, ``--manip`` and ``--free-space-sampling``, defaulting to ``EnvConfig``;
+    """``--steps``, ``--manip``, ``--body`` and ``--free-space-sampling``, defaulting to ``EnvConfig``;
     with ``override`` they default to None (a task file's values stand unless given)."""
     env = EnvConfig()
 
@@ -36,6 +37,9 @@ def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
     parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default=default(env.manip),
                         help="movable-manipulation fidelity: the SAPIEN humanoid (physics, the reference), the "
                              f"fast proxy (kinematic) or none (default: {env.manip})")
+    parser.add_argument("--body", choices=list(BODIES), default=default(env.body),
+                        help="whose free space: the paper's adult, a wheelchair user or a child (docs/metrics.md, "
+                             f"Bodies; another body than the adult takes --manip none; default: {env.body})")
     parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING,
                         default=default(env.free_space_sampling),
                         help=f"random points in every grid cell (eight draws from the floor's seed, averaged), or "

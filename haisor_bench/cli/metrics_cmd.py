@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.geometry import BODIES, body_named
+from haisor_bench.geometry import body_named
 from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
 from haisor_bench.metrics import METRIC_SUITES, Rationality, compute_metrics, metric_suite
 from haisor_bench.metrics.others import SUITE_PARAMETERS
@@ -17,9 +17,6 @@ def configure(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_env_options(parser, steps=False)
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
-    parser.add_argument("--body", choices=list(BODIES), default="adult",
-                        help="whose free space: the paper's adult, a wheelchair user or a child (docs/metrics.md, "
-                             "Bodies; another body than the adult takes --manip none; default: %(default)s)")
     parser.add_argument("--suite", choices=list(METRIC_SUITES), default="haisor",
                         help="whose metrics: this suite's, or PhyScene's or SceneEval's scene metrics, "
                              "re-implemented (default: %(default)s)")

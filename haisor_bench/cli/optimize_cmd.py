@@ -35,7 +35,8 @@ def run(args) -> int:
     cls = load_agent(args.agent)
     name = agent_name(cls, args.agent)
     agent = make_agent(cls, parse_agent_args(args.agent_arg), name)
-    config = replace(EnvConfig(), steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling)
+    config = replace(EnvConfig(), steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
+                     body=args.body)
     env = SceneOptEnv(scene=scene, library=library, config=prepare(agent, (scene.room_type,), config),
                       rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
     episode = run_episode(env, agent, args.seed)

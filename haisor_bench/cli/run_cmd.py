@@ -13,8 +13,8 @@ from haisor_bench.bench.runner import slug
 from haisor_bench.bench.suites import is_suite, load_suite, run_suite
 from haisor_bench.bench.executors import BACKENDS, make_executor
 from haisor_bench.cli.common import (
-    FILE_OPTIONS, add_agent_options, add_source_list, add_assets_option, add_checkpoints_option, add_env_options, add_file_options,
-    file_spec)
+    FILE_OPTIONS, add_agent_options, add_assets_option, add_checkpoints_option, add_env_options, add_file_options,
+    add_source_list, file_spec)
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.scene import ROOM_TYPES
@@ -68,6 +68,7 @@ def run(args) -> int:
         rooms, scenes = own_rooms(gen, args.assets)
     task = override(task, generator=gen, rooms=rooms, scenes=scenes,
                     seed=args.seed, steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
+                    body=args.body,
                     agent=parse_agent_args(args.agent_arg) or None)
     if not args.task:
         task = override(task, name=f"{task.generator}-{'-'.join(task.rooms) if args.room else 'all'}")
@@ -110,7 +111,7 @@ def _run_suite(args) -> int:
         raise InputError(f"{args.task} is a suite, which names its agents and tasks: drop {', '.join(given)}")
     suite = load_suite(args.task).with_sources(args.source).with_tasks(
         scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,
-        free_space_sampling=args.free_space_sampling)
+        free_space_sampling=args.free_space_sampling, body=args.body)
     out = args.out or Path("runs") / slug(f"{suite.name}-seed{suite.tasks[0].seed}")
     executor = make_executor(args.backend, args.workers, args.address)
     try:

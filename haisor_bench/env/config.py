@@ -6,7 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from haisor_bench.geometry import FreeSpaceSampling
+from haisor_bench.errors import InputError
+from haisor_bench.geometry import BodyName, FreeSpaceSampling, body_named
 from haisor_bench.metrics import Fidelity
 
 
@@ -78,3 +79,13 @@ class EnvConfig:
     training and search) or "none"."""
     free_space_sampling: FreeSpaceSampling = "random"
     """Free-space grid points: "random" (drawn at reset from the episode seed) or "center"."""
+    body: BodyName = "adult"
+    """Whose free space the reward and a run's evaluation measure (``geometry.body``): the
+    paper's adult, a wheelchair user or a child; another than the adult takes ``manip``
+    "none" (manipulation is measured for the adult's reach only)."""
+
+    def __post_init__(self):
+        body_named(self.body)
+        if self.body != "adult" and self.manip != "none":
+            raise InputError(f"manipulation is measured for the adult only so far: the {self.body} body takes "
+                             "manip 'none' (--manip none)")

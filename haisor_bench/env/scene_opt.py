@@ -19,7 +19,7 @@ from haisor_bench.env.config import EnvConfig, Extension, RewardConfig
 from haisor_bench.errors import InputError
 from haisor_bench.generators import DEFAULT_GENERATOR, SceneSource, make_source
 from haisor_bench.geometry import (
-    DIRECTION_NAMES, MOVE_DIRECTIONS, FreeSpaceSampling, GraphBuilder, Layout, SceneGeometry,
+    DIRECTION_NAMES, MOVE_DIRECTIONS, FreeSpaceSampling, GraphBuilder, Layout, SceneGeometry, body_named,
 )
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
 from haisor_bench.geometry.openings import opening_states
@@ -66,8 +66,8 @@ class SceneOptEnv(gym.Env):
             source object; default ``atiss``.
         room: the room type drawn from ``gen``.
         seed: the source's seed; a reset draws scene ``0 … scene_pool − 1`` from the reset seed.
-        steps, manip, free_space_sampling: ``EnvConfig`` fields (``--steps``, ``--manip``,
-            ``--free-space-sampling``).
+        steps, manip, free_space_sampling, body: ``EnvConfig`` fields (``--steps``, ``--manip``,
+            ``--free-space-sampling``, ``--body``).
         assets: an asset library folder (``--assets``), or ``library`` an ``AssetLibrary``
             (default: the bundled library).
         reward: the reward terms and their ablation switches.
@@ -83,6 +83,7 @@ class SceneOptEnv(gym.Env):
     def __init__(self, scene: Scene | None = None, *, gen: str | SceneSource | None = None,
                  room: RoomType = "bedroom", seed: int = 0, scene_pool: int = 1000, steps: int | None = None,
                  manip: Fidelity | None = None, free_space_sampling: FreeSpaceSampling | None = None,
+                 body: str | None = None,
                  assets: str | Path | None = None, library: AssetLibrary | None = None,
                  config: EnvConfig = EnvConfig(), reward: RewardConfig = RewardConfig(),
                  physics: PhysicsConfig = PhysicsConfig(), trial: TrialConfig = TrialConfig(),
@@ -90,7 +91,7 @@ class SceneOptEnv(gym.Env):
         if assets is not None and library is not None:
             raise InputError("SceneOptEnv takes assets (a folder) or library, not both")
         self.library = library or (AssetLibrary(assets) if assets is not None else AssetLibrary.bundled())
-        words = {"steps": steps, "manip": manip, "free_space_sampling": free_space_sampling}
+        words = {"steps": steps, "manip": manip, "free_space_sampling": free_space_sampling, "body": body}
         self._config = replace(config, **{k: v for k, v in words.items() if v is not None})
         self._reward_config = reward
         self.physics = physics
@@ -357,7 +358,8 @@ class SceneOptEnv(gym.Env):
         """The geometry and graphs of ``scene`` (at reset, and after an object turns or is
         removed: objects otherwise only translate, which the geometry follows itself)."""
         self._scene = scene
-        self.geometry = SceneGeometry.from_scene(scene, self.library.parts, self.config.free_space_sampling)
+        self.geometry = SceneGeometry.from_scene(scene, self.library.parts, self.config.free_space_sampling,
+                                                 body=body_named(self.config.body))
         self._graphs = GraphBuilder(self.geometry.layout)
 
     def _collision_potential(self) -> float:

@@ -5,6 +5,7 @@ the paper's metrics give stays as it is."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 from haisor_bench.errors import InputError
 
@@ -37,6 +38,7 @@ CHILD = Body("child", width=0.45, depth=0.33, height=1.25,
              source="the adult's ellipse scaled by the shoulder breadth of a 6–8-year-old to an adult's "
                     "(about 0.28 against 0.46 m), stature about 1.25 m")
 BODIES: dict[str, Body] = {body.name: body for body in (ADULT, WHEELCHAIR, CHILD)}
+BodyName = Literal["adult", "wheelchair", "child"]
 
 
 def body_named(name: str) -> Body:

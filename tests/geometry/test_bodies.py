@@ -109,3 +109,31 @@ def test_metrics_for_a_body_on_the_command_line(tmp_path):
     for args, message in ((("--body", "wheelchair"), "adult only so far"), (("--body", "giant"), "invalid choice")):
         bad = run_cli("metrics", path, "--no-accuracy", *args)
         assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and message in bad.stderr
+
+
+def test_the_env_and_a_run_measure_the_body(tmp_path):
+    from haisor_bench.env import EnvConfig, SceneOptEnv
+    from tests.conftest import run_cli
+
+    env = SceneOptEnv(scene=barrier(0.7), body="wheelchair", manip="none", rationality=lambda layout, room: 0.0)
+    env.reset(seed=0)
+    assert env.geometry.grid.body.name == "wheelchair" and env.geometry.free_space < 0.5
+    with pytest.raises(InputError, match="adult only so far"):
+        EnvConfig(body="child")  # the default manipulation, physics, is the adult's
+    with pytest.raises(InputError, match="unknown body"):
+        EnvConfig(body="giant", manip="none")
+    runs = {}
+    for body in ("adult", "wheelchair"):
+        runs[body] = tmp_path / body
+        ran = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "2",
+                      "--manip", "none", "--body", body, "--no-images", "--out", runs[body])
+        assert ran.returncode == 0, ran.stderr
+    rows = [json.loads(line) for line in (runs["wheelchair"] / "results.jsonl").read_text().splitlines()]
+    assert {r["body"] for r in rows} == {"wheelchair"}
+    adult = [json.loads(line) for line in (runs["adult"] / "results.jsonl").read_text().splitlines()]
+    assert sum(r["free_space"] for r in rows) < sum(r["free_space"] for r in adult)
+    refused = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--scenes", "1", "--body", "child",
+                      "--out", tmp_path / "physics")
+    assert refused.returncode == 2 and "adult only so far" in refused.stderr and not (tmp_path / "physics").exists()
+    mixed = run_cli("report", runs["adult"], runs["wheelchair"], "--out", tmp_path / "report")
+    assert mixed.returncode == 2 and "different bodies (adult, wheelchair)" in mixed.stderr
