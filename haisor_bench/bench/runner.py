@@ -40,7 +40,7 @@ from haisor_bench.agents import (
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
 from haisor_bench.bench.report import write_report
-from haisor_bench.bench.tasks import Task
+from haisor_bench.bench.tasks import Task, recorded_task
 from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
@@ -263,7 +263,7 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
             raise InputError(f"{out}: holds results of a run already; --resume continues it, "
                              "or choose another --out")
         previous = _previous_config(out)
-        if previous.get("task") != config["task"] or previous.get("agent") != config["agent"]:
+        if recorded_task(previous.get("task")) != config["task"] or previous.get("agent") != config["agent"]:
             raise InputError(f"{out}: --resume with another task or agent than the run there")
         changed = sorted(set(previous.get("checkpoints", {}).items()) ^ set(config["checkpoints"].items()))
         if changed:

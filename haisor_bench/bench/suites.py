@@ -24,7 +24,7 @@ from typing import Any
 from haisor_bench.bench.executors import Executor
 from haisor_bench.bench.report import agent_notes, merge_runs, table1
 from haisor_bench.bench.runner import RunSpec, check_rooms, read_rows, run_benchmark, slug
-from haisor_bench.bench.tasks import Task, load_task, override, tasks_dir
+from haisor_bench.bench.tasks import Task, load_task, override, recorded_task, tasks_dir
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.scene import ROOM_TYPES
@@ -144,7 +144,9 @@ def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume:
     if saved.exists():
         if not resume:
             raise InputError(f"{out}: holds a suite run already; --resume continues it, or choose another --out")
-        if json.loads(saved.read_text(encoding="utf-8"))["suite"] != config["suite"]:
+        previous = json.loads(saved.read_text(encoding="utf-8"))["suite"]
+        previous["tasks"] = [recorded_task(task) for task in previous.get("tasks", [])]
+        if previous != config["suite"]:
             raise InputError(f"{out}: --resume with another suite (tasks, agents, scenes or seed) than the one there")
     elif resume:
         raise InputError(f"{out}: no suite run to resume there")

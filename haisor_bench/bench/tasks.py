@@ -134,6 +134,15 @@ def available_tasks() -> dict[str, str]:
     return {name: registry.description(name) for name in registry}
 
 
+def recorded_task(task: dict | None) -> dict | None:
+    """A task as a run's or suite's record holds it, with today's defaults for the fields
+    it predates (a run made before bodies is the adult's), so that such a run resumes."""
+    try:
+        return task_from_dict(task, "the recorded task").to_dict() if isinstance(task, dict) else task
+    except InputError:
+        return task
+
+
 def override(task: Task, **changes) -> Task:
     """The task with the given fields replaced (None leaves a field as it is); ``steps``,
     ``manip``, ``free_space_sampling`` and ``body`` go to its ``env``, ``agent`` settings are

@@ -321,3 +321,13 @@ def test_sigint_writes_the_report_of_what_is_done_and_says_how_to_resume(tmp_pat
     assert "(unfinished)" in (out / "report.md").read_text()
     done = {(r["room_type"], r["scene_index"]) for r in map(json.loads, results.read_text().splitlines())}
     assert 1 <= len(done) < 80
+
+
+def test_a_run_recorded_before_bodies_resumes(tmp_path):
+    out = tmp_path / "run"
+    run_benchmark(RunSpec(TASK, "random", out, images=False), show_progress=False)
+    config = json.loads((out / "config.json").read_text())
+    del config["task"]["env"]["body"]  # as runs made before bodies were recorded
+    (out / "config.json").write_text(json.dumps(config))
+    run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
+    assert len(rows_of(out)) == 8
