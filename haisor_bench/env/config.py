@@ -6,8 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from haisor_bench.errors import InputError
-from haisor_bench.geometry import BodyName, FreeSpaceSampling, body_named
+from haisor_bench.geometry import BodyName, FreeSpaceSampling, body_named, check_manipulation
 from haisor_bench.metrics import Fidelity
 
 
@@ -85,7 +84,4 @@ class EnvConfig:
     "none" (manipulation is measured for the adult's reach only)."""
 
     def __post_init__(self):
-        body_named(self.body)
-        if self.body != "adult" and self.manip != "none":
-            raise InputError(f"manipulation is measured for the adult only so far: the {self.body} body takes "
-                             "manip 'none' (--manip none)")
+        check_manipulation(body_named(self.body), self.manip)

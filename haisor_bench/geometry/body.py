@@ -41,6 +41,14 @@ BODIES: dict[str, Body] = {body.name: body for body in (ADULT, WHEELCHAIR, CHILD
 BodyName = Literal["adult", "wheelchair", "child"]
 
 
+def check_manipulation(body: Body, manip: str) -> None:
+    """Manipulation is measured for the adult's reach only: another body takes ``manip``
+    "none", anything else is bad input."""
+    if body != ADULT and manip != "none":
+        raise InputError(f"manipulation is measured for the adult only so far: the {body.name} body takes manip "
+                         "'none' (--manip none)")
+
+
 def body_named(name: str) -> Body:
     """The body of ``--body NAME``; another name is bad input listing the bodies."""
     try:

@@ -11,7 +11,8 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.errors import InputError
 from haisor_bench.geometry import (
-    ADULT, FREE_SPACE_SAMPLING, Body, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, kinematic_trials, openable,
+    ADULT, FREE_SPACE_SAMPLING, Body, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, check_manipulation,
+    kinematic_trials, openable,
 )
 from haisor_bench.geometry.freespace import free_space_ratio
 from haisor_bench.geometry.openings import reached_objects
@@ -159,9 +160,7 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
     registries = [metric_suite(name) for name in suites]
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
-    if body != ADULT and manip != "none":
-        raise InputError(f"manipulation is measured for the adult only so far: the {body.name} body takes manip "
-                         "'none' (--manip none)")
+    check_manipulation(body, manip)
     library = library or AssetLibrary.bundled()
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, body=body)
     layout = geo.layout
