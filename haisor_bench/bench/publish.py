@@ -21,12 +21,13 @@ import matplotlib
 import numpy as np
 import pandas as pd
 
-from haisor_bench.bench.report import ROOM_TITLES
+from haisor_bench.bench.report import ROOM_TITLES, bootstrap_ci
 from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
 from haisor_bench.bench.runner import slug
 from haisor_bench.errors import InputError
+from haisor_bench.geometry import BODIES
 from haisor_bench.geometry.openings import DOOR_MIN_DEPTH, ENTRY_DEPTH, WINDOW_DEPTH
-from haisor_bench.metrics import table_metrics
+from haisor_bench.metrics import all_metrics, table_metrics
 from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.paths import write_text_atomic
 from haisor_bench.training.data import dataset_key
@@ -46,23 +47,33 @@ SECOND_TABLES = {
                   f"width; entrance: free-space cells 8-connected to those within {ENTRY_DEPTH:g} m inside a door")),
 }
 """Each second table's heading and what it states beside its numbers."""
+ACCESSIBILITY = "accessibility"
+"""The table of every body side by side (``report --metrics accessibility``)."""
+ACCESSIBILITY_METRICS = ("collision", "free_space", "movable_manipulation", "accuracy", "entrance_reach")
+"""Its columns, each for every body (entrance reach where the rooms have doors)."""
+
+
+def report_tables() -> list[str]:
+    """What ``report --metrics`` takes: the second tables and the accessibility table."""
+    from haisor_bench.metrics import second_tables
+
+    return [*second_tables(), ACCESSIBILITY]
 
 
 def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference: str | None = None,
                       allow_mixed: bool = False, second_tables: tuple[str, ...] = ()) -> list[Path]:
     """Write ``report.md``, ``report.html``, ``results.csv`` and ``figures/`` into ``out``
     from the tidy rows ``df`` of the runs in ``paths``, with each of ``second_tables`` (keys
-    of ``SECOND_TABLES``) after the main one; returns the files written."""
+    of ``SECOND_TABLES``, or ``ACCESSIBILITY``) after the main one; returns the files written.
+    The main tables compare one body: with the accessibility table, the first of ``BODIES``
+    the runs have (the adult, normally), the others only there."""
+    df, everyone = _bodies_apart(df, second_tables)
     fidelities = sorted(map(str, df["manip"].dropna().unique()))
     if len(fidelities) > 1:
         by = {f: sorted(set(df.loc[df["manip"] == f, "run"])) for f in fidelities}
         raise InputError("the runs measure movable manipulation differently (" + "; ".join(
             f"{f}: {', '.join(runs[:2])}{' …' if len(runs) > 2 else ''}" for f, runs in by.items())
             + "): a table compares one fidelity, so report them apart")
-    bodies = sorted(set(df["body"]))
-    if len(bodies) > 1:
-        raise InputError(f"the runs measure free space for different bodies ({', '.join(bodies)}): a table "
-                         "compares one body, so report them apart")
     problems = mismatches(df)
     if problems and not allow_mixed:
         raise InputError("the runs do not match (--allow-mixed reports them anyway): " + "; ".join(problems))
@@ -93,6 +104,9 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     if notes:
         md += ["## About the agents", "", notes, ""]
     for name in second_tables:
+        if name == ACCESSIBILITY:
+            md += _accessibility(everyone, agents)
+            continue
         theirs = cells(df, name)
         heading, parameters = SECOND_TABLES[name]
         note = f"Computed here: {parameters}; n/a where the runs predate the metric or the rooms have no door."
@@ -117,6 +131,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
 
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
                 "table3": "Table 3: ablations of HAISOR",
+                "accessibility": "Accessibility: free space and reach for an adult, a wheelchair user and a child",
                 "generators": "Generators: how fit to live in their rooms are, as generated and once optimised"}
 GENERATOR_TABLES = ("haisor", "physcene", "sceneeval")
 """The metric tables generators are ranked by, as generated: this paper's, PhyScene's, SceneEval's."""
@@ -205,6 +220,66 @@ def write_suite_publication(paths, suite: str | None, out: Path | None, title: s
         reference = reference or ("haisor" if "haisor" in agents else None)
     title = title or "Benchmark report: " + ", ".join(str(r) for r in paths)
     return write_publication(df, paths, out, title, reference, allow_mixed, second_tables)
+
+
+def _bodies_apart(df: pd.DataFrame, tables) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The rows the main tables compare and every body's rows; runs of several bodies are
+    refused unless the accessibility table puts them side by side."""
+    bodies = [b for b in BODIES if (df["body"] == b).any()]
+    if ACCESSIBILITY in tables:
+        return df[df["body"] == bodies[0]].reset_index(drop=True), df
+    if len(bodies) > 1:
+        raise InputError(f"the runs measure free space for different bodies ({', '.join(bodies)}): a table "
+                         "compares one body, so report them apart, or side by side with --metrics accessibility")
+    return df, df
+
+
+def _accessibility(df: pd.DataFrame, agents: list[str]) -> list[str]:
+    """Per generator and room, every agent's metrics for every body side by side."""
+    bodies = [b for b in BODIES if (df["body"] == b).any()]
+    measured = "; ".join(f"{b}: {', '.join(sorted(map(str, df.loc[df['body'] == b, 'manip'].dropna().unique())))}"
+                         for b in bodies)
+    by_name = {m.name: m for m in all_metrics()}
+    ok = df[df["status"] == "ok"]
+    metrics = [by_name[name] for name in ACCESSIBILITY_METRICS if name in ok and ok[name].notna().any()]
+    md = ["## Accessibility: every body side by side", "",
+          "Each body's free space and reach, in the agents' rewards and in the metrics (`geometry.body`; "
+          "docs/metrics.md, Bodies): the "
+          "wheelchair needs a 0.8 m passage, a 1.5 m turning circle and handles 0.38–1.22 m high, the child "
+          f"fits narrower gaps and reaches handles up to 1.02 m. Manipulation measured by {measured} (the "
+          "physics trial's humanoid is an adult: the other bodies take the kinematic trial with their "
+          "footprint and reach). Mean [95% bootstrap interval]; **bold**: the best agent of a column.", ""]
+    for generator in dict.fromkeys(ok["generator"]):
+        for room in [r for r in ROOM_TITLES if ((ok["generator"] == generator) & (ok["room_type"] == r)).any()]:
+            cell = ok[(ok["generator"] == generator) & (ok["room_type"] == room)]
+            md += [f"### {generator}, {ROOM_TITLES[room]}", ""]
+            for m in metrics:
+                md += [f"{m.heading}:", "", _body_table(cell, agents, bodies, m), ""]
+    return md
+
+
+def _body_table(rows: pd.DataFrame, agents: list[str], bodies: list[str], metric) -> str:
+    """One metric of one cell: an agent a row, a body a column, the best agent of each bold."""
+    stats = {(agent, body): bootstrap_ci(rows.loc[(rows["agent"] == agent) & (rows["body"] == body),
+                                                  metric.name].tolist())
+             for agent in agents for body in bodies}
+    best = {}
+    for body in bodies:
+        means = [stats[a, body][0] for a in agents if stats[a, body][3]]
+        if means:
+            best[body] = max(means) if metric.better == "higher" else min(means)
+    d = metric.digits
+    lines = ["| Agent | " + " | ".join(bodies) + " |", "|" + "---|" * (len(bodies) + 1)]
+    for agent in agents:
+        if not (rows["agent"] == agent).any():
+            continue
+        row = ["Original (input)" if agent == "input" else agent]
+        for body in bodies:
+            mean, lo, hi, n = stats[agent, body]
+            text = "n/a" if n == 0 else f"{mean:.{d}f} [{lo:.{d}f}, {hi:.{d}f}]"
+            row.append(f"**{text}**" if n and math.isclose(mean, best[body]) else text)
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)
 
 
 def _intro(df: pd.DataFrame, ranked: str = "agent") -> str:

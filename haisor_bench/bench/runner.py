@@ -45,7 +45,7 @@ from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
-from haisor_bench.geometry import body_named
+from haisor_bench.geometry import body_named, measured_manipulation
 from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, compute_metrics, native_bfloat16
 from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
@@ -188,8 +188,8 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
     task = ctx.spec.task
     seed = episode_seed(task.seed, room, index)
     common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
-              "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed, "manip": task.env.manip,
-              "body": task.env.body}
+              "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed,
+              "manip": measured_manipulation(body_named(task.env.body), task.env.manip), "body": task.env.body}
     try:
         scene = ctx.source.scene(room, task.seed, index)
         inside(ctx.spec.out / "scenes", scene.id, ".json")  # its files stay in the run directory

@@ -3,8 +3,8 @@
 A suite file is TOML in ``tasks/`` with a ``[suite]`` table: ``tasks`` (task files or
 names in ``tasks/``) or ``sources`` (scene sources, a task each per room type of
 ``rooms``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``, which override
-every task's, and ``ranks = "generators"`` for a suite that compares its sources rather than
-its agents; ``[agents.NAME]`` tables hold an agent's settings. A source of stored rooms
+every task's, ``bodies`` (body names: each task once per body, named ``TASK-BODY``), and
+``ranks = "generators"`` for a suite that compares its sources rather than its agents; ``[agents.NAME]`` tables hold an agent's settings. A source of stored rooms
 (``file:``, ``3dfront:``) gives a task for each room type it holds, with all its rooms of
 that type. Every agent
 sees the same scenes and episode seeds of a task; the input scenes are evaluated once, by
@@ -27,6 +27,7 @@ from haisor_bench.bench.runner import RunSpec, check_rooms, read_rows, run_bench
 from haisor_bench.bench.tasks import Task, load_task, override, recorded_task, tasks_dir
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
+from haisor_bench.geometry import ADULT, BODIES, body_named, measured_manipulation
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.paths import write_text_atomic
 
@@ -83,7 +84,7 @@ def load_suite(spec: str | Path) -> Suite:
         raise InputError(f"{source}: unknown key {next(iter(data))!r} (a suite has [suite] and [agents.NAME])")
     if not isinstance(body, dict):
         raise InputError(f"{source}: [suite] must be a table")
-    keys = ("tasks", "sources", "rooms", "agents", "scenes", "seed", "ranks")
+    keys = ("tasks", "sources", "rooms", "agents", "scenes", "seed", "ranks", "bodies")
     unknown = set(body) - set(keys)
     if unknown:
         raise InputError(f"{source}: [suite]: unknown key {min(unknown)!r} (known: {', '.join(keys)})")
@@ -104,7 +105,19 @@ def load_suite(spec: str | Path) -> Suite:
     tasks = tuple(load_task(_beside(path, name)) for name in names)
     suite = Suite(path.stem, tasks, tuple(agents), dict(agents_tables), body.get("ranks", "agents"), rooms)
     suite = suite.with_tasks(scenes=body.get("scenes"), seed=body.get("seed"))
-    return replace(suite, tasks=suite.tasks + source_tasks(sources, rooms, body.get("scenes"), body.get("seed")))
+    suite = replace(suite, tasks=suite.tasks + source_tasks(sources, rooms, body.get("scenes"), body.get("seed")))
+    bodies = body.get("bodies")
+    if bodies is None:
+        return suite
+    if not isinstance(bodies, list) or not bodies or not all(isinstance(b, str) for b in bodies):
+        raise InputError(f"{source}: [suite] bodies must be a list of body names ({', '.join(BODIES)})")
+    for name in bodies:
+        try:
+            body_named(name)
+        except InputError as exc:
+            raise InputError(f"{source}: [suite] bodies: {exc}") from None
+    return replace(suite, tasks=tuple(override(replace(task, name=f"{task.name}-{name}"), body=name)
+                                      for task in suite.tasks for name in bodies))
 
 
 def source_tasks(sources: list[str], rooms: tuple[str, ...], scenes: int | None, seed: int | None) -> tuple[Task, ...]:
@@ -189,8 +202,11 @@ def write_suite_report(suite: Suite, out: Path) -> None:
             if config.get("agent_note"):
                 notes.setdefault(config["agent_name"], config["agent_note"])
         rooms = ", ".join(task.rooms)
+        body = body_named(task.env.body)
+        whose = "" if body == ADULT else f", for the {body.name}"
         text += [f"## {task.name}", "", (f"{task.generator}, {rooms}: {task.scenes} scenes each, seed {task.seed}, "
-                                         f"{task.env.steps} steps, manipulation by {task.env.manip}."),
+                                         f"{task.env.steps} steps, manipulation by "
+                                         f"{measured_manipulation(body, task.env.manip)}{whose}."),
                  "", table1(merge_runs(sources)), ""]
     if notes:
         text += [agent_notes(notes), ""]

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.geometry import body_named
+from haisor_bench.geometry import body_named, measured_manipulation
 from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
 from haisor_bench.metrics import METRIC_SUITES, Rationality, compute_metrics, metric_suite
 from haisor_bench.metrics.others import SUITE_PARAMETERS
@@ -27,10 +27,10 @@ def configure(parser) -> None:
 def run(args) -> int:
     library = AssetLibrary(args.assets)
     scene = load_scene(args.scene, asset_ids=library.ids)
+    body = body_named(args.body)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
                               library=library, accuracy=not args.no_accuracy,
-                              rationality=Rationality("B", args.checkpoints), suite=args.suite,
-                              body=body_named(args.body))
+                              rationality=Rationality("B", args.checkpoints), suite=args.suite, body=body)
     if args.json:
         print_json(metrics)
         return 0
@@ -42,13 +42,15 @@ def run(args) -> int:
         print(f"  ({SUITE_PARAMETERS[args.suite]})")
         return 0
     manip = metrics["movable_manipulation"]
+    measured = measured_manipulation(body, args.manip)
+    how = measured if measured == args.manip else f"{measured}, the {body.name}'s reach: the physics humanoid is an adult"
     accuracy = metrics["accuracy"]
     print(f"{scene.id} ({scene.room_type}, {len(scene.objects)} objects)")
     print(f"  collision              {metrics['collision']:d}  (3 × {metrics['n_wall']} wall + {metrics['n_obj']} object)")
     print(f"  free space             {metrics['free_space']:.3f}  ({metrics['free_area']:.2f} m² reachable, "
           f"{args.body})")
     print(f"  movable manipulation   {'n/a' if manip is None else f'{manip:.3f}'}  "
-          f"({metrics['n_movable']} movable parts, {args.manip})")
+          f"({metrics['n_movable']} movable parts, {how})")
     print(f"  accuracy               {'n/a' if accuracy is None else f'{accuracy:.1f}'}")
     for p in metrics["parts"]:
         print(f"    {p['object']:20s} {p['part']:8s} {p['joint']:6s} p = {p['p']:.2f}  ({p['reason']})")

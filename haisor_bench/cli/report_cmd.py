@@ -5,9 +5,8 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from haisor_bench.bench.publish import write_suite_publication
+from haisor_bench.bench.publish import report_tables, write_suite_publication
 from haisor_bench.bench.suites import available_suites
-from haisor_bench.metrics import second_tables
 
 
 def configure(parser) -> None:
@@ -24,9 +23,9 @@ def configure(parser) -> None:
                         help="report runs that differ in scenes, step budget or the data "
                              "their models were trained on, saying so")
     parser.add_argument("--title", default=None, help="the report's heading (default: from the suite or the runs)")
-    parser.add_argument("--metrics", action="append", choices=second_tables(), default=[],
-                        help="add a second table: another benchmark's scene metrics, or doors and windows; "
-                             "repeatable (default: none)")
+    parser.add_argument("--metrics", action="append", choices=report_tables(), default=[],
+                        help="add a second table: another benchmark's scene metrics, doors and windows, or "
+                             "every body side by side (accessibility); repeatable (default: none)")
 
 
 def run(args) -> int:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from haisor_bench.geometry import BodyName, FreeSpaceSampling, body_named, check_manipulation
+from haisor_bench.geometry import BodyName, FreeSpaceSampling, body_named
 from haisor_bench.metrics import Fidelity
 
 
@@ -79,9 +79,10 @@ class EnvConfig:
     free_space_sampling: FreeSpaceSampling = "random"
     """Free-space grid points: "random" (drawn at reset from the episode seed) or "center"."""
     body: BodyName = "adult"
-    """Whose free space the reward and a run's evaluation measure (``geometry.body``): the
-    paper's adult, a wheelchair user or a child; another than the adult takes ``manip``
-    "none" (manipulation is measured for the adult's reach only)."""
+    """Whose free space and reach the reward and a run's evaluation measure
+    (``geometry.body``): the paper's adult, a wheelchair user or a child. The physics trial's
+    humanoid is an adult: for another body "physics" measures with the kinematic trial, with
+    the body's footprint and reach (``geometry.measured_manipulation``)."""
 
     def __post_init__(self):
-        check_manipulation(body_named(self.body), self.manip)
+        body_named(self.body)

@@ -226,7 +226,7 @@ class SceneOptEnv(gym.Env):
         if rc.manipulation:
             scene = self.scene if self.config.manip == "physics" else None
             for trial in manipulation_trials(self.geometry.layout, self.config.manip, scene, self.library,
-                                             self.physics, self.trial):
+                                             self.physics, self.trial, self.geometry.grid.body):
                 terms["manipulation"] += (rc.manipulation_scale * trial.p + rc.manipulation_offset
                                           if trial.stand_ok else rc.stand_fail)
         if rc.rationality and rationality:

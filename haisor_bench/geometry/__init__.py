@@ -2,7 +2,7 @@
 kinematic manipulation proxy. Everything works on a ``Layout`` (world-frame part arrays);
 ``SceneGeometry`` keeps collisions and free space current as objects move."""
 
-from haisor_bench.geometry.body import ADULT, BODIES, Body, BodyName, body_named, check_manipulation
+from haisor_bench.geometry.body import ADULT, BODIES, Body, BodyName, body_named, measured_manipulation
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE, prism_overlap
 from haisor_bench.geometry.freespace import FREE_SPACE_SAMPLING, FreeSpaceSampling
 from haisor_bench.geometry.graph import GraphBuilder, SceneGraph, proximity_edges
@@ -17,7 +17,7 @@ from haisor_bench.geometry.walls import wall_distances
 __all__ = [
     "ADULT", "BODIES", "BodyName", "DIRECTION_NAMES", "FREE_SPACE_SAMPLING", "MOVE_DIRECTIONS", "STAND_DISTANCE",
     "VOLUME_TOLERANCE", "WALL_TOLERANCE", "Body", "FreeSpaceSampling", "GraphBuilder", "Layout", "PartTrial",
-    "SceneGeometry", "SceneGraph", "body_named", "check_manipulation", "handle_point", "kinematic_trials",
+    "SceneGeometry", "SceneGraph", "body_named", "measured_manipulation", "handle_point", "kinematic_trials",
     "body_plan", "footprint_clear",
     "grasp_stances", "openable", "opening_normal",
     "part_world_frame", "prism_overlap", "proximity_edges", "stand_facing", "standing_pose",

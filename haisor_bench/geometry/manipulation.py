@@ -23,6 +23,10 @@ humanoid by construction:
   turned the hand further than the wrist follows (``HAND_TURN``).
 - **Walls.** A handle behind a wall (outside the floor, the object pushed through it)
   cannot be taken.
+- **Bodies.** The person is the paper's adult unless another body is asked for
+  (``geometry.body``): then its footprint and height stand, grasp and walk, and a handle
+  outside its reach heights cannot be taken. The stances and the arm's reach stay the
+  humanoid's.
 
 The proxy samples that path and reports, per part, whether the person can stand, and the
 fraction of travel before the part runs deeper into another object or out of the floor,
@@ -40,7 +44,7 @@ import numpy as np
 from numba import njit
 
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE
-from haisor_bench.geometry.body import ADULT
+from haisor_bench.geometry.body import ADULT, Body
 from haisor_bench.geometry.kernels import (
     box_overlap_volume, clip_area, ellipse_hits_convex, ellipse_inside_polygon, point_in_polygon, polygon_area,
 )
@@ -173,12 +177,13 @@ def grasp_stances(handle: np.ndarray, normal: np.ndarray) -> list[tuple[np.ndarr
     return out
 
 
-def footprint_clear(layout: Layout, root: np.ndarray, facing: float, exclude: int | None = None) -> bool:
+def footprint_clear(layout: Layout, root: np.ndarray, facing: float, exclude: int | None = None,
+                    body: Body = ADULT) -> bool:
     """The person's footprint at ``root`` facing angle ``facing`` lies inside the floor and
     over no part lower than the person (``exclude``: a part index left out)."""
     return not _footprint_hits(float(root[0]), float(root[1]), facing + math.pi / 2,
-                               ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
-                               -1 if exclude is None else exclude, layout.floor, ADULT.height)
+                               body.width / 2, body.depth / 2, layout.part_poly, layout.part_y,
+                               -1 if exclude is None else exclude, layout.floor, body.height)
 
 
 def body_plan(part: Part, obj_rot: np.ndarray, obj_pos: np.ndarray, root: np.ndarray,
@@ -212,19 +217,19 @@ class PartTrial:
     reason: str = ""
 
 
-def kinematic_trials(layout: Layout, samples: int = PATH_SAMPLES) -> list[PartTrial]:
-    """The kinematic proxy for every openable part of the layout. A trial depends only on
-    where the objects within the part's reach (``_PartPath.reach``) are, so it is kept in
-    ``layout.trial_cache`` under their positions."""
+def kinematic_trials(layout: Layout, samples: int = PATH_SAMPLES, body: Body = ADULT) -> list[PartTrial]:
+    """The kinematic proxy for every openable part of the layout, for ``body``. A trial
+    depends only on where the objects within the part's reach (``_PartPath.reach``) are, so
+    it is kept in ``layout.trial_cache`` under their positions."""
     trials, boxes = [], None
     for k, part in enumerate(layout.parts):
         if openable(part):
             if boxes is None:
                 boxes = _object_boxes(layout)
-            key = _neighbourhood(layout, k, _part_path(layout, k, part, samples), boxes)
+            key = _neighbourhood(layout, k, _part_path(layout, k, part, samples, body), boxes) + (body.name,)
             trial = layout.trial_cache.get(key)
             if trial is None:
-                trial = layout.trial_cache[key] = _trial(layout, k, part, samples)
+                trial = layout.trial_cache[key] = _trial(layout, k, part, samples, body)
             trials.append(trial)
     return trials
 
@@ -254,11 +259,11 @@ def handle_inside(layout: Layout, handle: np.ndarray) -> bool:
     return bool(point_in_polygon(float(handle[0]), float(handle[2]), layout.floor, layout.floor.shape[0]))
 
 
-def stand_facing(layout: Layout, root: np.ndarray, facing: float, exclude: int) -> float | None:
+def stand_facing(layout: Layout, root: np.ndarray, facing: float, exclude: int, body: Body = ADULT) -> float | None:
     """The facing angle at which the person fits at ``root``: square on, else turned a
     quarter (None when neither fits)."""
     for angle in (facing, facing + math.pi / 2):
-        if footprint_clear(layout, root, angle, exclude):
+        if footprint_clear(layout, root, angle, exclude, body):
             return angle
     return None
 
@@ -289,10 +294,10 @@ class _PartPath:
     reach: np.ndarray  # (4,) bounds (x min, z min, x max, z max) of all a trial tests, likewise
 
 
-def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
+def _part_path(layout: Layout, k: int, part: Part, samples: int, body: Body = ADULT) -> _PartPath:
     i = int(layout.part_owner[k])
     yaw = float(layout.obj_yaw[i])
-    key = (k, yaw, samples)
+    key = (k, yaw, samples, body.name)
     if key in layout.path_cache:
         return layout.path_cache[key]
     j = part.joint
@@ -322,7 +327,7 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
     carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
     # Every root the person takes (standing, grasping, carried along rigidly with the
     # handle) lies within STANCE_RADIUS of a handle sample; the footprint adds its corner.
-    margin = STANCE_RADIUS + math.hypot(ADULT.width, ADULT.depth) / 2 + 1e-6
+    margin = STANCE_RADIUS + math.hypot(body.width, body.depth) / 2 + 1e-6
     xz = np.concatenate([corners.reshape(-1, 3)[:, [0, 2]], handles[:, [0, 2]]])
     lo = np.minimum(xz.min(axis=0), handles[:, [0, 2]].min(axis=0) - margin)
     hi = np.maximum(xz.max(axis=0), handles[:, [0, 2]].max(axis=0) + margin)
@@ -332,18 +337,20 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int) -> _PartPath:
     return path
 
 
-def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
+def _trial(layout: Layout, k: int, part: Part, samples: int, body: Body) -> PartTrial:
     i = int(layout.part_owner[k])
     pos = layout.obj_pos[i]
-    path = _part_path(layout, k, part, samples)
+    path = _part_path(layout, k, part, samples, body)
     handle_w = path.handle + pos
     root, facing = standing_pose(handle_w, path.normal)
-    if stand_facing(layout, root, facing, k) is None:
+    if stand_facing(layout, root, facing, k, body) is None:
         return PartTrial(i, k, False, 0.0, "cannot stand in front of the part")
     if not handle_inside(layout, handle_w):
         return PartTrial(i, k, True, 0.0, "cannot reach the handle")
-    stance = next(((r, a) for r, a in grasp_stances(handle_w, path.normal) if footprint_clear(layout, r, a, k)),
-                  None)
+    if not body.reach[0] <= handle_w[1] <= body.reach[1]:
+        return PartTrial(i, k, True, 0.0, f"the handle is out of the {body.name}'s reach")
+    stance = next(((r, a) for r, a in grasp_stances(handle_w, path.normal)
+                   if footprint_clear(layout, r, a, k, body)), None)
     if stance is None:
         return PartTrial(i, k, True, 0.0, "no room to take the handle")
     world = path.corners + pos
@@ -359,9 +366,9 @@ def _trial(layout: Layout, k: int, part: Part, samples: int) -> PartTrial:
         human[:] = rx, rz, facing + math.pi / 2
     handles = np.ascontiguousarray((path.handles + pos)[:, [0, 2]])
     blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
-                             ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
+                             body.width / 2, body.depth / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
-                             WALL_TOLERANCE, ADULT.height)
+                             WALL_TOLERANCE, body.height)
     if blocked > samples:
         return PartTrial(i, k, True, 1.0, "opened")
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")

@@ -11,7 +11,7 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.errors import InputError
 from haisor_bench.geometry import (
-    ADULT, FREE_SPACE_SAMPLING, Body, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, check_manipulation,
+    ADULT, FREE_SPACE_SAMPLING, Body, FreeSpaceSampling, Layout, PartTrial, SceneGeometry, measured_manipulation,
     kinematic_trials, openable,
 )
 from haisor_bench.geometry.freespace import free_space_ratio
@@ -109,13 +109,16 @@ import haisor_bench.metrics.others  # noqa: E402, F401 - registers the other ben
 
 def manipulation_trials(layout: Layout, level: Fidelity, scene: Scene | None = None,
                         library: AssetLibrary | None = None, physics: PhysicsConfig = PhysicsConfig(),
-                        trial: TrialConfig = TrialConfig()) -> list[PartTrial]:
+                        trial: TrialConfig = TrialConfig(), body: Body = ADULT) -> list[PartTrial]:
     """One trial per openable part at the given fidelity: "physics" (a SAPIEN world of
-    ``scene``, whose objects must stand where ``layout`` has them), "kinematic" or "none"."""
+    ``scene``, whose objects must stand where ``layout`` has them), "kinematic" or "none",
+    for ``body``: another body than the adult is measured kinematically
+    (``geometry.measured_manipulation``)."""
+    level = measured_manipulation(body, level) if level in MANIPULATION_LEVELS else level
     if level == "none":
         return []
     if level == "kinematic":
-        return kinematic_trials(layout)
+        return kinematic_trials(layout, body=body)
     if level == "physics":
         from haisor_bench.sim import physics_trials  # SAPIEN loads only when asked for
 
@@ -144,8 +147,9 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
         physics, trial: the physical trial's settings (``manip="physics"``).
         suite: "haisor" (this suite's metrics, below), "physcene" or "sceneeval" (those
             benchmarks' scene metrics, ``metrics.others``), or a tuple of them.
-        body: whose free space (``geometry.body``: the paper's adult by default); the
-            manipulation trials are the adult's, so another body takes ``manip="none"``.
+        body: whose free space and reach (``geometry.body``: the paper's adult by default);
+            another body's "physics" manipulation is the kinematic trial with its footprint
+            and reach (the humanoid is an adult).
     Returns:
         One value per metric of ``METRICS`` (``n_wall``, ``n_obj``, ``collision`` =
         3·n_wall + n_obj, ``free_space``, ``free_area`` in m², ``movable_manipulation``,
@@ -160,12 +164,11 @@ def compute_metrics(scene: Scene, manip: Fidelity = "kinematic", free_space_samp
     registries = [metric_suite(name) for name in suites]
     if manip not in MANIPULATION_LEVELS:
         raise InputError(f"unknown manipulation level {manip!r} (one of {', '.join(MANIPULATION_LEVELS)})")
-    check_manipulation(body, manip)
     library = library or AssetLibrary.bundled()
     geo = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, body=body)
     layout = geo.layout
     ours = "haisor" in suites
-    trials = manipulation_trials(layout, manip, scene, library, physics, trial) if ours else []
+    trials = manipulation_trials(layout, manip, scene, library, physics, trial, body) if ours else []
     inputs = MetricInputs(scene, geo, trials, (rationality or Rationality("B")) if accuracy and ours else None)
     out: dict[str, Any] = {m.name: m.compute(inputs) for registry in registries for m in registry.entries()}
     if not ours:

@@ -81,6 +81,8 @@ def test_every_agent_sees_the_same_scenes_and_a_resume_adds_nothing(tmp_path):
     ("[suite]\ntasks = ['tiny']\nagents = ['random']\nrooms = 2\n", "rooms must be a list of room types"),
     ("[suite]\ntasks = ['tiny']\nagents = ['random']\nroom = ['bedroom']\n", "unknown key 'room'"),
     ("[suite]\nsources = ['designer']\nagents = ['random']\nranks = 'rooms'\n", "ranks must be agents or generators"),
+    ("[suite]\ntasks = ['tiny']\nagents = ['random']\nbodies = 'child'\n", "bodies must be a list of body names"),
+    ("[suite]\ntasks = ['tiny']\nagents = ['random']\nbodies = ['giant']\n", "bodies: unknown body 'giant'"),
 ])
 def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message):
     path = write_suite(tmp_path, body)
@@ -89,8 +91,12 @@ def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message)
 
 
 def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
-    assert available_suites() == ["generators", "table1", "table3"]
-    assert not {"generators", "table1", "table3"} & set(available_tasks())
+    assert available_suites() == ["accessibility", "generators", "table1", "table3"]
+    assert not {"accessibility", "generators", "table1", "table3"} & set(available_tasks())
+    accessibility = load_suite("accessibility")
+    assert [(t.name, t.env.body) for t in accessibility.tasks] == [
+        (f"atiss-{room}-{body}", body) for room in ("bedroom", "livingroom") for body in ("adult", "wheelchair", "child")]
+    assert all(t.scenes == 50 and t.env.manip == "physics" and t.seed == 0 for t in accessibility.tasks)
     generators = load_suite("generators")
     assert generators.ranks == "generators" and generators.agents == ("heuristic", "haisor")
     assert [t.name for t in generators.tasks] == [f"{g}-{r}" for g in ("designer", "atiss", "sync2gen")
@@ -102,7 +108,7 @@ def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
     assert all(t.scenes == 50 and t.env.manip == "physics" for t in table1.tasks)
     assert table1.agents == ("random", "heuristic", "sync2gen-opt", "sa", "haisor")
     assert len(table3.agents) == 9 and all(t.generator == "sync2gen" and t.scenes == 30 for t in table3.tasks)
-    for agent in {*table1.agents, *table3.agents}:
+    for agent in {*table1.agents, *table3.agents, *accessibility.agents}:
         load_agent(agent)
 
 

@@ -1,7 +1,9 @@
-"""Free space for the three bodies on hand-made rooms: a gap narrower than the wheelchair's
-0.8 m passage splits the room for it and not for the adult, a corridor without room to turn
-is no free space for the wheelchair, a high shelf blocks the adult and not the child, and
-the adult's numbers are the paper's."""
+"""Free space and reach for the three bodies on hand-made rooms: a gap narrower than the
+wheelchair's 0.8 m passage splits the room for it and not for the adult, a corridor without
+room to turn is no free space for the wheelchair, a high shelf blocks the adult and not the
+child, low drawers are out of the wheelchair's reach and a wardrobe's handles out of the
+child's, a niche the adult fits in sideways is too narrow for the wheelchair, and the
+adult's numbers are the paper's."""
 
 import json
 
@@ -9,7 +11,7 @@ import numpy as np
 import pytest
 
 from haisor_bench.errors import InputError
-from haisor_bench.geometry import ADULT, BODIES, SceneGeometry, body_named
+from haisor_bench.geometry import ADULT, BODIES, Layout, SceneGeometry, body_named, kinematic_trials
 from haisor_bench.metrics import compute_metrics
 from tests.conftest import make_scene
 
@@ -93,8 +95,47 @@ def test_bodies_by_name_and_bad_names():
     assert body_named("wheelchair").turning_diameter == 1.5
     with pytest.raises(InputError, match="unknown body 'giant' \\(one of adult, wheelchair, child\\)"):
         body_named("giant")
-    with pytest.raises(InputError, match="adult only so far"):
-        compute_metrics(barrier(0.7), manip="kinematic", accuracy=False, body=BODIES["child"])
+
+
+def trials(objects, body):
+    from haisor_bench.assets import AssetLibrary
+
+    layout = Layout(make_scene(ROOM, objects), AssetLibrary.bundled().parts)
+    return [(round(t.p, 3), t.reason) for t in kinematic_trials(layout, body=BODIES[body])]
+
+
+def test_handles_outside_a_bodys_reach_score_zero():
+    # nightstand-03's drawers: handles 0.15, 0.33 and 0.51 m high; the wheelchair reaches 0.38–1.22 m.
+    nightstand = [("nightstand", "nightstand-03", (3.0, 0.3), 0.0, (0.42, 0.62, 0.44))]
+    out_of_reach = (0.0, "the handle is out of the wheelchair's reach")
+    assert trials(nightstand, "wheelchair") == [out_of_reach, out_of_reach, (1.0, "opened")]
+    assert trials(nightstand, "adult") == trials(nightstand, "child") == [(1.0, "opened")] * 3
+    # wardrobe-02's doors: handles 1.08 m high, above the child's 1.02 m.
+    wardrobe = [("wardrobe", "wardrobe-02", (3.0, 0.4), 0.0, (1.5, 2.1, 0.66))]
+    assert trials(wardrobe, "child") == [(0.0, "the handle is out of the child's reach")] * 3
+    assert [p for p, _ in trials(wardrobe, "wheelchair")] == [1.0, 0.7, 1.0]
+
+
+def test_a_niche_the_adult_fits_in_sideways_is_too_narrow_for_the_wheelchair():
+    """A nightstand in a 0.7 m niche between two tall boxes: the adult stands turned (0.55 m
+    deep), the child square on, the wheelchair's 0.8 m disc fits neither way."""
+    niche = [("nightstand", "nightstand-02", (3.0, 0.3), 0.0, (0.5, 0.6, 0.48)),
+             ("wardrobe", None, (2.35, 1.0), 0.0, (0.6, 2.0, 2.0)),
+             ("wardrobe", None, (3.65, 1.0), 0.0, (0.6, 2.0, 2.0))]
+    assert trials(niche, "adult") == trials(niche, "child") == [(1.0, "opened")]
+    assert trials(niche, "wheelchair") == [(0.0, "cannot stand in front of the part")]
+
+
+def test_another_body_measures_physics_with_the_kinematic_trial():
+    from haisor_bench.geometry import measured_manipulation
+
+    assert measured_manipulation(ADULT, "physics") == "physics"
+    assert measured_manipulation(BODIES["child"], "physics") == "kinematic"
+    assert measured_manipulation(BODIES["child"], "none") == "none"
+    scene = make_scene(ROOM, [("nightstand", "nightstand-03", (3.0, 0.3), 0.0, (0.42, 0.62, 0.44))])
+    physics = compute_metrics(scene, manip="physics", accuracy=False, body=BODIES["wheelchair"])
+    kinematic = compute_metrics(scene, manip="kinematic", accuracy=False, body=BODIES["wheelchair"])
+    assert physics["parts"] == kinematic["parts"] and physics["movable_manipulation"] == pytest.approx(1 / 3)
 
 
 def test_metrics_for_a_body_on_the_command_line(tmp_path):
@@ -106,9 +147,10 @@ def test_metrics_for_a_body_on_the_command_line(tmp_path):
     ok = run_cli("metrics", path, "--body", "wheelchair", "--manip", "none", "--no-accuracy", "--json")
     assert ok.returncode == 0, ok.stderr
     assert 0 < json.loads(ok.stdout)["free_space"] < 0.5
-    for args, message in ((("--body", "wheelchair"), "adult only so far"), (("--body", "giant"), "invalid choice")):
-        bad = run_cli("metrics", path, "--no-accuracy", *args)
-        assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and message in bad.stderr
+    told = run_cli("metrics", path, "--body", "child", "--no-accuracy")  # physics asked for, by default
+    assert told.returncode == 0 and "kinematic, the child's reach: the physics humanoid is an adult" in told.stdout
+    bad = run_cli("metrics", path, "--no-accuracy", "--body", "giant")
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "invalid choice" in bad.stderr
 
 
 def test_the_env_and_a_run_measure_the_body(tmp_path):
@@ -118,8 +160,6 @@ def test_the_env_and_a_run_measure_the_body(tmp_path):
     env = SceneOptEnv(scene=barrier(0.7), body="wheelchair", manip="none", rationality=lambda layout, room: 0.0)
     env.reset(seed=0)
     assert env.geometry.grid.body.name == "wheelchair" and env.geometry.free_space < 0.5
-    with pytest.raises(InputError, match="adult only so far"):
-        EnvConfig(body="child")  # the default manipulation, physics, is the adult's
     with pytest.raises(InputError, match="unknown body"):
         EnvConfig(body="giant", manip="none")
     runs = {}
@@ -132,8 +172,27 @@ def test_the_env_and_a_run_measure_the_body(tmp_path):
     assert {r["body"] for r in rows} == {"wheelchair"}
     adult = [json.loads(line) for line in (runs["adult"] / "results.jsonl").read_text().splitlines()]
     assert sum(r["free_space"] for r in rows) < sum(r["free_space"] for r in adult)
-    refused = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--scenes", "1", "--body", "child",
-                      "--out", tmp_path / "physics")
-    assert refused.returncode == 2 and "adult only so far" in refused.stderr and not (tmp_path / "physics").exists()
+    child = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
+                    "--body", "child", "--no-images", "--out", tmp_path / "child")  # physics asked for, by default
+    assert child.returncode == 0, child.stderr
+    child_rows = [json.loads(line) for line in (tmp_path / "child" / "results.jsonl").read_text().splitlines()]
+    assert {r["manip"] for r in child_rows} == {"kinematic"}
+    assert all(r["movable_manipulation"] is not None for r in child_rows)
     mixed = run_cli("report", runs["adult"], runs["wheelchair"], "--out", tmp_path / "report")
     assert mixed.returncode == 2 and "different bodies (adult, wheelchair)" in mixed.stderr
+    side_by_side = run_cli("report", runs["adult"], runs["wheelchair"], "--metrics", "accessibility",
+                           "--out", tmp_path / "report")
+    assert side_by_side.returncode == 0, side_by_side.stderr
+    report = (tmp_path / "report" / "report.md").read_text()
+    section = report[report.index("## Accessibility: every body side by side"):]
+    free = section[section.index("Free Space (↑):"):].split("\n\n")[1].splitlines()
+    assert free[0] == "| Agent | adult | wheelchair |"
+    heuristic = next(line for line in free if line.startswith("| heuristic |"))
+    means = [float(cell.strip(" *").split(" ")[0]) for cell in heuristic.split("|")[2:4]]
+    expected = [np.mean([r["free_space"] for r in by if r["agent"] == "heuristic"]) for by in (adult, rows)]
+    assert means == pytest.approx(expected, abs=0.006)
+    main = report[:report.index("## Accessibility")]  # the main table is the adult's alone
+    head = next(line for line in main.splitlines() if line.startswith("| Agent |")).split("|")
+    line = next(line for line in main.splitlines() if line.startswith("| heuristic |")).split("|")
+    assert float(line[head.index(" Bedroom: Free Space (↑) ")].strip(" *").split(" ")[0]) == pytest.approx(
+        expected[0], abs=0.006)

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from haisor_bench.geometry import Layout, handle_point, kinematic_trials, opening_normal, standing_pose
+from haisor_bench.geometry import ADULT, BODIES, Layout, handle_point, kinematic_trials, opening_normal, standing_pose
 from tests.conftest import make_scene
 
 BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]
@@ -168,9 +168,9 @@ def test_the_vectorised_proxy_gives_the_outcomes_of_the_sample_by_sample_referen
 
 
 def test_kept_trials_equal_fresh_ones_along_random_walks(library):
-    """The trial cache keys a part's trial by the objects within its reach: along random
-    walks of moves (objects pushed into and out of each other's reach) every kept trial is
-    the one computed afresh."""
+    """The trial cache keys a part's trial by the objects within its reach and the body:
+    along random walks of moves (objects pushed into and out of each other's reach) every
+    kept trial is the one computed afresh, for the adult and the wheelchair alike."""
     from haisor_bench.generators import make_source
     from haisor_bench.geometry.manipulation import PATH_SAMPLES, _trial, openable
 
@@ -184,9 +184,12 @@ def test_kept_trials_equal_fresh_ones_along_random_walks(library):
                 i = int(rng.integers(layout.n_objects))
                 dx, dz = rng.choice([-0.3, -0.2, -0.1, 0.1, 0.2, 0.3], size=2)
                 layout.translate(i, float(dx), float(dz))
-                cached = kinematic_trials(layout)
-                fresh = [_trial(layout, k, part, PATH_SAMPLES) for k, part in enumerate(layout.parts) if openable(part)]
-                assert [(t.part_index, t.stand_ok, t.p, t.reason) for t in cached] == \
-                    [(t.part_index, t.stand_ok, t.p, t.reason) for t in fresh]
-                reused += kept + len(cached) - len(layout.trial_cache)
+                for body in (ADULT, BODIES["wheelchair"]):  # one cache, kept apart by body
+                    cached = kinematic_trials(layout, body=body)
+                    fresh = [_trial(layout, k, part, PATH_SAMPLES, body) for k, part in enumerate(layout.parts)
+                             if openable(part)]
+                    assert [(t.part_index, t.stand_ok, t.p, t.reason) for t in cached] == \
+                        [(t.part_index, t.stand_ok, t.p, t.reason) for t in fresh]
+                    reused += kept + len(cached) - len(layout.trial_cache)
+                    kept = len(layout.trial_cache)
     assert reused > 100  # most moves leave most parts' neighbourhoods as they were
