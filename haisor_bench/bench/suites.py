@@ -4,9 +4,10 @@ A suite file is TOML in ``tasks/`` with a ``[suite]`` table: ``tasks`` (task fil
 names in ``tasks/``) or ``sources`` (scene sources, a task each per room type of
 ``rooms``), ``agents`` (agent names), and optionally ``scenes`` and ``seed``, which override
 every task's, ``bodies`` (body names: each task once per body, named ``TASK-BODY``), and
-``ranks = "generators"`` for a suite that compares its sources rather than its agents; ``[agents.NAME]`` tables hold an agent's settings. A source of stored rooms
-(``file:``, ``3dfront:``) gives a task for each room type it holds, with all its rooms of
-that type. Every agent
+``ranks = "generators"`` for a suite that compares its sources rather than its agents;
+``[agents.NAME]`` tables hold an agent's settings. A source of stored rooms (``file:``,
+``3dfront:``) gives a task for each room type it holds, with all its rooms of that type.
+Every agent
 sees the same scenes and episode seeds of a task; the input scenes are evaluated once, by
 the task's first agent's run, whose input rows the other agents' runs copy. The run directory holds ``suite.json``,
 one run directory per task and agent (``TASK/AGENT/``, as ``run`` writes them) and

@@ -43,7 +43,8 @@ def run(args) -> int:
         return 0
     manip = metrics["movable_manipulation"]
     measured = measured_manipulation(body, args.manip)
-    how = measured if measured == args.manip else f"{measured}, the {body.name}'s reach: the physics humanoid is an adult"
+    how = measured if measured == args.manip else \
+        f"{measured}, the {body.name}'s reach: the physics humanoid is an adult"
     accuracy = metrics["accuracy"]
     print(f"{scene.id} ({scene.room_type}, {len(scene.objects)} objects)")
     print(f"  collision              {metrics['collision']:d}  (3 × {metrics['n_wall']} wall + {metrics['n_obj']} object)")

@@ -38,8 +38,8 @@ ADULT = Body("adult", width=0.75, depth=0.55, height=1.80,
 WHEELCHAIR = Body("wheelchair", width=0.80, depth=0.80, height=1.30, turning_diameter=1.50, reach=(0.38, 1.22),
                   source="passage 0.80 m wide (ISO 21542's least clear width of a door; ADA 2010 §404.2.3: "
                          "32 in, 0.81 m), turning circle 1.50 m (ISO 21542; ADA 2010 §304.3.1: 60 in, 1.52 m), "
-                         "a seated user's head at about 1.30 m, handles 0.38–1.22 m high (ADA 2010 §308.2.1, unobstructed "
-                         "forward reach: 15–48 in)")
+                         "a seated user's head at about 1.30 m, handles 0.38–1.22 m high (ADA 2010 §308.2.1, "
+                         "unobstructed forward reach: 15–48 in)")
 CHILD = Body("child", width=0.45, depth=0.33, height=1.25, reach=(0.0, 1.02),
              source="the adult's ellipse scaled by the shoulder breadth of a 6–8-year-old to an adult's "
                     "(about 0.28 against 0.46 m), stature about 1.25 m, handles up to 1.02 m high (ADA 2010 "

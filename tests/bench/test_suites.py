@@ -95,7 +95,8 @@ def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
     assert not {"accessibility", "generators", "table1", "table3"} & set(available_tasks())
     accessibility = load_suite("accessibility")
     assert [(t.name, t.env.body) for t in accessibility.tasks] == [
-        (f"atiss-{room}-{body}", body) for room in ("bedroom", "livingroom") for body in ("adult", "wheelchair", "child")]
+        (f"atiss-{room}-{body}", body) for room in ("bedroom", "livingroom")
+        for body in ("adult", "wheelchair", "child")]
     assert all(t.scenes == 50 and t.env.manip == "physics" and t.seed == 0 for t in accessibility.tasks)
     generators = load_suite("generators")
     assert generators.ranks == "generators" and generators.agents == ("heuristic", "haisor")
