@@ -37,13 +37,18 @@ def add_env_options(parser, override: bool = False, steps: bool = True) -> None:
     parser.add_argument("--manip", choices=MANIPULATION_LEVELS, default=default(env.manip),
                         help="movable-manipulation fidelity: the SAPIEN humanoid (physics, the reference), the "
                              f"fast proxy (kinematic) or none (default: {env.manip})")
-    parser.add_argument("--body", choices=list(BODIES), default=default(env.body),
-                        help="whose free space: the paper's adult, a wheelchair user or a child (docs/metrics.md, "
-                             f"Bodies; another body than the adult takes --manip none; default: {env.body})")
+    add_body_option(parser, "whose free space and reach", default(env.body))
     parser.add_argument("--free-space-sampling", choices=FREE_SPACE_SAMPLING,
                         default=default(env.free_space_sampling),
                         help=f"random points in every grid cell (eight draws from the floor's seed, averaged), or "
                              f"the cell centres (default: {env.free_space_sampling})")
+
+
+def add_body_option(parser, what: str, default: str | None = EnvConfig().body) -> None:
+    parser.add_argument("--body", choices=list(BODIES), default=default,
+                        help=f"{what}: the paper's adult, a wheelchair user or a child (docs/metrics.md, Bodies; "
+                             f"another body's physics manipulation is the kinematic trial; default: "
+                             f"{default or EnvConfig().body})")
 
 
 FILE_OPTIONS = {"format": "a file's format when its content is ambiguous (see `export --help` and docs/importing.md)",

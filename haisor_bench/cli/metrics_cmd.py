@@ -1,4 +1,4 @@
-"""``metrics SCENE.json``: the benchmark's metrics of one scene."""
+"""``metrics SCENE.json|HOUSE.json``: the benchmark's metrics of one scene, or of a house."""
 
 from __future__ import annotations
 
@@ -8,12 +8,15 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.geometry import body_named, measured_manipulation
 from haisor_bench.cli.common import add_assets_option, add_checkpoints_option, add_env_options, print_json
 from haisor_bench.metrics import METRIC_SUITES, Rationality, compute_metrics, metric_suite
+from haisor_bench.errors import InputError
 from haisor_bench.metrics.others import SUITE_PARAMETERS
 from haisor_bench.scene import load_scene
+from haisor_bench.scene.house import is_house_file, load_house
 
 
 def configure(parser) -> None:
-    parser.add_argument("scene", type=Path, metavar="SCENE.json", help="a haisor-scene/1 file")
+    parser.add_argument("scene", type=Path, metavar="SCENE.json|HOUSE.json",
+                        help="a haisor-scene/1 file, or a haisor-house/1 file (the house metrics)")
     parser.add_argument("--json", action="store_true", help="print JSON")
     add_env_options(parser, steps=False)
     parser.add_argument("--no-accuracy", action="store_true", help="leave out the rationality accuracy")
@@ -26,8 +29,10 @@ def configure(parser) -> None:
 
 def run(args) -> int:
     library = AssetLibrary(args.assets)
-    scene = load_scene(args.scene, asset_ids=library.ids)
     body = body_named(args.body)
+    if is_house_file(args.scene):
+        return _house(args, library, body)
+    scene = load_scene(args.scene, asset_ids=library.ids)
     metrics = compute_metrics(scene, manip=args.manip, free_space_sampling=args.free_space_sampling,
                               library=library, accuracy=not args.no_accuracy,
                               rationality=Rationality("B", args.checkpoints), suite=args.suite, body=body)
@@ -67,4 +72,32 @@ def run(args) -> int:
             swing = "" if o["swing_blocked"] is None else f", swing {'blocked' if o['swing_blocked'] else 'clear'}"
             print(f"    {o['id']:20s} {o['kind']:8s} {'blocked' if o['blocked'] else 'clear':8s} "
                   f"occluded {o['occluded']:.2f}{swing}")
+    return 0
+
+
+def _house(args, library: AssetLibrary, body) -> int:
+    from haisor_bench.metrics.house import HOUSE_METRICS, compute_house_metrics
+
+    if args.suite != "haisor":
+        raise InputError(f"--suite {args.suite} scores rooms: a house takes this suite's metrics")
+    house = load_house(args.scene, asset_ids=library.ids)
+    metrics = compute_house_metrics(house, args.manip, args.free_space_sampling, library, not args.no_accuracy,
+                                    Rationality("B", args.checkpoints), body=body)
+    if args.json:
+        print_json(metrics)
+        return 0
+    print(f"{house.id} ({len(house.rooms)} rooms, {len(house.doors)} doors; {body.name}, manipulation by "
+          f"{measured_manipulation(body, args.manip)})")
+    for m in HOUSE_METRICS.entries():
+        value = metrics[m.name]
+        text = "n/a" if value is None else str(value) if isinstance(value, int) else f"{value:.{m.digits}f}"
+        print(f"  {m.heading:28s} {text}")
+    for room in metrics["rooms"]:
+        manip = room["movable_manipulation"]
+        print(f"    {room['room']:24s} {room['room_type']:10s} collision {room['collision']:d}  free space "
+              f"{room['free_space']:.2f}  manipulation {'n/a' if manip is None else f'{manip:.2f}'}  "
+              f"{'reached' if room['reached'] >= 0.5 else 'NOT REACHED'} from the entrance")
+    missed = [f for f in metrics["fronts"] if f["reached"] < 0.5]
+    for front in missed:
+        print(f"    unreachable: {front['room']} / {front['object']}{' / ' + front['part'] if front['part'] else ''}")
     return 0

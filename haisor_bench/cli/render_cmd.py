@@ -1,4 +1,5 @@
-"""``render SCENE.json --out FILE.png``: a colour top-down picture (or the raster)."""
+"""``render SCENE.json|HOUSE.json --out FILE.png``: a colour top-down picture (or the raster;
+a house with the region walkable from its entrance)."""
 
 from __future__ import annotations
 
@@ -11,17 +12,22 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_assets_option
 from haisor_bench.errors import InputError
 from haisor_bench.raster import rasterize, render_scenes
+from haisor_bench.cli.common import add_body_option
+from haisor_bench.geometry import body_named
+from haisor_bench.raster.render import render_house
 from haisor_bench.scene import CATEGORIES, load_scene
+from haisor_bench.scene.house import is_house_file, load_house
 
 
 def configure(parser) -> None:
     parser.add_argument("scenes", nargs="+", type=Path, metavar="SCENE.json",
-                        help="one scene, or several drawn side by side (before and after)")
+                        help="one scene, or several drawn side by side (before and after), or one house")
     parser.add_argument("--out", type=Path, required=True, metavar="FILE.png", help="the picture to write")
     parser.add_argument("--no-paths", action="store_true", help="leave out the drawer and door paths")
     parser.add_argument("--channels", action="store_true",
                         help="draw the 22-channel raster of one scene instead, one tile per channel")
     parser.add_argument("--resolution", type=int, default=64, help="raster resolution (default: 64)")
+    add_body_option(parser, "whose walkable region a house's picture shows")
     add_assets_option(parser)
 
 
@@ -29,6 +35,13 @@ def run(args) -> int:
     if args.out.suffix.lower() != ".png":
         raise InputError(f"{args.out}: the output must be a .png file")
     library = AssetLibrary(args.assets)
+    if any(is_house_file(p) for p in args.scenes):
+        if len(args.scenes) != 1 or args.channels:
+            raise InputError("a house is drawn alone, from above (no --channels)")
+        render_house(load_house(args.scenes[0], asset_ids=library.ids), library.parts, args.out,
+                     body_named(args.body))
+        print(f"wrote {args.out}")
+        return 0
     scenes = [load_scene(p, asset_ids=library.ids) for p in args.scenes]
     if args.channels:
         if len(scenes) != 1:

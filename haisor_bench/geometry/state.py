@@ -136,10 +136,20 @@ class SceneGeometry:
     def valid_cells(self) -> np.ndarray:
         """(draws, cells, cells): where the body can stand (``freespace.valid_cells``), and
         for a body that needs room to turn, only in the regions where it can turn."""
-        valid = valid_cells(self.grid, self.counts)
+        valid = self.standing_cells()
+        turning = self.turning_cells()
+        return valid if turning is None else components_holding(valid, turning)
+
+    def standing_cells(self) -> np.ndarray:
+        """(draws, cells, cells): where the body's footprint fits, turning room or not."""
+        return valid_cells(self.grid, self.counts)
+
+    def turning_cells(self) -> np.ndarray | None:
+        """(draws, cells, cells): where the body's turning disc fits (None: it turns on the spot)."""
         if self._turn_counts is None:
-            return valid
-        return components_holding(valid, self.grid.turn & (self._turn_counts[:, 0] == 0))
+            return None
+        self._restamp()
+        return self.grid.turn & (self._turn_counts[:, 0] == 0)
 
     @property
     def free_area(self) -> float:

@@ -38,8 +38,10 @@ def _path_color(p: float | None) -> str:
     return PATH_COLORS["partial"] if p > 0 else PATH_COLORS["blocked"]
 
 
-def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths: bool = True) -> None:
-    """Draw one scene on matplotlib axes (x to the right, z down, as seen from above)."""
+def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths: bool = True,
+               frame: bool = True) -> None:
+    """Draw one scene on matplotlib axes (x to the right, z down, as seen from above);
+    ``frame=False`` leaves the axes' limits and labels to the caller (a house's rooms)."""
     floor = scene.room.vertices
     ax.add_patch(Polygon(floor, closed=True, facecolor="#f4efe6", edgecolor="#3b3b3b", lw=3, zorder=0))
     layout = Layout(scene, parts_of)
@@ -59,7 +61,11 @@ def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths:
         x, _, z = obj.position
         ax.text(x, z, obj.id.replace("_", " "), fontsize=5.5, ha="center", va="center", zorder=10,
                 color="#111111", clip_on=True)
-    lo, hi = floor.min(axis=0), floor.max(axis=0)
+    if frame:
+        _frame(ax, floor.min(axis=0), floor.max(axis=0), title)
+
+
+def _frame(ax, lo, hi, title: str | None) -> None:
     pad = 0.3
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(hi[1] + pad, lo[1] - pad)  # z grows downward, as seen from above
@@ -258,3 +264,66 @@ def _footprint(ax, pose, color: str, ls: str) -> None:
                          edgecolor=color, lw=1.4, ls=ls, zorder=13))
     ax.arrow(x, z, 0.25 * math.cos(facing), 0.25 * math.sin(facing), color=color, width=0.01,
              head_width=0.06, zorder=13, length_includes_head=True)
+
+
+WALKABLE_COLOR = "#7fd18b"
+FRONT_COLORS = {"reached": "#2e9d4a", "unreached": "#d62728"}
+
+
+def render_house(house, parts_of, out: str | Path, body=ADULT, sampling: str = "center",
+                 title: str | None = None) -> Path:
+    """A house from above: its rooms and their furniture, the doors (the entrance marked),
+    the region walkable from the entrance for ``body`` (shaded) and every functional front,
+    reached (green dot) or not (red cross)."""
+    from haisor_bench.geometry import SceneGeometry
+    from haisor_bench.geometry.house import house_reach
+
+    scenes = {room.id: house.room_scene(room.id) for room in house.rooms}
+    geometries = {r: SceneGeometry.from_scene(s, parts_of, sampling, body=body) for r, s in scenes.items()}
+    reach = house_reach(house, geometries)
+    floors = np.vstack([room.room.vertices for room in house.rooms])
+    lo, hi = floors.min(axis=0), floors.max(axis=0)
+    width = max(6.0, 0.75 * (hi[0] - lo[0]) + 3.0)
+    fig, ax = plt.subplots(figsize=(width, max(5.0, 0.75 * (hi[1] - lo[1]) + 1.2)))
+    for room_id, scene in scenes.items():
+        draw_scene(ax, scene, parts_of, show_paths=False, frame=False)
+        grid = geometries[room_id].grid
+        cells = reach.walkable[room_id][0]
+        points = grid.points[0][cells]
+        ax.add_collection(_cells(points, grid.dx, grid.dz))
+        centre = scene.room.vertices.mean(axis=0)
+        ax.text(centre[0], centre[1] - 0.25, f"{room_id}\n({scene.room_type})", fontsize=7, ha="center",
+                va="center", color="#555555", zorder=11, style="italic")
+    for door in house.entrances():
+        mid = (np.asarray(door.start) + np.asarray(door.end)) / 2
+        ax.annotate("entrance", mid, fontsize=7, ha="center", color="#6b4f2a", zorder=12,
+                    xytext=(0, -14 if mid[1] <= lo[1] + 1e-6 else 14), textcoords="offset points")
+    for front in reach.fronts:
+        x, z = front.point
+        if front.reached >= 0.5:
+            ax.plot(x, z, "o", ms=4, color=FRONT_COLORS["reached"], zorder=12)
+        else:
+            ax.plot(x, z, "x", ms=7, mew=2, color=FRONT_COLORS["unreached"], zorder=12)
+    share = reach.entrance_reach
+    _frame(ax, lo, hi, title or f"{house.id}: {body.name}, entrance reach "
+                                f"{'n/a' if share is None else f'{share:.2f}'}")
+    handles = _legend_handles(list(scenes.values()))
+    handles += [Patch(facecolor=WALKABLE_COLOR, alpha=0.5, label=f"walkable from the entrance ({body.name})"),
+                Line2D([], [], ls="", marker="o", color=FRONT_COLORS["reached"], label="front reached"),
+                Line2D([], [], ls="", marker="x", mew=2, color=FRONT_COLORS["unreached"], label="front unreached")]
+    fig.tight_layout(rect=(0, 0, 1 - 2.4 / width, 1))
+    fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1 - 2.4 / width, 0.5), fontsize=7,
+               frameon=False)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, format="png", dpi=130)
+    plt.close(fig)
+    return out
+
+
+def _cells(points: np.ndarray, dx: float, dz: float):
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Rectangle
+
+    return PatchCollection([Rectangle((x - dx / 2, z - dz / 2), dx, dz) for x, z in points],
+                           facecolor=WALKABLE_COLOR, edgecolor="none", alpha=0.35, zorder=0.5)

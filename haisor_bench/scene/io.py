@@ -122,13 +122,15 @@ def scene_from_dict(
     source: str = "<scene>",
     asset_ids: Collection[str] | None = None,
     check_assets: bool = True,
+    room_types: tuple[str, ...] = ROOM_TYPES,
 ) -> Scene:
-    """Validate a decoded ``haisor-scene/1`` document and build the Scene.
+    """Validate a decoded ``haisor-scene/1`` document and build the Scene (``room_types``:
+    those it may have; a house's rooms may also be halls).
 
     Raises:
         SceneFormatError: naming every problem (``problems``, one line each), not only the first.
     """
-    v = _Validator(source)
+    v = _Validator(source, room_types)
     if not isinstance(data, dict):
         v.note(None, None, f"top level must be a JSON object, got {_type_name(data)}")
         v.done()
@@ -234,8 +236,9 @@ class _OpeningLabel(str):
 class _Validator:
     """Collects every problem of a document; ``done`` raises them together."""
 
-    def __init__(self, source: str):
+    def __init__(self, source: str, room_types: tuple[str, ...] = ROOM_TYPES):
         self.source = source
+        self.room_types = room_types
         self.problems: list[str] = []
 
     def note(self, object_id: str | None, field: str | None, message: str) -> None:
@@ -290,8 +293,8 @@ class _Validator:
 
     def room_type(self, value: Any) -> str:
         value = self.string(value, None, "room_type")
-        if value not in ROOM_TYPES:
-            self.fail(None, "room_type", f"unknown room type {_short(value)} (known: {', '.join(ROOM_TYPES)})")
+        if value not in self.room_types:
+            self.fail(None, "room_type", f"unknown room type {_short(value)} (known: {', '.join(self.room_types)})")
         return value
 
     def objects(self, value: Any) -> list:
