@@ -4,7 +4,7 @@ generator output. ``make_source("name[:argument]")`` builds one from the registr
 from __future__ import annotations
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.generators import atiss, boxfile, designer, perturb, sync2gen, threedfront  # noqa: F401 - register sources
+from haisor_bench.generators import atiss, boxfile, designer, house, perturb, sync2gen, threedfront  # noqa: F401, E501 - register sources
 from haisor_bench.generators.base import GENERATORS, SceneSource, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, DesignerGenerator
 

@@ -35,10 +35,12 @@ import numpy as np
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
 from haisor_bench.generators.base import GENERATORS, scene_rng
-from haisor_bench.generators.openings import OpeningsConfig, sample_openings
+from haisor_bench.generators.openings import OpeningsConfig, sample_openings, usable
 from haisor_bench.generators.sizes import sample_size
 from haisor_bench.geometry import Layout, SceneGeometry, handle_point, kinematic_trials, openable
 from haisor_bench.geometry.kernels import clip_area
+from haisor_bench.geometry.house import front_reached, functional_fronts
+from haisor_bench.geometry.openings import clearance_prism, entrance_component, in_entrance
 from haisor_bench.scene.model import Object, Opening, Room, Scene
 
 Rect = tuple[float, float, float, float]  # x0, z0, x1, z1
@@ -123,11 +125,13 @@ class Placed:
 class Plan:
     """The room being furnished: what stands where and which areas must stay clear."""
 
-    def __init__(self, floor: np.ndarray):
+    def __init__(self, floor: np.ndarray, reserved: tuple[Rect, ...] = ()):
         self.floor = np.ascontiguousarray(floor, dtype=float)
         n = len(floor)
         self.walls = [Wall(self.floor[i], self.floor[(i + 1) % n]) for i in range(n)]
         self.items: list[Placed] = []
+        self.reserved = reserved
+        """Areas no object may take (the clearance of doors set before the furniture)."""
         self._groups = 0
 
     def new_group(self) -> int:
@@ -143,6 +147,8 @@ class Plan:
         """Inside the floor, clear of other groups' objects and zones, and its own zones
         inside the floor and clear of other groups' objects."""
         if not self.inside(rect) or not all(self.inside(z) for z in zones):
+            return False
+        if any(_overlap(rect, r) for r in self.reserved):
             return False
         for item in self.items:
             if item.group == group:
@@ -201,12 +207,32 @@ class DesignerGenerator:
                 break
         else:  # a door somewhere beats a room with none
             openings = sample_openings(room, room_type, openings_rng, None, self.config.openings)
-        numbered: dict[str, int] = {}
-        objects = []
-        for item in best.items:
-            k = numbered[item.obj.category] = numbered.get(item.obj.category, -1) + 1
-            objects.append(replace(item.obj, id=f"{item.obj.category}_{k}"))
-        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type, room, tuple(objects), openings)
+        return Scene(f"designer-{room_type}-{seed}-{index:05d}", room_type, room, _numbered(best), openings)
+
+    def furnish(self, room_type: str, floor: np.ndarray, doors: tuple[Opening, ...],
+                rng: np.random.Generator) -> tuple[Object, ...]:
+        """The furniture of a room whose floor and doors are given (a house's rooms): laid
+        out as in a room of its own, nothing in a door's clearance box or swing; the least
+        flawed of ``attempts`` tries, a flaw also a door made unusable or a piece's front
+        (``geometry.house.functional_fronts``) a person coming in by the doors cannot reach."""
+        room = Room(tuple(map(tuple, np.asarray(floor, float).tolist())))
+        reserved = tuple(_bounds(clearance_prism(door, room)[0]) for door in doors if door.kind == "door")
+        best, best_score = None, None
+        for _ in range(self.config.attempts):
+            attempt = _Room(self, room_type, rng, floor, reserved)
+            plan = attempt.furnish()
+            score = attempt.finish(plan)
+            scene = Scene("check", room_type, room, tuple(i.obj for i in plan.items), doors)
+            geo = SceneGeometry.from_scene(scene, self.library.parts, "center", 0)
+            blocked = sum(not usable(door, room, [], geo.layout, 0.0) for door in doors)
+            walkable = entrance_component(geo.valid_cells(), in_entrance(geo.grid.points, room, doors))
+            unreached = sum(front_reached(walkable, geo, point) < 1.0 for _, _, point in functional_fronts(geo))
+            score = (score[0] - blocked - unreached, score[1])
+            if best_score is None or score > best_score:
+                best, best_score = plan, score
+            if score[0] == 0:
+                break
+        return _numbered(best)
 
     def _furnished(self, room_type: str, rng: np.random.Generator) -> Plan:
         """The best of ``attempts`` furnished rooms: the first without a flaw, or the least flawed."""
@@ -239,15 +265,30 @@ class DesignerGenerator:
             plan.items[:] = [i for i in plan.items if i.group != group or i.essential]
 
 
-class _Room:
-    """One attempt at furnishing one room."""
+def _numbered(plan: Plan) -> tuple[Object, ...]:
+    """The plan's objects with their final ids, numbered per category in order."""
+    numbered: dict[str, int] = {}
+    objects = []
+    for item in plan.items:
+        k = numbered[item.obj.category] = numbered.get(item.obj.category, -1) + 1
+        objects.append(replace(item.obj, id=f"{item.obj.category}_{k}"))
+    return tuple(objects)
 
-    def __init__(self, designer: DesignerGenerator, room_type: str, rng: np.random.Generator):
+
+def _bounds(polygon: np.ndarray) -> Rect:
+    return (*polygon.min(axis=0), *polygon.max(axis=0))
+
+
+class _Room:
+    """One attempt at furnishing one room (on ``floor`` when given, else on one drawn)."""
+
+    def __init__(self, designer: DesignerGenerator, room_type: str, rng: np.random.Generator,
+                 floor: np.ndarray | None = None, reserved: tuple[Rect, ...] = ()):
         self.d = designer
         self.cfg = designer.config
         self.room_type = room_type
         self.rng = rng
-        self.plan = Plan(self._floor())
+        self.plan = Plan(self._floor() if floor is None else np.asarray(floor, float), reserved)
 
     # -- the floor --------------------------------------------------------------------
     def _floor(self) -> np.ndarray:

@@ -57,7 +57,7 @@ def sample_openings(room: Room, room_type: str, rng: np.random.Generator, layout
         width, height = _uniform(rng, cfg.door_width), _uniform(rng, cfg.door_height)
         swing = str(rng.choice(["in", "out", "none"], p=cfg.swing))
         hinge = str(rng.choice(["start", "end"]))
-        door = _place(room, rng, cfg, out, layout, range(len(room.floor)),
+        door = place_opening(room, rng, cfg, out, layout, range(len(room.floor)),
                       Opening(f"door_{k}", "door", 0, 0.0, width, height, swing, hinge))
         if door is not None:
             out.append(door)
@@ -66,15 +66,15 @@ def sample_openings(room: Room, room_type: str, rng: np.random.Generator, layout
         width, height, sill = (_uniform(rng, r) for r in (cfg.window_width, cfg.window_height, cfg.sill))
         template = Opening(f"window_{k}", "window", 0, 0.0, width, height, sill=sill)
         others = [w for w in range(len(room.floor)) if w not in door_walls]
-        window = _place(room, rng, cfg, out, layout, others, template) if others else None
+        window = place_opening(room, rng, cfg, out, layout, others, template) if others else None
         if window is None:
-            window = _place(room, rng, cfg, out, layout, range(len(room.floor)), template)
+            window = place_opening(room, rng, cfg, out, layout, range(len(room.floor)), template)
         if window is not None:
             out.append(window)
     return tuple(out)
 
 
-def _place(room: Room, rng: np.random.Generator, cfg: OpeningsConfig, placed: list[Opening], layout: Layout | None,
+def place_opening(room: Room, rng: np.random.Generator, cfg: OpeningsConfig, placed: list[Opening], layout: Layout | None,
            walls, template: Opening) -> Opening | None:
     """``template`` at the first of ``cfg.tries`` random positions on ``walls`` where it is
     usable, or None."""

@@ -123,7 +123,7 @@ def house_reach(house: House, geometries: dict[str, SceneGeometry]) -> HouseReac
         for r in ids:
             walkable[r][d] = reached[labels[r]]
             stepped_in[r][d] = any(walkable[r][d][entries[door.id, r][d]].any() for door in house.doors_of(r))
-    fronts = [Front(r, obj, part, point, _reached_share(walkable[r], geometries[r], point))
+    fronts = [Front(r, obj, part, point, front_reached(walkable[r], geometries[r], point))
               for r in ids for obj, part, point in functional_fronts(geometries[r])]
     return HouseReach(walkable, fronts, {r: float(stepped_in[r].mean()) for r in ids})
 
@@ -145,7 +145,8 @@ def functional_fronts(geo: SceneGeometry) -> list[tuple[str, str | None, tuple[f
     return out
 
 
-def _reached_share(walkable: np.ndarray, geo: SceneGeometry, point: tuple[float, float]) -> float:
+def front_reached(walkable: np.ndarray, geo: SceneGeometry, point: tuple[float, float]) -> float:
+    """The share of draws in which ``point``'s cell or one around it is in ``walkable``."""
     grid, n = geo.grid, walkable.shape[1]
     ci = int(math.floor((point[0] - grid.x0) / grid.dx))
     cj = int(math.floor((point[1] - grid.z0) / grid.dz))

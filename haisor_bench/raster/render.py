@@ -291,9 +291,9 @@ def render_house(house, parts_of, out: str | Path, body=ADULT, sampling: str = "
         cells = reach.walkable[room_id][0]
         points = grid.points[0][cells]
         ax.add_collection(_cells(points, grid.dx, grid.dz))
-        centre = scene.room.vertices.mean(axis=0)
-        ax.text(centre[0], centre[1] - 0.25, f"{room_id}\n({scene.room_type})", fontsize=7, ha="center",
-                va="center", color="#555555", zorder=11, style="italic")
+        corner = scene.room.vertices.min(axis=0)
+        ax.text(corner[0] + 0.08, corner[1] + 0.08, f"{room_id.removeprefix(house.id + '-')} ({scene.room_type})",
+                fontsize=7, ha="left", va="top", color="#555555", zorder=11, style="italic")
     for door in house.entrances():
         mid = (np.asarray(door.start) + np.asarray(door.end)) / 2
         ax.annotate("entrance", mid, fontsize=7, ha="center", color="#6b4f2a", zorder=12,
