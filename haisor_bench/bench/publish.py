@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from haisor_bench.bench.report import ROOM_TITLES, bootstrap_ci
-from haisor_bench.bench.results import cells, leaderboard, mismatches, paired, run_folders
+from haisor_bench.bench.results import cells, leaderboard, load_house_results, mismatches, paired, run_folders
 from haisor_bench.bench.runner import slug
 from haisor_bench.errors import InputError
 from haisor_bench.geometry import BODIES
@@ -97,6 +97,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     if problems:
         md += ["**Mixed runs** (reported with --allow-mixed): " + "; ".join(problems), ""]
     md += [_intro(df), "", data, ""]
+    md += _houses(load_house_results(*paths), agents)
     for generator in dict.fromkeys(df["generator"]):
         md += [f"## {generator}", "", _table(table, generator, agents), ""]
         md += [f"![{p.stem}](figures/{p.name})" for p in figures[generator]] + [""]
@@ -256,6 +257,57 @@ def _accessibility(df: pd.DataFrame, agents: list[str]) -> list[str]:
             for m in metrics:
                 md += [f"{m.heading}:", "", _body_table(cell, agents, bodies, m), ""]
     return md
+
+
+def _houses(houses: pd.DataFrame, agents: list[str]) -> list[str]:
+    """The houses table per generator: the house metrics of every agent, and each agent's
+    per-house differences from the input with Wilcoxon signed-rank tests."""
+    if houses.empty:
+        return []
+    from haisor_bench.metrics.house import HOUSE_METRICS
+
+    columns = [m for m in HOUSE_METRICS.entries() if m.column]
+    ok = houses[houses["status"] == "ok"]
+    md = ["## Houses", "", "Each house's rooms optimised one after another in walking order from the entrance, "
+          "every room an episode with its doors (docs/metrics.md, Houses; `bench.houses`). Mean [95% bootstrap "
+          "interval] over the houses; **bold**: the best agent of a column; the differences from the input are "
+          f"per house, * where Wilcoxon's p < {SIGNIFICANT}.", ""]
+    for generator in dict.fromkeys(ok["generator"]):
+        mine = ok[ok["generator"] == generator]
+        stats = {(a, m.name): bootstrap_ci(mine.loc[mine["agent"] == a, m.name].tolist()) for a in agents
+                 for m in columns}
+        best = {}
+        for m in columns:
+            means = [stats[a, m.name][0] for a in agents if stats[a, m.name][3]]
+            if means:
+                best[m.name] = max(means) if m.better == "higher" else min(means)
+        lines = ["| Agent | " + " | ".join(m.heading for m in columns) + " |", "|" + "---|" * (len(columns) + 1)]
+        base = mine[mine["agent"] == "input"].set_index("scene_id")
+        for agent in agents:
+            if not (mine["agent"] == agent).any():
+                continue
+            cells_ = ["Original (input)" if agent == "input" else agent]
+            theirs = mine[mine["agent"] == agent].set_index("scene_id")
+            for m in columns:
+                mean, lo, hi, n = stats[agent, m.name]
+                text = "n/a" if n == 0 else f"{mean:.{m.digits}f} [{lo:.{m.digits}f}, {hi:.{m.digits}f}]"
+                if n and math.isclose(mean, best[m.name]):
+                    text = f"**{text}**"
+                if agent != "input" and n:
+                    shared = theirs.index.intersection(base.index)
+                    d = (theirs.loc[shared, m.name].astype(float) - base.loc[shared, m.name].astype(float)).dropna()
+                    p = float(stats_wilcoxon(d.to_numpy())) if len(d) >= 2 and (d != 0).any() else None
+                    text += f" ({d.mean():+.{m.digits}f}{'*' if p is not None and p < SIGNIFICANT else ''})"
+                cells_.append(text)
+            lines.append("| " + " | ".join(cells_) + " |")
+        md += [f"### {generator}: {len(base)} houses", "", "\n".join(lines), ""]
+    return md
+
+
+def stats_wilcoxon(differences: np.ndarray) -> float:
+    from scipy import stats
+
+    return stats.wilcoxon(differences).pvalue
 
 
 def _body_table(rows: pd.DataFrame, agents: list[str], bodies: list[str], metric) -> str:

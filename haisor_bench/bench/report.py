@@ -66,6 +66,21 @@ def table1(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def house_table(rows: list[dict]) -> str:
+    """Markdown table of the house rows: agents as rows (input first), house metrics as columns."""
+    from haisor_bench.metrics.house import HOUSE_METRICS
+
+    columns = [m for m in HOUSE_METRICS.entries() if m.column]
+    agents = ["input"] + sorted({r["agent"] for r in rows} - {"input"}, key=_first_seen(rows))
+    lines = ["| Agent | " + " | ".join(m.heading for m in columns) + " |", "|" + "---|" * (len(columns) + 1)]
+    for agent in agents:
+        mine = [r for r in rows if r["agent"] == agent and r.get("status", "ok") == "ok"]
+        if mine:
+            cells = [_cell(bootstrap_ci(r.get(m.name) for r in mine), m.digits) for m in columns]
+            lines.append(f"| {'Original (input)' if agent == 'input' else agent} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def _first_seen(rows):
     order = {}
     for row in rows:
@@ -76,7 +91,10 @@ def _first_seen(rows):
 def write_report(rows: list[dict], path: Path, title: str, trained_on: str | None = None,
                  notes: dict[str, str] | None = None) -> None:
     """A run's ``report.md``: its table, what its models were trained on, what its agents ask a
-    reader to know (``notes``: agent → its ``report_note``) and its failures."""
+    reader to know (``notes``: agent → its ``report_note``) and its failures; a house run's
+    house table first."""
+    houses = [r for r in rows if r["room_type"] == "house"]
+    rows = [r for r in rows if r["room_type"] in ROOM_TITLES]
     scene_ids: dict[str, set] = {}
     for row in rows:
         scene_ids.setdefault(row["room_type"], set()).add(row["scene_id"])
@@ -87,7 +105,11 @@ def write_report(rows: list[dict], path: Path, title: str, trained_on: str | Non
             "over the scenes that ran; movable manipulation averages the scenes that have movable",
             "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
             "of the training rooms than regressor A, which gives the agents' reward).", "",
-            *([f"Models trained on {trained_on}.", ""] if trained_on else []), table1(rows), "",
+            *([f"Models trained on {trained_on}.", ""] if trained_on else []),
+            *([f"Houses: {len({r['scene_id'] for r in houses})}, each room optimised in turn (walking order from "
+               "the entrance); the house metrics (docs/metrics.md, Houses), then every furnished room's:", "",
+               house_table(houses), ""] if houses else []),
+            table1(rows), "",
             *([agent_notes(notes), ""] if notes else [])]
     failures = failure_table(rows)
     if failures:

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from haisor_bench.bench.houses import HOUSE
 from haisor_bench.bench.report import bootstrap_ci
 from haisor_bench.bench.runner import read_rows
 from haisor_bench.errors import InputError
@@ -46,7 +47,7 @@ def load_results(*paths) -> pd.DataFrame:
     frames, settings = [], []
     for folder in run_folders(paths):
         config = json.loads((folder / "config.json").read_text(encoding="utf-8"))
-        frame = pd.DataFrame(read_rows(folder))
+        frame = pd.DataFrame([r for r in read_rows(folder) if r["room_type"] != HOUSE])
         frame["run"] = str(folder)
         frame["task"] = config["task"]["name"]
         frame["steps_budget"] = config["task"]["env"]["steps"]
@@ -82,6 +83,21 @@ def load_results(*paths) -> pd.DataFrame:
 
     return rows.sort_values(["generator", "room_type", "scene_index", "agent"], key=in_order,
                             kind="stable").reset_index(drop=True)
+
+
+def load_house_results(*paths) -> pd.DataFrame:
+    """The house rows of the runs in ``paths`` (``bench.houses``), one per house and agent,
+    the input's once per house; empty when none ran on houses."""
+    frames = []
+    for folder in run_folders(paths):
+        rows = [r for r in read_rows(folder) if r["room_type"] == HOUSE]
+        if rows:
+            frames.append(pd.DataFrame(rows).assign(run=str(folder)))
+    if not frames:
+        return pd.DataFrame()
+    df = pd.concat(frames, ignore_index=True)
+    inputs = df[df["agent"] == "input"].drop_duplicates(["generator", "scene_id", "body"])
+    return pd.concat([inputs, df[df["agent"] != "input"]], ignore_index=True)
 
 
 def _name_by_settings(frames: list[pd.DataFrame], settings: list[dict]) -> None:

@@ -39,6 +39,7 @@ from haisor_bench.agents import (
 )
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
+from haisor_bench.bench.houses import HOUSE, house_rows, is_house_source, row_key
 from haisor_bench.bench.report import write_report
 from haisor_bench.bench.tasks import Task, recorded_task
 from haisor_bench.env import SceneOptEnv
@@ -119,6 +120,7 @@ class RunContext:
         self.settings = resolve_settings(self.agent_cls, spec.task.agent, self.agent_name)  # bad ones fail here
         self.agent = make_agent(self.agent_cls, self.settings, self.agent_name)
         self.env_config = prepare(self.agent, spec.task.rooms, spec.task.env)
+        self.body = body_named(spec.task.env.body)
         folder = Path(spec.checkpoints) if spec.checkpoints else None
         self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
         self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
@@ -159,7 +161,7 @@ class RunContext:
         values = compute_metrics(scene, manip=task.env.manip, free_space_sampling=task.env.free_space_sampling,
                                  library=self.library, rationality=self.accuracy, physics=task.physics,
                                  trial=task.trial, suite=tuple(METRIC_SUITES), body=body_named(task.env.body))
-        bad = [name for name, value in _metrics(values).items()
+        bad = [name for name, value in scene_metrics(values).items()
                if isinstance(value, float) and not math.isfinite(value)]
         if bad:
             raise ValueError(f"metric {bad[0]} is {values[bad[0]]}, not a finite number")
@@ -167,11 +169,18 @@ class RunContext:
 
 
 def known_inputs(spec: RunSpec) -> dict:
-    """The ok input rows of ``spec.inputs`` by (room, index); empty without one."""
+    """The ok input rows of ``spec.inputs`` by (room, index), a house's by ("house", index)
+    as the list of its rows (the house row last); empty without one."""
     if spec.inputs is None or not (spec.inputs / "results.jsonl").exists():
         return {}
-    return {(r["room_type"], r["scene_index"]): r for r in read_rows(spec.inputs)
-            if r["agent"] == "input" and r["status"] == "ok"}
+    rows = [r for r in read_rows(spec.inputs) if r["agent"] == "input"]
+    houses: dict[tuple, list] = {}
+    for r in rows:
+        if row_key(r)[0] == HOUSE:
+            houses.setdefault(row_key(r), []).append(r)
+    complete = {key: group for key, group in houses.items()
+                if group[-1]["room_type"] == HOUSE and all(r["status"] == "ok" for r in group)}
+    return {**{row_key(r): r for r in rows if r["status"] == "ok" and row_key(r)[0] != HOUSE}, **complete}
 
 
 def run_scene(ctx: RunContext, job: tuple[str, int]) -> SceneOutput:
@@ -190,6 +199,8 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
     common = {"task": task.name, "generator": task.generator, "room_type": room, "scene_index": index,
               "scene_id": f"{task.generator}-{room}-{task.seed}-{index:05d}", "seed": seed,
               "manip": measured_manipulation(body_named(task.env.body), task.env.manip), "body": task.env.body}
+    if is_house_source(ctx.source):
+        return house_rows(ctx, index, seed, common, files, _failed)
     try:
         scene = ctx.source.scene(room, task.seed, index)
         inside(ctx.spec.out / "scenes", scene.id, ".json")  # its files stay in the run directory
@@ -202,7 +213,7 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
     else:
         try:
             before = ctx.evaluate(scene)
-            input_row = {**common, "agent": "input", "status": "ok", **_metrics(before), "steps": 0,
+            input_row = {**common, "agent": "input", "status": "ok", **scene_metrics(before), "steps": 0,
                          "wall_time_s": 0.0}
         except Exception as exc:  # noqa: BLE001
             before, input_row = None, _failed(common, "input", "evaluation", exc, files)
@@ -224,13 +235,14 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
                              titles=[f"input · collision {before['collision'] if before else '?'}",
                                      f"{ctx.agent_name} · collision {after['collision']}"])
         files.append(("images", f"{scene.id}.png", picture))
-    agent_row = {**common, "agent": ctx.agent_name, "status": "ok", **_metrics(after), "steps": episode.moves,
+    agent_row = {**common, "agent": ctx.agent_name, "status": "ok", **scene_metrics(after), "steps": episode.moves,
                  "illegal_actions": episode.illegal, "return": episode.total_return,
                  "stop_reason": episode.stop_reason, "wall_time_s": episode.wall_time_s}
     return [input_row, agent_row]
 
 
-def _metrics(values: dict) -> dict:
+def scene_metrics(values: dict) -> dict:
+    """The metrics of a result row from ``compute_metrics``'s values."""
     return {m.name: values[m.name] for m in all_metrics()}
 
 
@@ -270,15 +282,17 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
             raise InputError(f"{out}: --resume with other checkpoints than the run there ({changed[0][0]} differs); "
                              "its rows would be scored by two models")
         rows = read_rows(out)
-        done = {(r["room_type"], r["scene_index"]) for r in rows if r["agent"] != "input"}
-        # Keep complete scenes only: a kill may have cut the last line or a scene's rows.
-        kept = [r for r in rows if (r["room_type"], r["scene_index"]) in done]
+        done = {row_key(r) for r in rows if r["agent"] != "input" and (r["room_type"] == HOUSE or not r.get("house"))}
+        # Keep complete scenes only: a kill may have cut the last line or a scene's rows (a
+        # house's rows end with its agent's house row).
+        kept = [r for r in rows if row_key(r) in done]
         write_text_atomic(results, "".join(json.dumps(r) + "\n" for r in kept))
     created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
     if not done:
         write_text_atomic(out / "config.json", json.dumps(config, indent=2) + "\n")
-    jobs = [(room, i) for room in spec.task.rooms for i in range(spec.task.scenes) if (room, i) not in done]
+    kinds = (HOUSE,) if is_house_source(ctx.source) else spec.task.rooms
+    jobs = [(kind, i) for kind in kinds for i in range(spec.task.scenes) if (kind, i) not in done]
     bar = tqdm(total=len(jobs), unit="scene", desc=f"{spec.agent} on {spec.task.name}",
                disable=not show_progress, file=sys.stderr, dynamic_ncols=True)
     written = 0

@@ -23,7 +23,8 @@ from pathlib import Path
 from typing import Any
 
 from haisor_bench.bench.executors import Executor
-from haisor_bench.bench.report import agent_notes, merge_runs, table1
+from haisor_bench.bench.houses import HOUSE, is_house_source
+from haisor_bench.bench.report import agent_notes, house_table, merge_runs, table1
 from haisor_bench.bench.runner import RunSpec, check_rooms, read_rows, run_benchmark, slug
 from haisor_bench.bench.tasks import Task, load_task, override, recorded_task, tasks_dir
 from haisor_bench.errors import InputError
@@ -123,11 +124,17 @@ def load_suite(spec: str | Path) -> Suite:
 
 def source_tasks(sources: list[str], rooms: tuple[str, ...], scenes: int | None, seed: int | None) -> tuple[Task, ...]:
     """A task per source and room type: ``scenes`` rooms of a generator, every room of the
-    type a source of stored rooms holds (none where it holds none)."""
+    type a source of stored rooms holds (none where it holds none); a house source's one
+    task of ``scenes`` houses."""
     defaults = Task()
     out = []
     for spec in sources:
-        counts = getattr(make_source(spec), "counts", None)
+        source = make_source(spec)
+        if is_house_source(source):  # one task: its houses hold every room type
+            out.append(Task(name=source_label(spec), generator=spec, rooms=ROOM_TYPES, scenes=scenes or defaults.scenes,
+                            seed=defaults.seed if seed is None else seed))
+            continue
+        counts = getattr(source, "counts", None)
         held = counts() if callable(counts) else None
         for room in rooms:
             if held is not None and not held.get(room):
@@ -197,7 +204,10 @@ def write_suite_report(suite: Suite, out: Path) -> None:
         text += [f"Models trained on {' / '.join(sorted(described))}.", ""]
     notes: dict[str, str] = {}
     for task in suite.tasks:
-        sources = [(run_dir, read_rows(run_dir)) for t, _, run_dir in suite.runs(out) if t.name == task.name]
+        runs = [(run_dir, read_rows(run_dir)) for t, _, run_dir in suite.runs(out) if t.name == task.name]
+        sources = [(run_dir, [r for r in rows if r["room_type"] != HOUSE]) for run_dir, rows in runs]
+        houses = [r for k, (_, rows) in enumerate(runs) for r in rows
+                  if r["room_type"] == HOUSE and (k == 0 or r["agent"] != "input")]
         for run_dir, _ in sources:
             config = json.loads((run_dir / "config.json").read_text(encoding="utf-8"))
             if config.get("agent_note"):
@@ -205,10 +215,11 @@ def write_suite_report(suite: Suite, out: Path) -> None:
         rooms = ", ".join(task.rooms)
         body = body_named(task.env.body)
         whose = "" if body == ADULT else f", for the {body.name}"
-        text += [f"## {task.name}", "", (f"{task.generator}, {rooms}: {task.scenes} scenes each, seed {task.seed}, "
+        scenes = f"{task.scenes} houses" if houses else f"{rooms}: {task.scenes} scenes each"
+        text += [f"## {task.name}", "", (f"{task.generator}, {scenes}, seed {task.seed}, "
                                          f"{task.env.steps} steps, manipulation by "
                                          f"{measured_manipulation(body, task.env.manip)}{whose}."),
-                 "", table1(merge_runs(sources)), ""]
+                 "", *([house_table(houses), ""] if houses else []), table1(merge_runs(sources)), ""]
     if notes:
         text += [agent_notes(notes), ""]
     write_text_atomic(out / "report.md", "\n".join(text))

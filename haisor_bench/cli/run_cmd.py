@@ -9,6 +9,7 @@ from pathlib import Path
 from haisor_bench.agents import parse_agent_args
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench import RunSpec, Task, failed_rows, load_task, override, read_rows, run_benchmark
+from haisor_bench.bench.houses import is_house_source, row_key
 from haisor_bench.bench.runner import slug
 from haisor_bench.bench.suites import is_suite, load_suite, run_suite
 from haisor_bench.bench.executors import BACKENDS, make_executor
@@ -64,7 +65,13 @@ def run(args) -> int:
     task = load_task(args.task) if args.task else DEFAULTS
     gen = file_spec(args.gen, args)
     rooms, scenes = ((args.room,) if args.room else None), args.scenes
-    if gen and not args.task and rooms is None and scenes is None:
+    houses = is_house_source(make_source(gen or task.generator, AssetLibrary(args.assets) if args.assets
+                                         else AssetLibrary.bundled()))
+    if houses:
+        if args.room:
+            raise InputError(f"{gen or task.generator} makes houses, whose rooms are of every type: leave out --room")
+        rooms = ROOM_TYPES
+    elif gen and not args.task and rooms is None and scenes is None:
         rooms, scenes = own_rooms(gen, args.assets)
     task = override(task, generator=gen, rooms=rooms, scenes=scenes,
                     seed=args.seed, steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
@@ -80,7 +87,7 @@ def run(args) -> int:
     try:
         run_benchmark(spec, executor, resume=args.resume, command=args.command_line)
     except KeyboardInterrupt:
-        return _interrupted(args, out, [out], len(task.rooms) * task.scenes)
+        return _interrupted(args, out, [out], task.scenes if houses else len(task.rooms) * task.scenes)
     print((out / "report.md").read_text(encoding="utf-8"))
     print(f"results in {out}")
     return _failures([out])
@@ -128,7 +135,7 @@ def _run_suite(args) -> int:
 
 def _interrupted(args, out: Path, run_dirs: list[Path], scenes: int) -> int:
     """What an interrupted run says: what is done, where its report is, how to go on (exit 130)."""
-    done = sum(len({(r["room_type"], r["scene_index"]) for r in read_rows(d) if r["agent"] != "input"})
+    done = sum(len({row_key(r) for r in read_rows(d) if r["agent"] != "input" and not r.get("house")})
                for d in run_dirs if (d / "results.jsonl").exists())
     command = list(args.command_line)
     if args.out is None:

@@ -81,22 +81,28 @@ for _metric in (
     HOUSE_METRICS.add(_metric.name, _metric, _metric.title)
 
 
-def compute_house_metrics(house: House, manip: Fidelity = "kinematic", free_space_sampling: FreeSpaceSampling = "random",
+def compute_house_metrics(house: House, manip: Fidelity = "kinematic",
+                          free_space_sampling: FreeSpaceSampling = "random",
                           library: AssetLibrary | None = None, accuracy: bool = True,
                           rationality: Rationality | None = None, physics: PhysicsConfig = PhysicsConfig(),
-                          trial: TrialConfig = TrialConfig(), body: Body = ADULT) -> dict[str, Any]:
+                          trial: TrialConfig = TrialConfig(), body: Body = ADULT,
+                          room_metrics: dict[str, dict] | None = None) -> dict[str, Any]:
     """Every house metric of ``HOUSE_METRICS``, ``rooms``: per room its id, type, the
     ``ROOM_METRICS`` and the share of draws a person from the entrance steps in, and
     ``fronts``: per functional front its room, object, part and reached share. The
-    arguments are ``compute_metrics``'s; halls get no accuracy (no regressor scores them)."""
+    arguments are ``compute_metrics``'s; halls get no accuracy (no regressor scores them).
+    ``room_metrics``: ``compute_metrics`` of rooms (``House.room_scene``) computed already,
+    by room id."""
     library = library or AssetLibrary.bundled()
     rationality = (rationality or Rationality("B")) if accuracy else None
+    known = room_metrics or {}
     per_room, geometries = [], {}
     for room in house.rooms:
         scene = house.room_scene(room.id)
         scored = accuracy and room.room_type != HALL
-        per_room.append(compute_metrics(scene, manip, free_space_sampling, library, scored, rationality if scored
-                                        else None, physics, trial, body=body))
+        per_room.append(known[room.id] if room.id in known else compute_metrics(
+            scene, manip, free_space_sampling, library, scored, rationality if scored else None, physics, trial,
+            body=body))
         geometries[room.id] = SceneGeometry.from_scene(scene, library.parts, free_space_sampling, body=body)
     reach = house_reach(house, geometries)
     inputs = HouseInputs(house, reach, per_room, {r: g.grid.cell_area for r, g in geometries.items()})

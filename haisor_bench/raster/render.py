@@ -272,6 +272,36 @@ FRONT_COLORS = {"reached": "#2e9d4a", "unreached": "#d62728"}
 
 def render_house(house, parts_of, out: str | Path, body=ADULT, sampling: str = "center",
                  title: str | None = None) -> Path:
+    """A house from above (``draw_house``) as a PNG file."""
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_bytes(houses_png([house], parts_of, body, sampling, [title] if title else None))
+    return out
+
+
+def houses_png(houses: list, parts_of, body=ADULT, sampling: str = "center", titles: list[str] | None = None) -> bytes:
+    """Houses side by side (e.g. before and after) in one PNG with a shared legend."""
+    floors = np.vstack([room.room.vertices for room in houses[0].rooms])
+    span = floors.max(axis=0) - floors.min(axis=0)
+    panel = max(5.0, 0.75 * span[0] + 0.8)
+    width = panel * len(houses) + 2.6
+    fig, axes = plt.subplots(1, len(houses), figsize=(width, max(4.6, 0.75 * span[1] + 1.2)), squeeze=False)
+    for k, (ax, house) in enumerate(zip(axes[0], houses)):
+        draw_house(ax, house, parts_of, body, sampling, titles[k] if titles else None)
+    handles = _legend_handles([house.room_scene(r.id) for house in houses for r in house.rooms])
+    handles += [Patch(facecolor=WALKABLE_COLOR, alpha=0.5, label=f"walkable from the entrance ({body.name})"),
+                Line2D([], [], ls="", marker="o", color=FRONT_COLORS["reached"], label="front reached"),
+                Line2D([], [], ls="", marker="x", mew=2, color=FRONT_COLORS["unreached"], label="front unreached")]
+    fig.tight_layout(rect=(0, 0, 1 - 2.4 / width, 1))
+    fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1 - 2.4 / width, 0.5), fontsize=7,
+               frameon=False)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=130)
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+def draw_house(ax, house, parts_of, body=ADULT, sampling: str = "center", title: str | None = None) -> None:
     """A house from above: its rooms and their furniture, the doors (the entrance marked),
     the region walkable from the entrance for ``body`` (shaded) and every functional front,
     reached (green dot) or not (red cross)."""
@@ -283,14 +313,10 @@ def render_house(house, parts_of, out: str | Path, body=ADULT, sampling: str = "
     reach = house_reach(house, geometries)
     floors = np.vstack([room.room.vertices for room in house.rooms])
     lo, hi = floors.min(axis=0), floors.max(axis=0)
-    width = max(6.0, 0.75 * (hi[0] - lo[0]) + 3.0)
-    fig, ax = plt.subplots(figsize=(width, max(5.0, 0.75 * (hi[1] - lo[1]) + 1.2)))
     for room_id, scene in scenes.items():
         draw_scene(ax, scene, parts_of, show_paths=False, frame=False)
         grid = geometries[room_id].grid
-        cells = reach.walkable[room_id][0]
-        points = grid.points[0][cells]
-        ax.add_collection(_cells(points, grid.dx, grid.dz))
+        ax.add_collection(_cells(grid.points[0][reach.walkable[room_id][0]], grid.dx, grid.dz))
         corner = scene.room.vertices.min(axis=0)
         ax.text(corner[0] + 0.08, corner[1] + 0.08, f"{room_id.removeprefix(house.id + '-')} ({scene.room_type})",
                 fontsize=7, ha="left", va="top", color="#555555", zorder=11, style="italic")
@@ -307,18 +333,6 @@ def render_house(house, parts_of, out: str | Path, body=ADULT, sampling: str = "
     share = reach.entrance_reach
     _frame(ax, lo, hi, title or f"{house.id}: {body.name}, entrance reach "
                                 f"{'n/a' if share is None else f'{share:.2f}'}")
-    handles = _legend_handles(list(scenes.values()))
-    handles += [Patch(facecolor=WALKABLE_COLOR, alpha=0.5, label=f"walkable from the entrance ({body.name})"),
-                Line2D([], [], ls="", marker="o", color=FRONT_COLORS["reached"], label="front reached"),
-                Line2D([], [], ls="", marker="x", mew=2, color=FRONT_COLORS["unreached"], label="front unreached")]
-    fig.tight_layout(rect=(0, 0, 1 - 2.4 / width, 1))
-    fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1 - 2.4 / width, 0.5), fontsize=7,
-               frameon=False)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, format="png", dpi=130)
-    plt.close(fig)
-    return out
 
 
 def _cells(points: np.ndarray, dx: float, dz: float):
