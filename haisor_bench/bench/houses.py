@@ -22,7 +22,6 @@ from haisor_bench.agents import run_episode
 from haisor_bench.env import SceneOptEnv
 from haisor_bench.metrics.house import HOUSE_METRICS, compute_house_metrics
 from haisor_bench.raster.render import houses_png
-from haisor_bench.scene import scene_text
 from haisor_bench.scene.house import HALL, House, house_to_dict, format_house_json
 
 HOUSE = "house"

@@ -1,4 +1,4 @@
-"""``import-3dfront HOUSE.json|DIR --future-dir DIR --model-info FILE --out DIR``."""
+"""``import-3dfront HOUSE.json|DIR --future-dir DIR --model-info FILE --out DIR [--houses]``."""
 
 from __future__ import annotations
 
@@ -9,9 +9,10 @@ from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.cli.common import add_assets_option, progress
 from haisor_bench.errors import InputError
 from haisor_bench.generators.threedfront import (
-    IMPORT_RECORD, ImportReport, RoomFilters, append_import_record, import_house, load_model_info,
+    IMPORT_RECORD, ImportReport, RoomFilters, append_import_record, import_house, import_houses, load_model_info,
 )
 from haisor_bench.scene import save_scene
+from haisor_bench.scene.house import save_house
 from haisor_bench.training.data import read_id_list
 
 
@@ -38,6 +39,10 @@ def configure(parser) -> None:
     parser.add_argument("--blacklist", type=Path, default=None, metavar="FILE",
                         help="ATISS's black_list.txt: 3D-FUTURE model ids whose rooms are left out "
                              "(with --filters atiss)")
+    parser.add_argument("--houses", action="store_true", dest="whole_houses",
+                        help="write each house whole, a haisor-house/1 file with its bedrooms, living rooms and "
+                             "halls in the house's frame and its doors matched to the rooms they join (no ATISS "
+                             "filters: they would cut rooms out of a house)")
     add_assets_option(parser)
 
 
@@ -54,6 +59,9 @@ def run(args) -> int:
         raise InputError(f"{args.future_dir}: no such 3D-FUTURE-model folder")
     if args.filters == "none" and (args.invalid_rooms or args.blacklist):
         raise InputError("--invalid-rooms and --blacklist are ATISS's filters: leave out --filters none")
+    if args.whole_houses and (args.invalid_rooms or args.blacklist):
+        raise InputError("--houses imports whole houses, without ATISS's filters: leave out --invalid-rooms and "
+                         "--blacklist")
     model_info = load_model_info(args.model_info)
     filters = None if args.filters == "none" else RoomFilters(
         invalid_rooms=read_id_list(args.invalid_rooms) if args.invalid_rooms else frozenset(),
@@ -63,8 +71,12 @@ def run(args) -> int:
     total, seen, read = ImportReport(), set(), 0
     for house in progress(houses, "houses", min_items=2):
         try:
-            report = import_house(house, args.future_dir, model_info, retriever, args.seed, filters,
-                                  frozenset(library.ids), seen)
+            if args.whole_houses:
+                report = import_houses(house, args.future_dir, model_info, retriever, args.seed,
+                                       frozenset(library.ids))
+            else:
+                report = import_house(house, args.future_dir, model_info, retriever, args.seed, filters,
+                                      frozenset(library.ids), seen)
         except InputError as exc:
             if len(houses) == 1:
                 raise
@@ -76,9 +88,14 @@ def run(args) -> int:
         read += 1
         for warning in report.warnings:
             print(f"warning: {warning}", file=sys.stderr)
-        for scene in report.scenes:
-            save_scene(scene, args.out / f"{scene.id}.json")
+        if args.whole_houses:
+            for made in report.houses:
+                save_house(made, args.out / f"{made.id}.json")
+        else:
+            for scene in report.scenes:
+                save_scene(scene, args.out / f"{scene.id}.json")
         append_import_record(args.out, report)
         total.add(report)
-    print(f"{total.summary(read)}; wrote them to {args.out}")
+    made = f"{len(total.houses):,} houses of " if args.whole_houses else ""
+    print(f"{made}{total.summary(read)}; wrote them to {args.out}")
     return 0

@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -32,9 +33,10 @@ from haisor_bench.generators.threedfront import OPENING_KEY
 from haisor_bench.paths import inside
 from haisor_bench.scene.categories import future_name
 from haisor_bench.paths import write_text_atomic
+from haisor_bench.scene.house import door_opening
 from haisor_bench.scene.model import Scene, triangulate
 
-FRONT_ROOM_TYPE = {"bedroom": "Bedroom", "livingroom": "LivingRoom"}
+FRONT_ROOM_TYPE = {"bedroom": "Bedroom", "livingroom": "LivingRoom", "hall": "Hallway"}
 WALL_THICKNESS = 0.1  # m: an opening's mesh across its wall
 
 
@@ -50,6 +52,12 @@ def export_3dfront(scenes: Sequence[Scene], out: Path, library: AssetLibrary, pr
         path = inside(houses, scene.id, ".json")
         write_text_atomic(path, json.dumps(house, indent=1) + "\n")
         written.append(path)
+    _write_models(models, meshes)
+    return written
+
+
+def _write_models(models: Path, meshes: dict) -> None:
+    """The raw models and ``model_info.json`` (an earlier export's models kept)."""
     info = []
     for jid, (mesh, category) in sorted(meshes.items()):
         folder = models / jid
@@ -62,10 +70,45 @@ def export_3dfront(scenes: Sequence[Scene], out: Path, library: AssetLibrary, pr
         earlier = {e["model_id"]: e for e in json.loads(known.read_text(encoding="utf-8"))}
         info = list({**earlier, **{e["model_id"]: e for e in info}}.values())
     write_text_atomic(known, json.dumps(sorted(info, key=lambda e: e["model_id"]), indent=1) + "\n")
-    return written
+
+
+def export_3dfront_house(house, out: Path, library: AssetLibrary, first_number: int = 0) -> Path:
+    """Write a ``haisor-house/1`` house as one 3D-FRONT house (its rooms with their
+    furniture, floors and windows, halls as ``Hallway`` rooms, each door a ``Door`` mesh of
+    the first room it names, its swing under ``haisor_opening``) with its models into
+    ``out``, as ``export_3dfront`` writes rooms; returns the house file."""
+    meshes: dict[str, tuple[Mesh, str]] = {}
+    furniture, mesh_entries, rooms = [], [], []
+    for number, room in enumerate(house.rooms, first_number):
+        doors = [(d, door_opening(d, room)) for d in house.doors if d.rooms[0] == room.id]
+        extra = [(opening, {"swing": opening.swing, "hinge": opening.hinge}) for _, opening in doors]
+        f, m, r = _room(room, number, library, meshes, f"{room.id}/", extra)
+        furniture += f
+        mesh_entries += m
+        rooms.append(r)
+    path = inside(out / "3D-FRONT", house.id, ".json")
+    write_text_atomic(path, json.dumps(_document(house.id, furniture, mesh_entries, rooms), indent=1) + "\n")
+    _write_models(out / "3D-FUTURE-model", meshes)
+    return path
 
 
 def _house(scene: Scene, number: int, library: AssetLibrary, meshes: dict) -> dict:
+    extra = [(o, {"swing": o.swing, "hinge": o.hinge} if o.kind == "door" else None) for o in scene.openings]
+    furniture, mesh_entries, room = _room(replace(scene, openings=()), number, library, meshes, "", extra)
+    return _document(scene.id, furniture, mesh_entries, [room])
+
+
+def _document(uid: str, furniture: list, mesh_entries: list, rooms: list) -> dict:
+    return {"uid": uid, "jobid": uid, "design_version": "0.1", "code_version": "0.11",
+            "north_vector": [0, 1, 0], "furniture": furniture, "mesh": mesh_entries,
+            "scene": {"ref": "-1", "pos": [0.0, 0.0, 0.0], "rot": [0.0, 0.0, 0.0, 1.0], "scale": [1.0, 1.0, 1.0],
+                      "room": rooms}}
+
+
+def _room(scene: Scene, number: int, library: AssetLibrary, meshes: dict, prefix: str,
+          openings: list) -> tuple[list, list, dict]:
+    """(furniture, meshes, room) of one room: its objects, its floor, its windows and the
+    ``openings`` given ((opening, its ``haisor_opening`` record or None)), uids under ``prefix``."""
     furniture, children, mesh_entries = [], [], []
     for k, obj in enumerate(scene.objects):
         jid = _model(obj, library, meshes)
@@ -75,20 +118,20 @@ def _house(scene: Scene, number: int, library: AssetLibrary, meshes: dict) -> di
         c, s = math.cos(obj.yaw), math.sin(obj.yaw)
         turned = np.array([c * bottom[0] + s * bottom[2], bottom[1], -s * bottom[0] + c * bottom[2]])
         pos = np.asarray(obj.position, float) - turned
-        furniture.append({"uid": f"{k}/model", "jid": jid, "aid": [], "title": future_name(obj.category).lower(),
-                          "valid": True})
-        children.append({"ref": f"{k}/model", "instanceid": f"furniture/{k}", "pos": _floats(pos),
+        furniture.append({"uid": f"{prefix}{k}/model", "jid": jid, "aid": [],
+                          "title": future_name(obj.category).lower(), "valid": True})
+        children.append({"ref": f"{prefix}{k}/model", "instanceid": f"furniture/{k}", "pos": _floats(pos),
                          "rot": [0.0, math.sin(obj.yaw / 2), 0.0, math.cos(obj.yaw / 2)], "scale": _floats(scale)})
     floor = np.asarray(scene.room.floor, float)
     xyz = np.column_stack([floor[:, 0], np.zeros(len(floor)), floor[:, 1]])
-    mesh_entries.append(_mesh("floor/0", "Floor", xyz, triangulate(floor)))
-    for k, opening in enumerate(scene.openings):
+    mesh_entries.append(_mesh(f"{prefix}floor/0", "Floor", xyz, triangulate(floor)))
+    for k, (opening, record) in enumerate([(o, None) for o in scene.openings] + openings):
         start, end, _ = opening.span(scene.room)
-        entry = _mesh(f"opening/{k}", "Door" if opening.kind == "door" else "Window",
+        entry = _mesh(f"{prefix}opening/{k}", "Door" if opening.kind == "door" else "Window",
                       *_slab(np.asarray(start), np.asarray(end), opening.sill if opening.kind == "window" else 0.0,
                              opening.height))
-        if opening.kind == "door":
-            entry[OPENING_KEY] = {"swing": opening.swing, "hinge": opening.hinge}
+        if record is not None:
+            entry[OPENING_KEY] = record
         mesh_entries.append(entry)
     children += [{"ref": m["uid"], "instanceid": f"mesh/{m['uid']}", "pos": [0.0, 0.0, 0.0],
                   "rot": [0.0, 0.0, 0.0, 1.0], "scale": [1.0, 1.0, 1.0]} for m in mesh_entries]
@@ -96,10 +139,7 @@ def _house(scene: Scene, number: int, library: AssetLibrary, meshes: dict) -> di
     room = {"type": front_type, "instanceid": f"{front_type}-{number}", "size": round(scene.room.area, 4),
             "pos": [0.0, 0.0, 0.0], "rot": [0.0, 0.0, 0.0, 1.0], "scale": [1.0, 1.0, 1.0], "children": children,
             "empty": 0}
-    return {"uid": scene.id, "jobid": scene.id, "design_version": "0.1", "code_version": "0.11",
-            "north_vector": [0, 1, 0], "furniture": furniture, "mesh": mesh_entries,
-            "scene": {"ref": "-1", "pos": [0.0, 0.0, 0.0], "rot": [0.0, 0.0, 0.0, 1.0], "scale": [1.0, 1.0, 1.0],
-                      "room": [room]}}
+    return furniture, mesh_entries, room
 
 
 def _model(obj, library: AssetLibrary, meshes: dict) -> str:

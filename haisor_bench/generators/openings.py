@@ -74,8 +74,8 @@ def sample_openings(room: Room, room_type: str, rng: np.random.Generator, layout
     return tuple(out)
 
 
-def place_opening(room: Room, rng: np.random.Generator, cfg: OpeningsConfig, placed: list[Opening], layout: Layout | None,
-           walls, template: Opening) -> Opening | None:
+def place_opening(room: Room, rng: np.random.Generator, cfg: OpeningsConfig, placed: list[Opening],
+                  layout: Layout | None, walls, template: Opening) -> Opening | None:
     """``template`` at the first of ``cfg.tries`` random positions on ``walls`` where it is
     usable, or None."""
     walls = list(walls)

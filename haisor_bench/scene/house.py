@@ -3,7 +3,8 @@
 A house holds rooms, each a ``haisor-scene/1`` room whose floor is in the house's frame
 (its ``openings`` are its windows), and doors. A door is a segment of wall, from ``start``
 to ``end`` in the house frame, that lies on a wall of both rooms it names (``rooms``), or
-of one room and ``outside`` (an entrance). ``swing`` names the room its leaf turns into
+of one room and ``outside`` (an entrance); on a wall means within ``WALL_THICKNESS`` of it,
+across, and within its ends. ``swing`` names the room its leaf turns into
 (or "none": a doorway), ``hinge`` the end it turns on. Room-level code never sees the
 house: ``House.room_scene`` is the room with every door it has as an opening of its own.
 
@@ -40,7 +41,10 @@ HALL = "hall"
 HOUSE_ROOM_TYPES = (*ROOM_TYPES, HALL)
 HOUSE_KEYS = ("format", "id", "rooms", "doors")
 DOOR_KEYS = ("id", "rooms", "start", "end", "height", "swing", "hinge")
-ON_WALL = 1e-3  # m a door's ends may lie off its wall (rounding)
+ON_WALL = 1e-3  # m a door's ends may pass its wall's ends (rounding)
+WALL_THICKNESS = 0.3
+"""m a door may lie off a room's wall, across it: a wall's thickness (3D-FRONT's floors stop at
+the walls' faces, so the door between two rooms is a wall's thickness from one of them)."""
 OVERLAP = 1e-3  # m² two rooms' floors may share (rounding)
 
 
@@ -130,7 +134,7 @@ def door_wall(door: HouseDoor, room: Scene) -> tuple[int, float, float] | None:
         for point in (door.start, door.end):
             rel = np.asarray(point, float) - a
             t, off = float(rel @ u), float(abs(rel[0] * u[1] - rel[1] * u[0]))
-            if off > ON_WALL or not -ON_WALL <= t <= length + ON_WALL:
+            if off > WALL_THICKNESS or not -ON_WALL <= t <= length + ON_WALL:
                 break
             ts.append(min(max(t, 0.0), length))
         else:
