@@ -76,10 +76,10 @@ def house_rows(ctx, index: int, seed: int, common: dict, files: list, failed) ->
     except Exception as exc:  # noqa: BLE001
         return inputs + [failed(common, ctx.agent_name, "evaluation", exc, files)]
     if ctx.spec.images:
-        reach = lambda values: "?" if values is None else _text(values["house"]["house_entrance_reach"])  # noqa: E731
+        reach = [_text(v["house"]["house_entrance_reach"]) if v else "?" for v in (before, after)]
         files.append(("images", f"{house.id}.png", houses_png(
             [house, after_house], ctx.library.parts, ctx.body,
-            titles=[f"input · entrance reach {reach(before)}", f"{ctx.agent_name} · entrance reach {reach(after)}"])))
+            titles=[f"input · entrance reach {reach[0]}", f"{ctx.agent_name} · entrance reach {reach[1]}"])))
     return inputs + _rows(common, ctx.agent_name, after_house, rooms, after, episodes)
 
 

@@ -20,6 +20,7 @@ import cv2
 import matplotlib
 import numpy as np
 import pandas as pd
+from scipy.stats import wilcoxon
 
 from haisor_bench.bench.report import ROOM_TITLES, bootstrap_ci
 from haisor_bench.bench.results import cells, leaderboard, load_house_results, mismatches, paired, run_folders
@@ -296,18 +297,12 @@ def _houses(houses: pd.DataFrame, agents: list[str]) -> list[str]:
                 if agent != "input" and n:
                     shared = theirs.index.intersection(base.index)
                     d = (theirs.loc[shared, m.name].astype(float) - base.loc[shared, m.name].astype(float)).dropna()
-                    p = float(stats_wilcoxon(d.to_numpy())) if len(d) >= 2 and (d != 0).any() else None
+                    p = float(wilcoxon(d.to_numpy()).pvalue) if len(d) >= 2 and (d != 0).any() else None
                     text += f" ({d.mean():+.{m.digits}f}{'*' if p is not None and p < SIGNIFICANT else ''})"
                 cells_.append(text)
             lines.append("| " + " | ".join(cells_) + " |")
         md += [f"### {generator}: {len(base)} houses", "", "\n".join(lines), ""]
     return md
-
-
-def stats_wilcoxon(differences: np.ndarray) -> float:
-    from scipy import stats
-
-    return stats.wilcoxon(differences).pvalue
 
 
 def _body_table(rows: pd.DataFrame, agents: list[str], bodies: list[str], metric) -> str:

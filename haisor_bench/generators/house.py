@@ -60,7 +60,9 @@ def _rect(x0: float, z0: float, x1: float, z1: float) -> tuple[tuple[float, floa
 
 def house_plan(house_id: str, rng: np.random.Generator, cfg: HousePlanConfig = HousePlanConfig()) -> House:
     """An unfurnished house of the module docstring's plans, windows not yet set."""
-    u = lambda lo_hi: round(float(rng.uniform(*lo_hi)), 2)  # noqa: E731
+    def u(bounds: tuple[float, float]) -> float:
+        return round(float(rng.uniform(*bounds)), 2)
+
     n_bedrooms = 1 + int(rng.choice(3, p=cfg.bedrooms))
     hall = n_bedrooms == 3 or (n_bedrooms == 2 and rng.random() < cfg.hall_for_two)
     rooms: list[tuple[str, str, tuple]] = []

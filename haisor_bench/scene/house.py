@@ -28,7 +28,7 @@ from haisor_bench.errors import SceneFormatError
 from haisor_bench.paths import write_text_atomic
 from haisor_bench.scene.categories import ROOM_TYPES
 from haisor_bench.scene.io import (
-    HINGES, MAX_FILE_CHARS, MIN_OPENING, _Validator, _reject_duplicate_keys, _short, _type_name, format_scene_json,
+    HINGES, MAX_FILE_CHARS, MIN_OPENING, _short, _type_name, _Validator, format_scene_json, item_label, read_document,
     scene_from_dict, scene_to_dict,
 )
 from haisor_bench.scene.model import Hinge, Opening, Scene, signed_area, triangulate
@@ -46,6 +46,7 @@ WALL_THICKNESS = 0.3
 """m a door may lie off a room's wall, across it: a wall's thickness (3D-FRONT's floors stop at
 the walls' faces, so the door between two rooms is a wall's thickness from one of them)."""
 OVERLAP = 1e-3  # m² two rooms' floors may share (rounding)
+MAX_HOUSE_ROOMS = 10  # a house file may be as long as this many room files
 
 
 @dataclass(frozen=True)
@@ -156,21 +157,8 @@ def door_opening(door: HouseDoor, room: Scene) -> Opening:
 def load_house(path: str | os.PathLike, asset_ids=None) -> House:
     """Read and validate a house file (``SceneFormatError``: one line per problem)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SceneFormatError(f"{path}: cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError as exc:
-        raise SceneFormatError(f"{path}: not UTF-8 text (byte {exc.start})") from None
-    if len(text) > 10 * MAX_FILE_CHARS:
-        raise SceneFormatError(f"{path}: {len(text):,} characters, more than a house file has")
-    try:
-        data = json.loads(text, object_pairs_hook=_reject_duplicate_keys)
-    except ValueError as exc:
-        raise SceneFormatError(f"{path}: invalid JSON: {str(exc).splitlines()[0]}") from None
-    except RecursionError:
-        raise SceneFormatError(f"{path}: invalid JSON: nested too deeply") from None
-    return house_from_dict(data, str(path), asset_ids)
+    return house_from_dict(read_document(path, MAX_HOUSE_ROOMS * MAX_FILE_CHARS, "a house file"), str(path),
+                           asset_ids)
 
 
 def is_house_file(path: str | os.PathLike) -> bool:
@@ -271,8 +259,7 @@ def _doors(v: _Validator, raw_doors: list, rooms: dict[str, Scene], rooms_valid:
     out: list[HouseDoor] = []
     seen: set[str] = set()
     for k, raw in enumerate(raw_doors):
-        label = _DoorLabel(raw["id"] if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"]
-                           else f"#{k}")
+        label = item_label(raw, k, _DoorLabel)
         if not isinstance(raw, dict):
             v.note(label, None, f"must be a JSON object, got {_type_name(raw)}")
             continue

@@ -42,16 +42,22 @@ def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None
         SceneFormatError: on any invalid content, with a one-line message.
     """
     path = Path(path)
+    return scene_from_dict(read_document(path, MAX_FILE_CHARS, "a scene file"), source=str(path),
+                           asset_ids=asset_ids)
+
+
+def read_document(path: Path, max_chars: int, what: str) -> Any:
+    """The decoded JSON of a file; what cannot be read is one ``SceneFormatError`` line."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise SceneFormatError(f"{path}: cannot read: {exc.strerror}") from None
     except UnicodeDecodeError as exc:
         raise SceneFormatError(f"{path}: not UTF-8 text (byte {exc.start})") from None
-    if len(text) > MAX_FILE_CHARS:
-        raise SceneFormatError(f"{path}: {len(text):,} characters, more than a scene file has ({MAX_FILE_CHARS:,})")
+    if len(text) > max_chars:
+        raise SceneFormatError(f"{path}: {len(text):,} characters, more than {what} has ({max_chars:,})")
     try:
-        data = json.loads(text, object_pairs_hook=_reject_duplicate_keys)
+        return json.loads(text, object_pairs_hook=_reject_duplicate_keys)
     except _DuplicateKey as exc:
         raise SceneFormatError(f"{path}: invalid JSON: duplicate key {_short(exc.args[0])}") from None
     except json.JSONDecodeError as exc:
@@ -60,7 +66,6 @@ def load_scene(path: str | os.PathLike, asset_ids: Collection[str] | None = None
         raise SceneFormatError(f"{path}: invalid JSON: nested too deeply") from None
     except ValueError as exc:  # an integer literal of thousands of digits
         raise SceneFormatError(f"{path}: invalid JSON: {exc}") from None
-    return scene_from_dict(data, source=str(path), asset_ids=asset_ids)
 
 
 def save_scene(scene: Scene, path: str | os.PathLike) -> None:
@@ -179,8 +184,7 @@ def _openings(v: _Validator, raw_openings: list, floor) -> tuple[Opening, ...]:
     openings: list[Opening] = []
     seen: set[str] = set()
     for index, raw in enumerate(raw_openings):
-        label = _OpeningLabel(raw["id"] if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"]
-                              else f"#{index}")
+        label = item_label(raw, index, _OpeningLabel)
         if not isinstance(raw, dict):
             v.note(label, None, f"must be a JSON object, got {_type_name(raw)}")
             continue
@@ -227,6 +231,12 @@ _NO_VALUE = object()  # a field whose check failed (``None`` is a valid asset)
 
 class _Skip(Exception):
     """Raised by ``_Validator.fail``: the rest of the field's checks depend on the failed one."""
+
+
+def item_label(raw: Any, index: int, kind: type[str]) -> str:
+    """A listed item's id, or ``#index`` where it has none, as ``kind`` (a ``str`` subclass
+    that names the item's kind in messages)."""
+    return kind(raw["id"] if isinstance(raw, dict) and isinstance(raw.get("id"), str) and raw["id"] else f"#{index}")
 
 
 class _OpeningLabel(str):
