@@ -57,13 +57,12 @@ def house_rows(ctx, index: int, seed: int, common: dict, files: list, failed) ->
     rooms = [r for r in house.rooms if r.room_type != HALL and r.objects]
     known = ctx.known_inputs.get((HOUSE, index))
     if known is not None and known[-1]["scene_id"] == house.id and known[-1]["seed"] == seed:
-        before, inputs = None, [dict(row) for row in known]
+        inputs = [dict(row) for row in known]
     else:
         try:
-            before = evaluate_house(ctx, house)
-            inputs = _rows(common, "input", house, rooms, before, {})
+            inputs = _rows(common, "input", house, rooms, evaluate_house(ctx, house), {})
         except Exception as exc:  # noqa: BLE001
-            before, inputs = None, [failed(common, "input", "evaluation", exc, files)]
+            inputs = [failed(common, "input", "evaluation", exc, files)]
     try:
         after_house, episodes = optimise_house(ctx, house, seed)
     except Exception as exc:  # noqa: BLE001
@@ -76,7 +75,7 @@ def house_rows(ctx, index: int, seed: int, common: dict, files: list, failed) ->
     except Exception as exc:  # noqa: BLE001
         return inputs + [failed(common, ctx.agent_name, "evaluation", exc, files)]
     if ctx.spec.images:
-        reach = [_text(v["house"]["house_entrance_reach"]) if v else "?" for v in (before, after)]
+        reach = [_text(inputs[-1].get("house_entrance_reach")), _text(after["house"]["house_entrance_reach"])]
         files.append(("images", f"{house.id}.png", houses_png(
             [house, after_house], ctx.library.parts, ctx.body,
             titles=[f"input · entrance reach {reach[0]}", f"{ctx.agent_name} · entrance reach {reach[1]}"])))
