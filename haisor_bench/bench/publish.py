@@ -92,7 +92,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
     figures = {generator: _bar_charts(table[table["generator"] == generator], agents, out / "figures", generator)
                for generator in dict.fromkeys(df["generator"])}
     csv = out / "results.csv"
-    df.to_csv(csv, index=False)
+    everyone.to_csv(csv, index=False)  # every body's rows
 
     md = [f"# {title}", ""]
     if problems:
@@ -134,6 +134,7 @@ def write_publication(df: pd.DataFrame, paths, out: Path, title: str, reference:
 SUITE_TITLES = {"table1": "Table 1: comparison with other optimisation methods",
                 "table3": "Table 3: ablations of HAISOR",
                 "accessibility": "Accessibility: free space and reach for an adult, a wheelchair user and a child",
+                "houses": "Houses: from the front door to every bed, sofa, desk, wardrobe and drawer",
                 "generators": "Generators: how fit to live in their rooms are, as generated and once optimised"}
 GENERATOR_TABLES = ("haisor", "physcene", "sceneeval")
 """The metric tables generators are ranked by, as generated: this paper's, PhyScene's, SceneEval's."""
