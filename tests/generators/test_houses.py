@@ -32,7 +32,7 @@ def test_the_plans_are_a_living_room_bedrooms_and_a_hall_where_needed(designer_h
         assert not any(r.objects for r in house.rooms if r.room_type == HALL)
         kinds.add((bedrooms, halls))
         assert house_from_dict(house_to_dict(house)) == house
-    assert {(1, 0), (2, 1), (3, 1)} <= kinds or len(kinds) >= 3
+    assert kinds == {(1, 0), (2, 0), (2, 1), (3, 1)}  # the four plans of generators.house, in the first ten
 
 
 def test_the_designers_houses_are_valid_as_its_rooms(designer_houses):
