@@ -91,8 +91,12 @@ def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message)
 
 
 def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
-    assert available_suites() == ["accessibility", "generators", "table1", "table3"]
-    assert not {"accessibility", "generators", "table1", "table3"} & set(available_tasks())
+    assert available_suites() == ["accessibility", "generators", "houses", "table1", "table3"]
+    assert not {"accessibility", "generators", "houses", "table1", "table3"} & set(available_tasks())
+    houses = load_suite("houses")
+    assert [(t.name, t.generator, t.rooms, t.scenes) for t in houses.tasks] == [
+        (g, g, ("bedroom", "livingroom"), 30) for g in ("designer-house", "atiss-house")]
+    assert houses.agents == ("heuristic", "haisor", "haisor-openings")
     accessibility = load_suite("accessibility")
     assert [(t.name, t.env.body) for t in accessibility.tasks] == [
         (f"atiss-{room}-{body}", body) for room in ("bedroom", "livingroom")
@@ -109,7 +113,7 @@ def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
     assert all(t.scenes == 50 and t.env.manip == "physics" for t in table1.tasks)
     assert table1.agents == ("random", "heuristic", "sync2gen-opt", "sa", "haisor")
     assert len(table3.agents) == 9 and all(t.generator == "sync2gen" and t.scenes == 30 for t in table3.tasks)
-    for agent in {*table1.agents, *table3.agents, *accessibility.agents}:
+    for agent in {*table1.agents, *table3.agents, *accessibility.agents, *houses.agents}:
         load_agent(agent)
 
 
