@@ -77,15 +77,16 @@ def test_a_broken_house_is_one_line_naming_what_is_wrong(case):
 
 
 def test_broken_house_files_on_the_command_line(tmp_path):
-    (tmp_path / "notjson.json").write_text('{"format": "haisor-house/1", ')
-    (tmp_path / "missing.json").write_text(json.dumps(broken(BROKEN["a door naming a missing room"][0])))
-    for name, message in (("notjson.json", "invalid JSON"), ("missing.json", "names room \"attic\"")):
-        for command in ("metrics", "validate"):
-            out = run_cli(command, tmp_path / name, "--no-accuracy", "--manip", "none") if command == "metrics" \
-                else run_cli(command, tmp_path / name)
-            lines = out.stderr.strip().splitlines()
-            assert out.returncode == 2 and message in lines[0], (command, out.stderr)
-            assert len(lines) == (1 if command == "metrics" else 2)  # validate adds its count line
+    broken_dir = tmp_path / "broken"
+    broken_dir.mkdir()
+    (broken_dir / "notjson.json").write_text('{"format": "haisor-house/1", ')
+    (broken_dir / "missing.json").write_text(json.dumps(broken(BROKEN["a door naming a missing room"][0])))
+    checked = run_cli("validate", broken_dir)
+    lines = checked.stderr.strip().splitlines()
+    assert checked.returncode == 2 and len(lines) == 3 and lines[-1] == "2 of 2 files invalid", checked.stderr
+    assert "names room \"attic\"" in lines[0] and "invalid JSON" in lines[1]
+    measured = run_cli("metrics", broken_dir / "missing.json", "--no-accuracy", "--manip", "none")
+    assert measured.returncode == 2 and measured.stderr.count("\n") == 1 and "names room \"attic\"" in measured.stderr
     save_house(flat(), tmp_path / "flat.json")
     body = run_cli("metrics", tmp_path / "flat.json", "--body", "giant")
     assert body.returncode == 2 and body.stderr.count("\n") == 1 and "invalid choice" in body.stderr
