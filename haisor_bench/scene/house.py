@@ -194,7 +194,7 @@ def format_house_json(data: dict[str, Any]) -> str:
 
 def house_from_dict(data: Any, source: str = "<house>", asset_ids=None, check_assets: bool = True) -> House:
     """Validate a decoded ``haisor-house/1`` document and build the House."""
-    v = _HouseValidator(source)
+    v = _Validator(source)
     if not isinstance(data, dict):
         v.note(None, None, f"top level must be a JSON object, got {_type_name(data)}")
         v.done()
@@ -246,13 +246,7 @@ def house_from_dict(data: Any, source: str = "<house>", asset_ids=None, check_as
 class _DoorLabel(str):
     """A door's id (or ``#index``) in a message."""
 
-
-class _HouseValidator(_Validator):
-    def note(self, object_id, field, message) -> None:
-        if not isinstance(object_id, _DoorLabel):
-            return super().note(object_id, field, message)
-        where = [self.source, f"door {json.dumps(str(object_id))}"] + ([f"field {json.dumps(field)}"] if field else [])
-        self.problems.append(": ".join(where + [message]))
+    kind = "door"
 
 
 def _doors(v: _Validator, raw_doors: list, rooms: dict[str, Scene], rooms_valid: bool) -> list[HouseDoor]:

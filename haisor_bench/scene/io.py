@@ -242,6 +242,8 @@ def item_label(raw: Any, index: int, kind: type[str]) -> str:
 class _OpeningLabel(str):
     """An opening's id (or ``#index``) in a message, which names it as an opening."""
 
+    kind = "opening"
+
 
 class _Validator:
     """Collects every problem of a document; ``done`` raises them together."""
@@ -254,7 +256,7 @@ class _Validator:
     def note(self, object_id: str | None, field: str | None, message: str) -> None:
         where = [self.source]
         if object_id is not None:
-            what = "opening" if isinstance(object_id, _OpeningLabel) else "object"
+            what = getattr(object_id, "kind", "object")  # a label class names its item's kind
             where.append(f"{what} {json.dumps(str(object_id))}")
         if field is not None:
             where.append(f"field {json.dumps(field)}")
