@@ -3,6 +3,7 @@ an uninterrupted one, written atomically after every validation."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -33,10 +34,13 @@ def load_state(path: Path | None, model, optimizer, scheduler, rng: np.random.Ge
     if path is None or not Path(path).is_file():
         return None
     try:
-        saved = torch.load(path, map_location="cpu", weights_only=False)
+        saved = torch.load(path, map_location="cpu", weights_only=True)  # never runs the file's code
         same = saved["settings"] == settings
-    except Exception as exc:  # noqa: BLE001 - a truncated or foreign file
-        raise InputError(f"{path}: not a readable training state ({exc}); delete it to start afresh") from None
+    except Exception as exc:  # noqa: BLE001 - a truncated, foreign or hostile file
+        found = re.search(r"Unsupported global: GLOBAL (\S+)", str(exc))
+        what = (f"its pickle would call {found.group(1)}; a state file holds tensors and plain values only"
+                if found else type(exc).__name__)
+        raise InputError(f"{path}: not a readable training state ({what}); delete it to start afresh") from None
     if not same:
         raise InputError(f"{path}: saved by a run with other settings; delete it to start afresh")
     model.load_state_dict(saved["model"])

@@ -123,3 +123,27 @@ def test_checkpoints_go_to_a_working_folder_by_default_and_every_model_is_listed
     assert str(args.out) == "runs/checkpoints" and "assets" not in str(args.out)
     assert main(["train"]) == 0 and "haisor" in capsys.readouterr().out
     assert main(["train", "atis"]) == 2  # did you mean 'atiss'?
+
+
+class _Hostile:
+    """An object whose unpickling would run code: it touches ``marker``."""
+
+    def __init__(self, marker):
+        self.marker = marker
+
+    def __reduce__(self):
+        from pathlib import Path
+
+        return Path.touch, (Path(self.marker),)
+
+
+def test_a_state_file_whose_pickle_would_run_code_is_refused_without_running_it(line_trainer, tmp_path, capsys):
+    marker = tmp_path / "the file's code ran"
+    out = tmp_path / "cut"
+    out.mkdir()
+    torch.save({"settings": {"epochs": 6}, "model": _Hostile(marker)}, out / "line.train-state")
+    capsys.readouterr()
+    assert main(["train", "test-line", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "not a readable training state" in err and "would call getattr" in err, err
+    assert not marker.exists()

@@ -32,7 +32,7 @@ import torch
 from haisor_bench.agents.episode import run_episode
 from haisor_bench.agents.haisor.config import HaisorTrainConfig, QNetConfig
 from haisor_bench.agents.haisor.losses import double_dqn_target, large_margin_loss, td_loss
-from haisor_bench.agents.haisor.qnet import QEvaluator, collate, make_qnet
+from haisor_bench.agents.haisor.qnet import QEvaluator, SceneGraphData, collate, make_qnet
 from haisor_bench.agents.haisor.replay import PrioritizedReplay
 from haisor_bench.agents.haisor.rollout import RolloutEnvs, RolloutSetup, reset_job, step_job
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
@@ -51,6 +51,17 @@ class Transition:
     demo: bool
     discount: float
     """γ^k for the k steps to ``next_state`` (Eq. 11's bootstrap factor)."""
+
+    def to_plain(self) -> dict:
+        """Tensors and plain values, for a state file (None: the next state is the state)."""
+        return {**vars(self), "state": self.state.to_dict(),
+                "next_state": None if self.next_state is self.state else self.next_state.to_dict()}
+
+    @classmethod
+    def from_plain(cls, plain: dict) -> Transition:
+        state = SceneGraphData.from_dict(plain["state"])
+        following = state if plain["next_state"] is None else SceneGraphData.from_dict(plain["next_state"])
+        return cls(**{**plain, "state": state, "next_state": following})
 
 
 class DQNLearner(Learner):
@@ -218,12 +229,13 @@ class DQNLearner(Learner):
 
     # -- resuming ---------------------------------------------------------------------------
     def extra_state(self) -> dict:
-        return {"target": self.target.state_dict(), "replay": self.replay, "env_steps": self.env_steps,
-                "updates": self.updates, "returns": self.returns}
+        return {"target": self.target.state_dict(), "replay": self.replay.state_dict(Transition.to_plain),
+                "env_steps": self.env_steps, "updates": self.updates, "returns": self.returns}
 
     def load_extra_state(self, state: dict) -> None:
         self.target.load_state_dict(state["target"])
-        self.replay, self.env_steps, self.updates = state["replay"], state["env_steps"], state["updates"]
+        self.replay = PrioritizedReplay.from_state_dict(state["replay"], Transition.from_plain)
+        self.env_steps, self.updates = state["env_steps"], state["updates"]
         self.returns = state["returns"]
 
 

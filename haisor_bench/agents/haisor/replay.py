@@ -11,9 +11,10 @@ replayed at least once soon after it arrives.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
+import torch
 
 
 class SumTree:
@@ -114,6 +115,24 @@ class PrioritizedReplay:
         priorities = np.abs(errors) + self.epsilon
         self.max_priority = max(self.max_priority, float(priorities.max()))
         self.tree.update(indices, priorities ** self.alpha)
+
+    def state_dict(self, encode: Callable[[Any], Any]) -> dict:
+        """The buffer as tensors and plain values (a state file loads it without
+        unpickling code); ``encode`` turns an item into such values."""
+        return {"capacity": self.capacity, "alpha": self.alpha, "epsilon": self.epsilon,
+                "tree": torch.from_numpy(self.tree.tree.copy()), "size": self.size, "next": self.next,
+                "kept": self.kept, "max_priority": self.max_priority,
+                "items": [encode(item) for item in self.items[: self.size]]}
+
+    @classmethod
+    def from_state_dict(cls, state: dict, decode: Callable[[Any], Any]) -> PrioritizedReplay:
+        """The buffer ``state_dict`` saved, its items rebuilt by ``decode``."""
+        replay = cls(state["capacity"], state["alpha"], state["epsilon"])
+        replay.tree.tree = state["tree"].numpy().copy()
+        replay.size, replay.next, replay.kept = state["size"], state["next"], state["kept"]
+        replay.max_priority = state["max_priority"]
+        replay.items[: replay.size] = [decode(item) for item in state["items"]]
+        return replay
 
     def probabilities(self) -> np.ndarray:
         """P(i) of every stored transition."""
