@@ -270,10 +270,7 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     done: set[tuple[str, int]] = set()
     if resume and not (out / "config.json").exists():
         raise InputError(f"{out}: no run to resume there (no config.json); leave out --resume to start one")
-    if results.exists() and results.stat().st_size:
-        if not resume:
-            raise InputError(f"{out}: holds results of a run already; --resume continues it, "
-                             "or choose another --out")
+    if resume:
         previous = _previous_config(out)
         if recorded_task(previous.get("task")) != config["task"] or previous.get("agent") != config["agent"]:
             raise InputError(f"{out}: --resume with another task or agent than the run there")
@@ -281,15 +278,18 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
         if changed:
             raise InputError(f"{out}: --resume with other checkpoints than the run there ({changed[0][0]} differs); "
                              "its rows would be scored by two models")
+    if results.exists() and results.stat().st_size:
+        if not resume:
+            raise InputError(f"{out}: holds results of a run already; --resume continues it, "
+                             "or choose another --out")
         rows = read_rows(out)
         done = {row_key(r) for r in rows if r["agent"] != "input" and (r["room_type"] == HOUSE or not r.get("house"))}
         # Keep complete scenes only: a kill may have cut the last line or a scene's rows (a
         # house's rows end with its agent's house row).
         kept = [r for r in rows if row_key(r) in done]
         write_text_atomic(results, "".join(json.dumps(r) + "\n" for r in kept))
-    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
-    if not done:
+    if not done:  # before the first scene starts: a run stopped at once can be resumed
         write_text_atomic(out / "config.json", json.dumps(config, indent=2) + "\n")
     kinds = (HOUSE,) if is_house_source(ctx.source) else spec.task.rooms
     jobs = [(kind, i) for kind in kinds for i in range(spec.task.scenes) if (kind, i) not in done]
@@ -308,12 +308,7 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
                 written += 1
                 bar.update(1)
     except BaseException:
-        if not done and not written:  # failed before its first scene: leave no run behind
-            for path in (results, out / "config.json"):
-                path.unlink(missing_ok=True)
-            if created and not any(out.iterdir()):
-                out.rmdir()
-        else:  # the report of what is done
+        if done or written:  # the report of what is done
             write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)",
                          trained_on=config["trained_on"], notes=_notes(config))
         raise

@@ -175,23 +175,14 @@ def run_suite(suite: Suite, out: Path, executor: Executor | None = None, resume:
         started = [d for _, _, d in runs if (d / "results.jsonl").exists()]
         if started:
             raise InputError(f"{started[0]}: holds results that are not of a suite run; choose another --out")
-    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(saved, json.dumps(config, indent=2) + "\n")
+    write_text_atomic(saved, json.dumps(config, indent=2) + "\n")  # before the first scene: always resumable
     first: dict[str, Path] = {}  # the run of each task whose input rows the task's other agents copy
-    try:
-        for task, agent, run_dir in runs:
-            inputs = first.setdefault(task.name, run_dir)
-            run_benchmark(RunSpec(task=task, agent=agent, out=run_dir, inputs=None if inputs == run_dir else inputs,
-                                  **spec_options), executor,
-                          resume=(run_dir / "results.jsonl").exists(), show_progress=show_progress, command=command)
-    except BaseException:
-        if not resume and not any((d / "results.jsonl").exists() for _, _, d in runs):
-            saved.unlink(missing_ok=True)  # failed before its first scene: leave no suite behind
-            for folder in sorted({d.parent for _, _, d in runs}) + ([out] if created else []):
-                if folder.is_dir() and not any(folder.iterdir()):
-                    folder.rmdir()
-        raise
+    for task, agent, run_dir in runs:
+        inputs = first.setdefault(task.name, run_dir)
+        run_benchmark(RunSpec(task=task, agent=agent, out=run_dir, inputs=None if inputs == run_dir else inputs,
+                              **spec_options), executor,
+                      resume=(run_dir / "config.json").exists(), show_progress=show_progress, command=command)
     write_suite_report(suite, out)
     return out
 

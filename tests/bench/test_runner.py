@@ -120,9 +120,9 @@ def test_a_scene_id_never_writes_outside_the_run(tmp_path):
     assert not list(tmp_path.rglob("x.*")) and not (tmp_path / "a" / "b" / "run").exists()
 
 
-def test_a_run_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path):
+def test_a_run_interrupted_before_its_first_scene_resumes(tmp_path):
     class Broken:
-        """An executor whose workers cannot start."""
+        """An executor interrupted before any worker finished a scene."""
 
         def map(self, fn, jobs, setup, setup_arg, ordered):
             raise KeyboardInterrupt
@@ -131,11 +131,38 @@ def test_a_run_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path)
     out = tmp_path / "run"
     with pytest.raises(KeyboardInterrupt):
         run_benchmark(RunSpec(TASK, "random", out, images=False), Broken(), show_progress=False)
-    assert not out.exists()
-    run_benchmark(RunSpec(TASK, "random", out, images=False), show_progress=False)
+    assert (out / "config.json").exists() and not (out / "report.md").exists()
+    with pytest.raises(InputError, match="another task or agent"):
+        run_benchmark(RunSpec(TASK, "heuristic", out, images=False), resume=True, show_progress=False)
+    run_benchmark(RunSpec(TASK, "random", out, images=False), resume=True, show_progress=False)
+    whole = tmp_path / "whole"
+    run_benchmark(RunSpec(TASK, "random", whole, images=False), show_progress=False)
+    assert rows_of(out) == rows_of(whole)
     with pytest.raises(KeyboardInterrupt):  # a resumed run keeps what it had
         run_benchmark(RunSpec(TASK, "random", out, images=False), Broken(), resume=True, show_progress=False)
     assert len(rows_of(out)) == 8 and (out / "config.json").exists()
+
+
+def test_the_resume_command_of_a_run_interrupted_at_once_works(tmp_path, monkeypatch, capsys):
+    import shlex
+
+    import haisor_bench.bench.runner as runner
+    from haisor_bench.cli import main
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    args = ["run", "--agent", "random", "--gen", "designer", "--scenes", "1", "--steps", "5", "--manip", "none",
+            "--no-images", "--out", str(tmp_path / "run")]
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "run_scene", interrupted)
+        assert main(args) == 130
+    line = capsys.readouterr().err.strip().splitlines()[-1]
+    assert line.startswith("interrupted after 0 of 2 scenes; resume with: "), line
+    command = shlex.split(line.partition("resume with: ")[2])
+    assert command[:3] == ["python", "-m", "haisor_bench"] and command[-1] == "--resume"
+    assert main(command[3:]) == 0
+    assert len(rows_of(tmp_path / "run")) == 4
 
 
 def test_resume_refuses_a_folder_without_a_run_other_checkpoints_and_an_unreadable_config(tmp_path, monkeypatch):

@@ -130,17 +130,21 @@ def test_the_run_command_runs_a_suite_and_refuses_an_agent_beside_it(tmp_path):
     assert again.returncode == 0 and len(rows_of(out / "tiny" / "random")) == 2
 
 
-def test_a_suite_that_fails_before_its_first_scene_leaves_nothing_behind(tmp_path, monkeypatch):
-    import haisor_bench.bench.suites as suites
+def test_a_suite_interrupted_before_its_first_scene_resumes(tmp_path, monkeypatch):
+    import haisor_bench.bench.runner as runner
 
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(suites, "run_benchmark", interrupted)
+    suite = load_suite(write_suite(tmp_path))
     out = tmp_path / "run"
-    with pytest.raises(KeyboardInterrupt):
-        run_suite(load_suite(write_suite(tmp_path)), out, show_progress=False, images=False)
-    assert not out.exists()
+    with monkeypatch.context() as patch:
+        patch.setattr(runner, "run_scene", interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            run_suite(suite, out, show_progress=False, images=False)
+    assert (out / "suite.json").exists()
+    run_suite(suite, out, resume=True, show_progress=False, images=False)
+    assert (out / "report.md").exists() and all((d / "report.md").exists() for _, _, d in suite.runs(out))
 
 
 @pytest.mark.slow
