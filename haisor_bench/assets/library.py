@@ -3,6 +3,8 @@ default, or the real data set), with our category for each and cached loading.""
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache, cached_property
 from pathlib import Path
@@ -30,12 +32,16 @@ class AssetLibrary:
 
     Args:
         directory: a folder with one sub-folder per model; defaults to the bundled library.
+        warn: told, one line each, of model folders left out (once, when the folder is
+            first listed) and of what was assumed about a model's files (when it loads);
+            by default printed to standard error.
     """
 
-    def __init__(self, directory: str | Path | None = None):
+    def __init__(self, directory: str | Path | None = None, warn: Callable[[str], None] | None = None):
         self.directory = Path(directory) if directory is not None else bundled_library_dir()
         if not self.directory.is_dir():
             raise AssetError(f"{self.directory}: asset library folder does not exist")
+        self.warn = warn or _print_warning
         self._models: dict[str, AssetModel] = {}
         self._parts: dict[tuple, tuple[Part, ...]] = {}
 
@@ -56,6 +62,11 @@ class AssetLibrary:
                 continue
             if info.category is not None:
                 infos[model_id] = info
+        if broken:
+            first = next(iter(broken.values()))
+            self.warn(f"{self.directory}: {len(broken)} model folder{'s' * (len(broken) > 1)} cannot be read and "
+                      f"{'are' if len(broken) > 1 else 'is'} left out (first: {first}); "
+                      f"`assets list --assets {self.directory}` names every one")
         return infos, broken
 
     @property
@@ -83,7 +94,10 @@ class AssetLibrary:
                     raise AssetError(self.broken[model_id])
                 raise AssetError(f"{self.directory}: no furniture model {model_id!r}")
             info = self.infos[model_id]
-            self._models[model_id] = load_partnet_model(self.directory / model_id, info.category)
+            model = load_partnet_model(self.directory / model_id, info.category)
+            for line in model.warnings:
+                self.warn(line)
+            self._models[model_id] = model
         return self._models[model_id]
 
     def parts(self, obj: Object) -> tuple[Part, ...]:
@@ -98,6 +112,10 @@ class AssetLibrary:
         return self._parts[key]
 
 
+def _print_warning(line: str) -> None:
+    print(f"warning: {line}", file=sys.stderr)
+
+
 @cache
 def _bundled() -> AssetLibrary:
     return AssetLibrary()
@@ -110,6 +128,8 @@ def read_model_info(model_dir: Path) -> ModelInfo:
     of the real data set it follows from ``model_cat``, the proportions of
     ``bounding_box.json`` and the movable parts (``partnet_category``).
     """
+    if not (model_dir / "meta.json").is_file():
+        raise AssetError(f"{model_dir / 'meta.json'}: missing, so the model's category is unknown")
     meta = read_json(model_dir / "meta.json", default={})
     entries = read_json(model_dir / "mobility_v2.json", default=[])
     joints = [e.get("joint") for e in entries if isinstance(e, dict)]

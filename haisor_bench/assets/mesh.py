@@ -46,9 +46,17 @@ def read_obj(path: Path) -> Mesh:
             raise ValueError("a vertex coordinate is not finite")
         if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
             raise ValueError("a face names a vertex the file does not have")
+        if not len(vertices) and _has_content(path):
+            raise ValueError("no vertex in a file that is not empty: not Wavefront OBJ text")
     except Exception as exc:  # noqa: BLE001 - a malformed mesh is bad input, whatever the parser raises
         raise AssetError(f"{path}: not a readable OBJ mesh ({type(exc).__name__}: {exc})") from None
     return Mesh(vertices, faces)
+
+
+def _has_content(path: Path) -> bool:
+    """Whether a file holds anything but blank lines and comments."""
+    with open(path, "rb") as fh:
+        return any(line.strip() and not line.lstrip().startswith(b"#") for line in fh)
 
 
 def write_obj(path: Path, mesh: Mesh, comment: str) -> None:

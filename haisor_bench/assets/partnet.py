@@ -42,6 +42,8 @@ URDF_MOVABLE = {"revolute": "hinge", "continuous": "hinge", "prismatic": "slider
 FRONT_YAW = {"+z": 0.0, "+x": -math.pi / 2, "-z": math.pi, "-x": math.pi / 2}
 FRONT_VECTORS = {"+z": (0.0, 1.0), "+x": (1.0, 0.0), "-z": (0.0, -1.0), "-x": (-1.0, 0.0)}
 DATASET_FRONT = "+z"  # PartNet-Mobility models face +z in their mesh frame
+# Limits closer than this (rad, m) are the same; a joint with less travel does not move.
+LIMIT_AGREEMENT = {"hinge": math.radians(0.5), "slider": 1e-3}
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,9 @@ class AssetModel:
         front_source: "parts" when found from the movable parts, else "convention".
         mesh_to_canonical: takes mesh-frame points into the canonical frame.
         parts: one part per link with geometry.
+        warnings: one line per flaw of the files the loader worked around, naming the
+            file and what it assumed (reversed limits swapped, a joint without travel
+            taken as fixed, ...).
     """
 
     id: str
@@ -68,6 +73,7 @@ class AssetModel:
     front_source: str
     mesh_to_canonical: Transform
     parts: tuple[Part, ...]
+    warnings: tuple[str, ...] = ()
 
     @property
     def n_movable(self) -> int:
@@ -99,12 +105,20 @@ def load_partnet_model(model_dir: str | Path, category: str | None = None) -> As
 
     frames = mesh_frames(urdf)
     links = []  # (name, entry, joint, closed-state vertices in the mesh frame)
+    warnings: list[str] = []
     for name, mesh in rest_link_meshes(urdf, urdf_path).items():
         entry = annotations.get(name, {})
-        joint = _mesh_joint(urdf, name, entry, frames, urdf_path)
+        joint = _mesh_joint(urdf, name, entry, frames, urdf_path, warnings)
         links.append((name, entry, joint, rest_to_closed(joint, mesh.vertices)))
     if not links:
         raise AssetError(f"{urdf_path}: no link has mesh geometry")
+    whole = np.concatenate([v for *_, v in links])
+    across = float(np.ptp(whole, axis=0).max())
+    for name, _, joint, _ in links:
+        travel = joint.limit[1] - joint.limit[0] if joint is not None else 0.0
+        if joint is not None and joint.type == "slider" and travel > across:
+            raise AssetError(f"{urdf_path}: joint {urdf.joints[name].name!r} slides {travel:.4g} m, further than "
+                             f"the whole model is across ({across:.3g} m): not a drawer's travel")
 
     front, front_source = determine_front([(j, v) for _, _, j, v in links])
     rotation = yaw_matrix(FRONT_YAW[front])
@@ -128,7 +142,7 @@ def load_partnet_model(model_dir: str | Path, category: str | None = None) -> As
     return AssetModel(
         id=model_dir.name, path=model_dir, model_cat=str(meta.get("model_cat", "")),
         category=category, size=_vec(hi - lo), front=front,
-        front_source=front_source, mesh_to_canonical=to_canonical, parts=tuple(parts),
+        front_source=front_source, mesh_to_canonical=to_canonical, parts=tuple(parts), warnings=tuple(warnings),
     )
 
 
@@ -211,21 +225,25 @@ def _read_annotations(path: Path) -> dict[str, dict]:
     return {f"link_{e['id']}": e for e in entries if isinstance(e, dict) and "id" in e}
 
 
-def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path) -> Joint | None:
+def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path, warnings: list[str]) -> Joint | None:
     """The link's joint in the mesh frame, or None when the link does not move.
 
     A link moves when its URDF joint is revolute / continuous / prismatic; an annotation
     that calls it something else than that joint's hinge or slider is an ``AssetError``
     (the part is not made static behind the user's back). Limits come from the URDF
     (radians / metres); the annotation's degrees are used only where the URDF has none.
+    What the files leave to assume is appended to ``warnings``: limits given upper first
+    (swapped), limits that disagree with the annotation's (the URDF's used, as in
+    physics), and a joint without travel (a fixed part).
     """
     ujoint = urdf.joints.get(link)
     if ujoint is None or ujoint.type not in URDF_MOVABLE:
         return None
     kind = URDF_MOVABLE[ujoint.type]
     annotated = entry.get("joint")
+    annotations = urdf_path.parent / "mobility_v2.json"
     if annotated is not None and MOVABLE_ANNOTATIONS.get(annotated) != kind:
-        raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r} is annotated {annotated!r}, but "
+        raise AssetError(f"{annotations}: link {link!r} is annotated {annotated!r}, but "
                          f"its URDF joint {ujoint.name!r} is {ujoint.type}")
     frame = frames[link]
     direction = frame.rotation @ ujoint.axis
@@ -238,22 +256,38 @@ def _mesh_joint(urdf: Urdf, link: str, entry: dict, frames, urdf_path: Path) -> 
     limit_data = limit_data.get("limit") if isinstance(limit_data, dict) else None
     limit_data = limit_data if isinstance(limit_data, dict) else {}
     continuous = ujoint.type == "continuous" or bool(limit_data.get("noLimit", False))
+    unit = "rad" if kind == "hinge" else "m"
+    annotated_limit = None
+    if "a" in limit_data and "b" in limit_data:
+        try:
+            a, b = float(limit_data["a"]), float(limit_data["b"])
+        except (TypeError, ValueError):
+            raise AssetError(f"{annotations}: link {link!r}: limit "
+                             f"{limit_data['a']!r}..{limit_data['b']!r} is not two numbers") from None
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise AssetError(f"{annotations}: link {link!r}: limit is not finite")
+        annotated_limit = (math.radians(a), math.radians(b)) if kind == "hinge" else (a, b)
     if kind == "hinge" and continuous:
         lo, hi = 0.0, 2 * math.pi
     elif ujoint.lower is not None and ujoint.upper is not None:
         lo, hi = ujoint.lower, ujoint.upper
-    elif "a" in limit_data and "b" in limit_data:
-        try:
-            a, b = float(limit_data["a"]), float(limit_data["b"])
-        except (TypeError, ValueError):
-            raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r}: limit "
-                             f"{limit_data['a']!r}..{limit_data['b']!r} is not two numbers") from None
-        if not (math.isfinite(a) and math.isfinite(b)):
-            raise AssetError(f"{urdf_path.parent / 'mobility_v2.json'}: link {link!r}: limit is not finite")
-        lo, hi = (math.radians(a), math.radians(b)) if kind == "hinge" else (a, b)
+        if lo > hi:
+            warnings.append(f"{urdf_path}: joint {ujoint.name!r} gives its limits upper first "
+                            f"({lo:.4g} > {hi:.4g} {unit}): swapped")
+    elif annotated_limit is not None:
+        lo, hi = annotated_limit
     else:
         raise AssetError(f"{urdf_path}: joint {ujoint.name!r} has no limits")
     lo, hi = min(lo, hi), max(lo, hi)
+    if hi - lo < LIMIT_AGREEMENT[kind]:
+        warnings.append(f"{urdf_path}: joint {ujoint.name!r} has no travel ({lo:.4g}..{hi:.4g} {unit}): "
+                        "taken as a fixed part")
+        return None
+    if (annotated_limit is not None and not continuous and ujoint.lower is not None and ujoint.upper is not None
+            and not np.allclose(sorted(annotated_limit), (lo, hi), atol=LIMIT_AGREEMENT[kind])):
+        a, b = sorted(annotated_limit)
+        warnings.append(f"{urdf_path}: joint {ujoint.name!r} moves {lo:.4g}..{hi:.4g} {unit}, "
+                        f"{annotations.name} says {a:.4g}..{b:.4g}: the URDF's limits used")
     closed = min(max(0.0, lo), hi)
     return Joint(type=kind, origin=_vec(origin), direction=_vec(direction),
                  limit=(float(lo), float(hi)), closed=closed, continuous=continuous)

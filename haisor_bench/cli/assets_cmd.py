@@ -36,9 +36,11 @@ def run(args) -> int:
 
 
 def _list(args) -> int:
-    library = AssetLibrary(args.assets)
+    warnings: list[str] = []
+    library = AssetLibrary(args.assets, warn=warnings.append)
     ids = sorted(library.ids)
     rows, broken = [], list(library.broken.values())
+    warnings.clear()  # the folders left out are listed one by one below
     for model_id in progress(ids, "loading models", min_items=200):
         try:
             model = library.model(model_id)
@@ -55,6 +57,8 @@ def _list(args) -> int:
             size = " ".join(f"{v:.2f}" for v in r["size"])
             print(f"{r['id']:24s} {r['category']:16s} {size:22s} {r['n_movable']}")
         print(f"{len(rows)} models in {library.directory}")
+    for line in warnings:
+        print(f"warning: {line}", file=sys.stderr)
     for problem in broken:
         print(f"error: {problem}", file=sys.stderr)
     if broken:
@@ -72,6 +76,8 @@ def _inspect(args) -> int:
         path = library.directory / args.path
     model = load_partnet_model(path, read_model_info(path).category)
     data = model_json(model)
+    for line in model.warnings:
+        print(f"warning: {line}", file=sys.stderr)
     if args.json:
         print_json(data)
         return 0
@@ -113,6 +119,6 @@ def model_json(model) -> dict:
                        for q, c, e, r in part.states()],
         })
     return {"id": model.id, "category": model.category, "size": list(model.size),
-            "front": model.front, "parts": parts}
+            "front": model.front, "parts": parts, "warnings": list(model.warnings)}
 
 

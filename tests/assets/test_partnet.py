@@ -140,7 +140,7 @@ def test_inspect_json_document(fixtures):
     result = run_cli("assets", "inspect", fixtures / "partnet_mobility" / "8101", "--json")
     assert result.returncode == 0, result.stderr
     doc = json.loads(result.stdout)
-    assert set(doc) == {"id", "category", "size", "front", "parts"}
+    assert set(doc) == {"id", "category", "size", "front", "parts", "warnings"} and doc["warnings"] == []
     assert doc["id"] == "8101" and doc["category"] == "cabinet" and doc["front"] == "-x"
     for part in doc["parts"]:
         assert set(part) == {"name", "link", "movable", "joint", "limit", "axis_origin",
