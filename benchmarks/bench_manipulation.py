@@ -2,7 +2,11 @@
 
 Runs both on the same movable parts of designer rooms and of generated (perturbed
 designer) rooms, and prints their agreement (|p_phys − p_kin| ≤ 0.2; target ≥ 95%), a
-table of outcomes, and each one's time per part. The proxy is timed on rooms it has not
+table of outcomes, and each one's time per part. The trial is timed against the trial as
+it was before it was made fast (``physics_reference.py``: the same trial code on the
+earlier humanoid and world), on the same parts in the same run, with the share of parts
+whose p stays within 0.02 of it (target ≥ 98%, at least 3× faster); a room's world and
+humanoid are timed apart. The proxy is timed on rooms it has not
 seen (every opening path computed afresh) and again on the same rooms (paths and trials
 kept, as in an episode, where objects only translate and most neighbourhoods stay as they were), against the proxy as first written, sample by
 sample in Python (``kinematic_reference.py``, same outcomes), measured in the same run.
@@ -22,6 +26,7 @@ from dataclasses import replace
 import numpy as np
 
 from benchmarks.kinematic_reference import reference_trials
+from benchmarks.physics_reference import ReferenceHumanoid, reference_world
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.generators import make_source
 from haisor_bench.geometry import Layout, kinematic_trials
@@ -55,18 +60,22 @@ def timed_trials(trials, layouts: list[Layout]) -> tuple[float, list]:
     return (time.perf_counter() - t0) / max(1, sum(map(len, out))), out
 
 
-def physics(cases, library, config: PhysicsConfig):
-    results, elapsed, worlds = [], 0.0, {}
+def physics(cases, library, config: PhysicsConfig, reference: bool = False):
+    """The trial of every case, one world and humanoid a room; the results, seconds a
+    part in the trials and seconds a room building worlds and humanoids."""
+    results, elapsed, building, worlds = [], 0.0, 0.0, {}
     for scene, layout, k in cases:
         if id(scene) not in worlds:
-            world = build_world(scene, library, config)
+            t0 = time.perf_counter()
+            world = (reference_world if reference else build_world)(scene, library, config)
             worlds.clear()
-            worlds[id(scene)] = (world, Humanoid(world.scene))
+            worlds[id(scene)] = (world, ReferenceHumanoid(world.scene) if reference else Humanoid(world.scene))
+            building += time.perf_counter() - t0
         world, humanoid = worlds[id(scene)]
         t0 = time.perf_counter()
         results.append(run_trial(world, humanoid, layout, k))
         elapsed += time.perf_counter() - t0
-    return results, elapsed / len(cases)
+    return results, elapsed / len(cases), building / len({id(scene) for scene, _, _ in cases})
 
 
 def main() -> None:
@@ -77,7 +86,7 @@ def main() -> None:
     args = parser.parse_args()
     library = AssetLibrary()
     cases = parts_of_rooms(library, args.parts)
-    Humanoid(build_world(cases[0][0], library).scene)  # load the robot's meshes once
+    physics(cases[:1], library, PhysicsConfig())  # load the robot's meshes and compile once
 
     scenes = list({id(scene): scene for scene, _, _ in cases}.values())
     kinematic_trials(cases[0][1])  # compile
@@ -91,7 +100,9 @@ def main() -> None:
     trials = {(id(scene), t.part_index): t for scene, ts in zip(scenes, by_scene) for t in ts}
     kinematic = [trials[id(scene), k] for scene, _, k in cases]
     base = PhysicsConfig()
-    phys, t_phys = physics(cases, library, base)
+    before, t_before, build_before = physics(cases, library, base, reference=True)
+    phys, t_phys, build = physics(cases, library, base)
+    n_scenes = len(scenes)
 
     p_kin = np.array([t.p for t in kinematic])
     p_phys = np.array([r.p for r in phys])
@@ -106,6 +117,13 @@ def main() -> None:
           f"again (paths and trials kept, as an episode keeps them); the sample-by-sample reference {t_ref * 1e3:.2f} ms: {t_ref / t_kin:.1f}x and "
           f"{t_ref / t_warm:.1f}x faster (target >= 10x); outcomes {'the same' if same else 'DIFFERENT'} "
           f"on all {sum(map(len, by_scene))} parts of the {len(scenes)} rooms")
+    close = np.abs(p_phys - np.array([r.p for r in before])) <= 0.02
+    print(f"physics trial per part: {t_phys * 1e3:.1f} ms against {t_before * 1e3:.1f} ms before, "
+          f"{t_before / t_phys:.2f}x faster (target >= 3x); p within 0.02 of before on {close.mean() * 100:.1f}% "
+          f"of parts (target >= 98%)")
+    print(f"world and humanoid per room: {build * 1e3:.0f} ms against {build_before * 1e3:.0f} ms before; "
+          f"with them, per part: {(t_phys + build * n_scenes / len(cases)) * 1e3:.1f} ms against "
+          f"{(t_before + build_before * n_scenes / len(cases)) * 1e3:.1f} ms")
     outcomes = collections.Counter((r.reason, "agree" if a else "differ") for r, a in zip(phys, agree))
     print("physics outcomes:")
     for (reason, verdict), n in sorted(outcomes.items()):
@@ -117,7 +135,7 @@ def main() -> None:
 
     subset = cases[: args.rate_parts]
     for rate in args.rates:
-        other, t_other = physics(subset, library, replace(base, timestep=1.0 / rate))
+        other, t_other, _ = physics(subset, library, replace(base, timestep=1.0 / rate))
         same = np.abs(np.array([r.p for r in other]) - p_phys[: len(subset)]) <= 0.05
         print(f"{rate} Hz on the first {len(subset)} parts: outcome within 0.05 of 100 Hz in "
               f"{same.mean() * 100:.0f}%, {t_other * 1e3:.0f} ms per part")

@@ -9,7 +9,9 @@ from dataclasses import dataclass
 from functools import cache, cached_property
 from pathlib import Path
 
-from haisor_bench.assets.partnet import AssetModel, load_partnet_model, read_json
+from haisor_bench.assets.mesh import Mesh
+from haisor_bench.assets.partnet import AssetModel, link_visual_meshes, load_partnet_model, mesh_frames, read_json
+from haisor_bench.assets.urdf import Transform, Urdf, parse_urdf
 from haisor_bench.errors import AssetError
 from haisor_bench.paths import bundled_library_dir, library_model_ids
 from haisor_bench.scene.categories import CATEGORY_INDEX
@@ -25,6 +27,16 @@ class ModelInfo:
     model_cat: str
     n_hinges: int
     n_sliders: int
+
+
+@dataclass(frozen=True)
+class ModelGeometry:
+    """A model's files as physics builds it: the URDF, every link's frame at rest and its
+    visual meshes (mesh frame)."""
+
+    urdf: Urdf
+    frames: dict[str, Transform]
+    meshes: dict[str, list[Mesh]]
 
 
 class AssetLibrary:
@@ -44,6 +56,7 @@ class AssetLibrary:
         self.warn = warn or _print_warning
         self._models: dict[str, AssetModel] = {}
         self._parts: dict[tuple, tuple[Part, ...]] = {}
+        self._geometry: dict[str, ModelGeometry] = {}
 
     @staticmethod
     def bundled() -> AssetLibrary:
@@ -99,6 +112,15 @@ class AssetLibrary:
                 self.warn(line)
             self._models[model_id] = model
         return self._models[model_id]
+
+    def geometry(self, model_id: str) -> ModelGeometry:
+        """The model's URDF and meshes, read once (every room's physics world rebuilds its
+        furniture from them)."""
+        if model_id not in self._geometry:
+            path = self.model(model_id).path / "mobility.urdf"
+            urdf = parse_urdf(path)
+            self._geometry[model_id] = ModelGeometry(urdf, mesh_frames(urdf), link_visual_meshes(urdf, path))
+        return self._geometry[model_id]
 
     def parts(self, obj: Object) -> tuple[Part, ...]:
         """The parts of a scene object in its own frame: its model stretched to its size,

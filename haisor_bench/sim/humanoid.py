@@ -20,6 +20,7 @@ import os
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -27,8 +28,9 @@ import sapien
 
 from haisor_bench.assets.mesh import Mesh, frustum_mesh, write_obj
 from haisor_bench.geometry.body import ADULT
+from haisor_bench.sim.ik import Chain
 from haisor_bench.sim.world import FURNITURE, HAND, HUMANOID, WALL
-from haisor_bench.spatial import quat_to_matrix
+from haisor_bench.spatial import matrix_to_quat, quat_to_matrix
 
 BASE_JOINTS = ("base_x_joint", "base_y_joint", "base_yaw_joint", "base_lift_joint")
 ARM_JOINTS = ("right_shoulder_pitch_joint", "right_shoulder_roll_joint", "right_shoulder_yaw_joint",
@@ -125,6 +127,27 @@ def write_humanoid_urdf(folder: str, config: HumanoidConfig = HumanoidConfig()) 
     return path
 
 
+@dataclass
+class _Template:
+    """The humanoid's parsed URDF; its folder holds the footprint mesh the builder reads."""
+
+    builder: sapien.wrapper.articulation_builder.ArticulationBuilder
+    folder: tempfile.TemporaryDirectory
+
+
+@cache
+def _template(config: HumanoidConfig) -> _Template:
+    """Parsed once a process: writing and parsing the URDF took longer than building the
+    rest of a room."""
+    folder = tempfile.TemporaryDirectory()
+    loader = sapien.Scene([sapien.physx.PhysxCpuSystem()]).create_urdf_loader()
+    loader.fix_root_link = True
+    (builder,), _, _ = loader.parse(write_humanoid_urdf(folder.name, config))
+    for lb in builder.link_builders:
+        lb.visual_records = []
+    return _Template(builder, folder)
+
+
 class Humanoid:
     """The humanoid's articulation with its kinematic model, IK and drives.
 
@@ -137,14 +160,11 @@ class Humanoid:
     def __init__(self, scene: sapien.Scene | None, config: HumanoidConfig = HumanoidConfig(),
                  articulation: sapien.physx.PhysxArticulation | None = None):
         self.config = config
-        if articulation is None:
-            with tempfile.TemporaryDirectory() as folder:
-                loader = scene.create_urdf_loader()
-                loader.fix_root_link = True
-                (builder,), _, _ = loader.parse(write_humanoid_urdf(folder, config))
-                for lb in builder.link_builders:
-                    lb.visual_records = []
-                articulation = builder.build()
+        built_here = articulation is None
+        if built_here:
+            template = _template(config)
+            template.builder.set_scene(scene)
+            articulation = template.builder.build()
         self.articulation = articulation
         # ManiSkill prefixes every name with the sub-scene and robot uid
         prefix = articulation.links[0].name.removesuffix(ROOT_LINK)
@@ -157,12 +177,16 @@ class Humanoid:
             for shape in link.collision_shapes:
                 shape.set_collision_groups([group, FURNITURE | WALL, 1, HUMANOID_ID])
         self.tcp = self.link_names.index("right_tcp_link")
-        self.model = self.articulation.create_pinocchio_model()
+        self.chain = Chain.of(self.articulation, self.links["right_tcp_link"])
         self.limits = self.articulation.get_qlimits().astype(float)
         self.ik_dofs = np.array([self.index[n] for n in IK_JOINTS])
         self.hand_shapes = [s for name, link in self.links.items() if name.startswith(HAND_LINKS_PREFIX)
                             for s in link.collision_shapes]
         self.footprint = self.links["base_yaw"]
+        self.joints = self.articulation.active_joints
+        self._shared_drives = not built_here
+        self._target = np.array([j.drive_target for j in self.joints], dtype=float).reshape(len(self.joints))
+        self._speed = np.array([j.drive_velocity_target for j in self.joints], dtype=float).reshape(len(self.joints))
         for name, joint in zip(self.joint_names, self.articulation.active_joints):
             if name in BASE_JOINTS:
                 joint.set_drive_properties(config.base_stiffness, config.base_damping)
@@ -186,62 +210,30 @@ class Humanoid:
         self.drive(q, np.zeros_like(q))
 
     def drive(self, q: np.ndarray, velocity: np.ndarray) -> None:
-        """PD targets of every joint, with velocity feed-forward."""
-        for joint, target, speed in zip(self.articulation.active_joints, q, velocity):
-            joint.set_drive_target(float(target))
-            joint.set_drive_velocity_target(float(speed))
+        """PD targets of every joint, with velocity feed-forward (set where they change,
+        most joints holding still while the arm pulls, unless another controller may have
+        set them: ManiSkill's)."""
+        changed = np.flatnonzero((q != self._target) | (velocity != self._speed) | self._shared_drives)
+        for k in changed:
+            self.joints[k].set_drive_target(float(q[k]))
+            self.joints[k].set_drive_velocity_target(float(velocity[k]))
+        self._target[changed], self._speed[changed] = q[changed], velocity[changed]
 
     def tcp_pose(self, q: np.ndarray) -> sapien.Pose:
         """The right hand's pose in the world (the anchor stands at the origin)."""
-        self.model.compute_forward_kinematics(q)
-        return self.model.get_link_pose(self.tcp)
+        pose = self.chain.pose(q)
+        return sapien.Pose(pose[:3, 3].astype(np.float32), matrix_to_quat(pose[:3, :3]).astype(np.float32))
 
     def solve_ik(self, q: np.ndarray, target: sapien.Pose, q_rest: np.ndarray, free_axis=None,
                  iterations: int = 30, rest_gain: float = 0.1, tolerance=(0.005, 0.05),
                  base_fixed: bool = False):
-        """Damped least squares on the base, torso and right arm toward the hand pose
-        ``target``, with ``q_rest`` pulled in the null space (the base plan, the arm's
-        comfortable pose). ``free_axis`` (world, unit) is a rotation the grasp leaves free.
-        ``base_fixed`` holds the planar base where it is (the crouch stays free).
-        Returns (q, position error m, angle error rad)."""
-        q = q.astype(float).copy()
+        """Damped least squares (``haisor_bench.sim.ik``) on the base, torso and right arm
+        toward the hand pose ``target``, with ``q_rest`` pulled in the null space (the base
+        plan, the arm's comfortable pose). ``free_axis`` (world, unit) is a rotation the
+        grasp leaves free. ``base_fixed`` holds the planar base where it is (the crouch
+        stays free). Returns (q, position error m, angle error rad)."""
         dofs = self.ik_dofs[3:] if base_fixed else self.ik_dofs
-        lo, hi = self.limits[dofs, 0], self.limits[dofs, 1]
-        pos_err = ang_err = np.inf
-        for _ in range(iterations):
-            pose = self.tcp_pose(q)
-            rot = quat_to_matrix(pose.q)
-            target_rot = quat_to_matrix(target.q)
-            e_pos = rot.T @ (np.asarray(target.p) - np.asarray(pose.p))
-            e_rot = _rotation_vector(rot.T @ target_rot)
-            if free_axis is not None:
-                a = rot.T @ free_axis
-                e_rot = e_rot - a * np.dot(a, e_rot)
-            pos_err, ang_err = float(np.linalg.norm(e_pos)), float(np.linalg.norm(e_rot))
-            if pos_err < tolerance[0] * 0.2 and ang_err < tolerance[1] * 0.2:
-                break
-            jac = self.model.compute_single_link_local_jacobian(q, self.tcp)[:, dofs]
-            if free_axis is not None:
-                projector = np.eye(3) - np.outer(a, a)
-                jac = np.vstack([jac[:3], projector @ jac[3:]])
-            e = np.concatenate([e_pos, 0.5 * e_rot])
-            jac_w = np.vstack([jac[:3], 0.5 * jac[3:]])
-            jjt = jac_w @ jac_w.T + 1e-3 * np.eye(6)
-            step = jac_w.T @ np.linalg.solve(jjt, e)
-            null = np.eye(len(dofs)) - jac_w.T @ np.linalg.solve(jjt, jac_w)
-            step += null @ (rest_gain * (q_rest[dofs] - q[dofs]))
-            q[dofs] = np.clip(q[dofs] + np.clip(step, -0.2, 0.2), lo, hi)
-        return q, pos_err, ang_err
-
-
-def _rotation_vector(rot: np.ndarray) -> np.ndarray:
-    """Axis × angle of a rotation matrix."""
-    angle = np.arccos(np.clip((np.trace(rot) - 1) / 2, -1.0, 1.0))
-    if angle < 1e-9:
-        return np.zeros(3)
-    axis = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
-    if np.pi - angle < 1e-6:
-        # Half a turn: the axis is the eigenvector of eigenvalue 1.
-        w, v = np.linalg.eigh((rot + np.eye(3)) / 2)
-        return v[:, np.argmax(w)] * angle
-    return axis / (2 * np.sin(angle)) * angle
+        free = np.zeros(3) if free_axis is None else np.asarray(free_axis, dtype=float)
+        return self.chain.solve(q, dofs, self.limits[dofs, 0], self.limits[dofs, 1], np.asarray(target.p, dtype=float),
+                                quat_to_matrix(target.q), free, np.asarray(q_rest, dtype=float), rest_gain, tolerance,
+                                iterations)

@@ -43,7 +43,8 @@ from haisor_bench.sim.trial import GRASP_STANDOFF, PullController, attach, plan_
 from haisor_bench.sim.world import populate  # noqa: E402
 
 _URDF_FOLDER = tempfile.TemporaryDirectory(prefix="haisor_bench-humanoid-")  # lives with the process
-ATTACH_DISTANCE = 0.03  # m: in "attach" mode the hand takes the handle when this close
+ATTACH_DISTANCE = 0.05  # m: in "attach" mode the hand takes the handle when this close (its fingers
+# touch the face before the grasp point, 3 cm in front of it, is reached exactly)
 
 
 @register_agent()
@@ -85,7 +86,7 @@ class HaisorOpenPartEnv(BaseEnv):
         scene: a ``haisor-scene/1`` scene.
         object_id, link: the part to open.
         grasp: "attach" (the hand takes the handle, locked as in the benchmark's trial,
-            once it is within 3 cm of it) or "physical" (the fingers must hold it).
+            once it is within 5 cm of it) or "physical" (the fingers must hold it).
     """
 
     SUPPORTED_ROBOTS = ["haisor_g1"]
@@ -127,6 +128,7 @@ class HaisorOpenPartEnv(BaseEnv):
         self.world = populate(self.scene.sub_scenes[0], self.room, self.library)
         i = int(self.layout.part_owner[self.part_index])
         self.part = self.world.parts[(i, self.layout.parts[self.part_index].link)]
+        self.world.keep_awake(self.part.articulation)
         self.humanoid = Humanoid(None, articulation=self.agent.robot._objs[0])
 
     def _initialize_episode(self, env_idx: torch.Tensor, options: dict):

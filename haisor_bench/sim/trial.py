@@ -7,8 +7,8 @@ with the kinematic proxy; here physics decides what happens.
     sideways; where its footprint penetrates furniture or a wall either way (PhysX
     contacts), the part scores 0.
 (b) **Reach.** At the grasp stances, in order, with the base held still (footprint clear),
-    IK (SAPIEN's Pinocchio model, damped least squares) looks for the hand on the handle
-    from several hand tilts; the move there from the standing point must be free of
+    IK (damped least squares on the humanoid's kinematic chain, ``sim.ik``) looks for
+    the hand on the handle from several hand tilts; the move there from the standing point must be free of
     collisions, checked in PhysX along the way.
 (c) **Pull.** The part is attached to the hand by a drive locked in every direction but a
     turn about the handle's axis (parallel to a hinge's axis, across a slider's), the
@@ -74,6 +74,7 @@ def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: i
     except Exception as exc:  # noqa: BLE001 - whatever breaks in one part's simulation fails that part alone
         return TrialResult(0.0, False, f"simulation failed: {type(exc).__name__}: {exc}")
     finally:
+        world.keep_awake(None)
         world.close_all()
     if not math.isfinite(result.p):
         return TrialResult(0.0, False, "simulation failed: the part's travel is not finite", result.trace)
@@ -83,6 +84,7 @@ def run_trial(world: SimWorld, humanoid: Humanoid, layout: Layout, part_index: i
 def _trial(world: SimWorld, humanoid: Humanoid, layout: Layout, k: int, cfg: TrialConfig) -> TrialResult:
     part = layout.parts[k]
     sim_part = world.parts[(int(layout.part_owner[k]), part.link)]
+    world.keep_awake(sim_part.articulation)  # the rest of the room sleeps until touched
     # (a) Stand at the standing point, square on or turned sideways.
     root, facing = standing_pose(*part_world_frame(layout, k)[2:])
     trace = {"stand": [float(root[0]), float(root[1]), facing]}

@@ -16,8 +16,6 @@ import numpy as np
 import sapien
 
 from haisor_bench.assets import AssetLibrary
-from haisor_bench.assets.partnet import link_visual_meshes, mesh_frames
-from haisor_bench.assets.urdf import parse_urdf
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig
 from haisor_bench.sim.frames import points_to_sapien, to_sapien
@@ -48,19 +46,38 @@ class SimWorld:
     articulations: dict[int, sapien.physx.PhysxArticulation] = field(default_factory=dict)
     parts: dict[tuple[int, str], MovablePart] = field(default_factory=dict)
     static_bodies: list[sapien.Entity] = field(default_factory=list)
+    awake: sapien.physx.PhysxArticulation | None = None
+    """The furniture a trial works on, never put to sleep (a door pressed into a wall must
+    meet the wall from the first step)."""
+
+    def keep_awake(self, articulation: sapien.physx.PhysxArticulation | None) -> None:
+        self.awake = articulation
+        for link in articulation.links if articulation is not None else ():
+            link.wake_up()
 
     def close_all(self) -> None:
-        """Every drawer and door back to its modelled (closed) state, at rest."""
+        """Every drawer and door back to its modelled (closed) state, at rest, and, but
+        for ``awake``, asleep: PhysX then leaves the room's resting furniture out of each
+        step (half a step's cost) until the humanoid touches it, which wakes it as any
+        contact does."""
         for art in self.articulations.values():
-            art.set_qpos(np.zeros(art.dof))
-            art.set_qvel(np.zeros(art.dof))
+            if np.any(art.qpos != 0) or np.any(art.qvel != 0):
+                art.set_qpos(np.zeros(art.dof))
+                art.set_qvel(np.zeros(art.dof))
+            for link in art.links:
+                if art is self.awake:
+                    link.wake_up()
+                else:
+                    link.put_to_sleep()
 
 
 def build_world(scene: Scene, library: AssetLibrary, config: PhysicsConfig = PhysicsConfig()) -> SimWorld:
     """A new SAPIEN scene (PhysX on the CPU) holding the room."""
     sim = sapien.Scene([sapien.physx.PhysxCpuSystem()])
     sim.set_timestep(config.timestep)
-    return populate(sim, scene, library, config)
+    world = populate(sim, scene, library, config)
+    world.close_all()
+    return world
 
 
 def populate(sim: sapien.Scene, scene: Scene, library: AssetLibrary,
@@ -91,10 +108,8 @@ def populate(sim: sapien.Scene, scene: Scene, library: AssetLibrary,
 def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticulation:
     """The object's model as an articulation whose root is the (stretched) mesh frame."""
     model = library.model(obj.asset)
-    urdf_path = model.path / "mobility.urdf"
-    urdf = parse_urdf(urdf_path)
-    frames = mesh_frames(urdf)
-    meshes = link_visual_meshes(urdf, urdf_path)
+    geometry = library.geometry(obj.asset)
+    urdf, frames, meshes = geometry.urdf, geometry.frames, geometry.meshes
     front = model.mesh_to_canonical.rotation
     scale_c = np.asarray(obj.size) / np.asarray(model.size)
     scale_m = np.abs(front.T) @ scale_c  # the stretch along the mesh frame's axes

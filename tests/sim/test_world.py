@@ -59,3 +59,21 @@ def test_the_humanoid(library):
     q = humanoid.home(1.0, 2.0, 0.5)
     hand = humanoid.tcp_pose(q).p
     assert np.hypot(hand[0] - 1.0, hand[1] - 2.0) < 0.3  # arms at the sides
+
+
+def test_closed_furniture_sleeps_until_touched_and_the_trials_part_stays_awake(library):
+    from haisor_bench.generators import make_source
+    from haisor_bench.sim.world import build_world
+
+    scene = make_source("designer", library).scene("bedroom", 0, 0)
+    world = build_world(scene, library)
+    links = [link for art in world.articulations.values() for link in art.links]
+    assert all(link.sleeping for link in links)
+    part = next(iter(world.parts.values()))
+    part.articulation.set_qpos(np.full(part.articulation.dof, 0.05))
+    world.keep_awake(part.articulation)
+    world.close_all()
+    assert np.all(part.articulation.qpos == 0)
+    assert not any(link.sleeping for link in part.articulation.links)
+    assert all(link.sleeping for art in world.articulations.values() if art is not part.articulation
+               for link in art.links)
