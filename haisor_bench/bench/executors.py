@@ -9,8 +9,9 @@ For work that must return to the same worker, ``actors(n, setup, setup_arg)`` gi
 addressed workers (``haisor_bench.actors``).
 
 - ``serial``: in this process, in order.
-- ``process``: ``workers`` fresh interpreters on this machine (spawned: no state or threads
-  shared with the parent).
+- ``process``: ``workers`` processes on this machine, forked from a fork server that has
+  loaded what every benchmark worker needs (``haisor_bench.bench.warm``), so that they
+  start ready; no state or threads are shared with the parent. Actors are spawned.
 - ``ray``: one long-lived actor per worker on a Ray cluster (``address``; a local instance
   without one). Ray is an optional extra (``pip install -e '.[ray]'``), imported only here
   and only when this engine is made.
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import multiprocessing
 import pickle
+from multiprocessing import forkserver
 import socket
 from collections.abc import Iterable, Iterator
 from typing import Any, Protocol
@@ -154,16 +156,23 @@ class _ProcessActors:
         self.connections, self.processes = [], []
 
 
+WARM = "haisor_bench.bench.warm"  # the module the fork server imports before forking workers
+
+
 class ProcessExecutor:
-    """``workers`` spawned processes on this machine."""
+    """``workers`` processes on this machine, forked from a warmed fork server (started
+    here, so that it warms while the caller prepares its run)."""
 
     def __init__(self, workers: int = 2, address: str | None = None):
         if address is not None:
             raise InputError("the process executor runs on this machine: an address needs --backend ray")
         self.workers = workers
+        self._context = multiprocessing.get_context("forkserver")
+        self._context.set_forkserver_preload([WARM])
+        forkserver.ensure_running()
 
     def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
-        pool = multiprocessing.get_context("spawn").Pool(self.workers, _init_process, (setup, setup_arg))
+        pool = self._context.Pool(self.workers, _init_process, (setup, setup_arg))
         try:
             calls = ((fn, job) for job in jobs)
             yield from (pool.imap if ordered else pool.imap_unordered)(_run_in_process, calls)

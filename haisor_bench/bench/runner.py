@@ -293,6 +293,8 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
         write_text_atomic(out / "config.json", json.dumps(config, indent=2) + "\n")
     kinds = (HOUSE,) if is_house_source(ctx.source) else spec.task.rooms
     jobs = [(kind, i) for kind in kinds for i in range(spec.task.scenes) if (kind, i) not in done]
+    if getattr(executor, "workers", 1) > 1:
+        jobs = longest_first(ctx, jobs)
     bar = tqdm(total=len(jobs), unit="scene", desc=f"{spec.agent} on {spec.task.name}",
                disable=not show_progress, file=sys.stderr, dynamic_ncols=True)
     written = 0
@@ -317,6 +319,27 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}",
                  trained_on=config["trained_on"], notes=_notes(config))
     return out
+
+
+def longest_first(ctx: RunContext, jobs: list[tuple[str, int]]) -> list[tuple[str, int]]:
+    """The jobs by expected time, longest first, so that no worker is left with a long
+    scene at the end: a scene's movable parts (each a trial before and after, and the
+    proxy in every step), then its objects. Counted on the input rows the run was given,
+    or on the scene itself (a room is generated in milliseconds; a house keeps its place)."""
+    def cost(job: tuple[str, int]) -> tuple[int, int]:
+        room, index = job
+        known = ctx.known_inputs.get(job)
+        if isinstance(known, dict) and known.get("status") == "ok":
+            return int(known.get("n_movable") or 0), int(known.get("n_objects") or 0)
+        if room == HOUSE:
+            return 0, 0
+        try:
+            scene = ctx.source.scene(room, ctx.spec.task.seed, index)
+            return sum(part.movable for obj in scene.objects for part in ctx.library.parts(obj)), len(scene.objects)
+        except Exception:  # noqa: BLE001 - the worker meets and reports it
+            return 0, 0
+
+    return sorted(jobs, key=cost, reverse=True)  # stable: equal costs keep their order
 
 
 def _notes(config: dict) -> dict[str, str]:

@@ -36,6 +36,16 @@ def cannot_start(arg):
     raise InputError("no library here")
 
 
+def what_was_loaded(state, job):
+    import sys
+
+    from haisor_bench.assets import AssetLibrary
+
+    library = AssetLibrary.bundled()
+    return {"sapien": "sapien" in sys.modules, "models": len(library._models), "library": len(library.ids),
+            "threads": torch.get_num_threads() >= 1}
+
+
 def tensors(state, count):
     return [torch.zeros(4) for _ in range(count)]
 
@@ -83,6 +93,11 @@ def test_serial_and_process_give_the_same_results_in_order_or_as_they_finish():
     processes = ProcessExecutor(2)
     assert list(processes.map(add_offset, jobs, setup=offset_setup, setup_arg=100)) == serial
     assert sorted(processes.map(add_offset, jobs, setup=offset_setup, setup_arg=100, ordered=False)) == serial
+
+
+def test_process_workers_are_forked_from_a_server_that_loaded_what_they_need():
+    (loaded,) = ProcessExecutor(2).map(what_was_loaded, [0], setup=offset_setup, setup_arg=0)
+    assert loaded["sapien"] and loaded["models"] == loaded["library"] > 0 and loaded["threads"]
 
 
 def test_the_command_line_backends():

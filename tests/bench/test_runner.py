@@ -44,6 +44,20 @@ def test_run_directory(tmp_path):
     assert again.returncode == 2 and "--resume" in again.stderr
 
 
+def test_scenes_are_handed_out_longest_expected_first():
+    from haisor_bench.bench.runner import RunContext, longest_first
+
+    ctx = RunContext(RunSpec(TASK, "random", None, images=False))
+    jobs = [(room, i) for room in TASK.rooms for i in range(6)]
+    ordered = longest_first(ctx, jobs)
+    assert sorted(ordered) == sorted(jobs)
+    movable = [sum(p.movable for o in ctx.source.scene(r, TASK.seed, i).objects for p in ctx.library.parts(o))
+               for r, i in ordered]
+    assert movable == sorted(movable, reverse=True) and movable[0] > movable[-1]
+    ctx.known_inputs = {("bedroom", 5): {"status": "ok", "n_movable": 99}}
+    assert longest_first(ctx, jobs)[0] == ("bedroom", 5)  # the input rows a suite has, where it has them
+
+
 def test_workers_give_the_same_results(tmp_path):
     one = run_benchmark(RunSpec(TASK, "random", tmp_path / "one", images=False), show_progress=False)
     two = run_benchmark(RunSpec(TASK, "random", tmp_path / "two", images=False), make_executor("local", 2),
