@@ -26,20 +26,25 @@ import multiprocessing
 import pickle
 from multiprocessing import forkserver
 import socket
-from collections.abc import Iterable, Iterator
+import sys
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
 
 from haisor_bench.actors import ActorGroup, Job, LocalActors, Setup
 from haisor_bench.errors import InputError
 from haisor_bench.registry import Registry
 
+Log = Callable[[str], None]
+
+
 class Executor(Protocol):
     workers: int
 
     def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None,
-            ordered: bool = True) -> Iterator:
+            ordered: bool = True, log: Log | None = None) -> Iterator:
         """``fn(state, job)`` for every job, ``state = setup(setup_arg)`` once per worker;
-        results in job order, or as they finish when ``ordered`` is false."""
+        results in job order, or as they finish when ``ordered`` is false. ``log`` hears of
+        what the caller should know and need not act on (a lost worker's jobs run again)."""
         ...
 
     def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
@@ -56,7 +61,8 @@ class SerialExecutor:
         if address is not None:
             raise InputError("the serial executor runs here: an address needs --backend ray")
 
-    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
+    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True,
+            log: Log | None = None) -> Iterator:
         state = setup(setup_arg)
         for job in jobs:
             yield fn(state, job)
@@ -171,7 +177,8 @@ class ProcessExecutor:
         self._context.set_forkserver_preload([WARM])
         forkserver.ensure_running()
 
-    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
+    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True,
+            log: Log | None = None) -> Iterator:
         pool = self._context.Pool(self.workers, _init_process, (setup, setup_arg))
         try:
             calls = ((fn, job) for job in jobs)
@@ -197,7 +204,9 @@ class RayExecutor:
         self.workers = workers
         self.address = address
 
-    def _start(self, n: int, setup: Setup, setup_arg: Any) -> list:
+    def _connect(self):
+        """Ray, connected to the cluster (a local instance without an address); the
+        worker actor class."""
         ray = self._ray
         if not ray.is_initialized():
             if self.address is not None:
@@ -206,7 +215,11 @@ class RayExecutor:
                 ray.init(address=self.address, include_dashboard=False, log_to_driver=False)
             except ConnectionError as exc:
                 raise InputError(f"--address {self.address}: no Ray cluster there ({exc})") from None
-        worker = ray.remote(num_cpus=1)(_RayWorker)
+        return ray.remote(num_cpus=1)(_RayWorker)
+
+    def _start(self, n: int, setup: Setup, setup_arg: Any) -> list:
+        ray = self._ray
+        worker = self._connect()
         actors = [worker.remote(setup, setup_arg) for _ in range(n)]
         try:
             ray.get([actor.ready.remote() for actor in actors])  # a failing setup raises here, once
@@ -219,19 +232,70 @@ class RayExecutor:
         for actor in actors:
             self._ray.kill(actor)
 
-    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True) -> Iterator:
-        actors = self._start(self.workers, setup, setup_arg)
-        pool = self._ray.util.ActorPool(actors)
-        submit = (lambda actor, job: actor.run.remote(fn, job))
+    def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True,
+            log: Log | None = None) -> Iterator:
+        """As the protocol says. Workers take jobs as soon as each is ready (a cluster with
+        room for fewer runs on fewer); a worker that is lost (its node killed or gone)
+        takes no more, its job in flight runs again on another (``log`` says which), and a
+        new worker is asked for in its place, joining once the cluster has room for it."""
+        ray = self._ray
+        lost = tuple(getattr(ray.exceptions, name) for name in ("RayActorError", "ActorUnavailableError",
+                                                                "WorkerCrashedError", "NodeDiedError")
+                     if hasattr(ray.exceptions, name))
+        worker = self._connect()
+        actors = [worker.remote(setup, setup_arg) for _ in range(self.workers)]
+        todo = list(enumerate(jobs))[::-1]  # popped from the end: in order
+        idle, running, joining = [], {}, {actor.ready.remote(): actor for actor in actors}
+        finished, next_index = {}, 0
         try:
-            yield from (pool.map if ordered else pool.map_unordered)(submit, list(jobs))
-        except self._ray.exceptions.RayTaskError as exc:
-            raise exc.as_instanceof_cause() from None
+            while todo or running:  # (joining workers are waited for only while there is work)
+                while idle and todo:
+                    actor = idle.pop()
+                    index, job = todo.pop()
+                    running[actor.run.remote(fn, job)] = (actor, index, job)
+                if not running and not joining:
+                    raise RuntimeError("every Ray worker was lost; the jobs left did not run")
+                (ref,), _ = ray.wait(list(running) + list(joining), num_returns=1)
+                if ref in joining:
+                    actor = joining.pop(ref)
+                    try:
+                        ray.get(ref)
+                        idle.append(actor)
+                    except ray.exceptions.RayTaskError as exc:  # its setup failed: the run's inputs are bad
+                        raise exc.as_instanceof_cause() from None
+                    except lost:
+                        pass
+                    continue
+                actor, index, job = running.pop(ref)
+                try:
+                    value = ray.get(ref)
+                except self._ray.exceptions.RayTaskError as exc:
+                    raise exc.as_instanceof_cause() from None
+                except lost as exc:
+                    (log or _warn)(f"job {job!r} was running on a Ray worker that was lost "
+                                   f"({type(exc).__name__}); it runs again on another")
+                    todo.append((index, job))
+                    replacement = worker.remote(setup, setup_arg)
+                    actors.append(replacement)
+                    joining[replacement.ready.remote()] = replacement
+                    continue
+                idle.append(actor)
+                if not ordered:
+                    yield value
+                    continue
+                finished[index] = value
+                while next_index in finished:
+                    yield finished.pop(next_index)
+                    next_index += 1
         finally:
             self._stop(actors)
 
     def actors(self, n: int, setup: Setup, setup_arg: Any = None) -> ActorGroup:
         return _RayActors(self, self._start(n, setup, setup_arg))
+
+
+def _warn(line: str) -> None:
+    print(f"warning: {line}", file=sys.stderr)
 
 
 def _check_reachable(address: str, timeout: float = 10.0) -> None:

@@ -24,6 +24,7 @@ import os
 import platform
 import re
 import sys
+import time
 import traceback
 import zlib
 from dataclasses import dataclass, replace
@@ -301,7 +302,7 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     try:
         with open(results, "a", encoding="utf-8") as fh:
             for output in executor.map(run_scene, jobs, setup=RunContext.for_worker,
-                                       setup_arg=(spec, known_inputs(spec)), ordered=False):
+                                       setup_arg=(spec, known_inputs(spec)), ordered=False, log=run_log(out)):
                 _write_files(out, output.files)
                 for row in output.rows:
                     fh.write(json.dumps(row) + "\n")
@@ -319,6 +320,18 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}",
                  trained_on=config["trained_on"], notes=_notes(config))
     return out
+
+
+def run_log(out: Path):
+    """``log(line)``: the line with the time appended to the run's ``run.log`` (what
+    happened that the rows do not say: a lost worker's scene run again) and shown above
+    the progress bar."""
+    def log(line: str) -> None:
+        with open(out / "run.log", "a", encoding="utf-8") as fh:
+            fh.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {line}\n")
+        tqdm.write(f"warning: {line}", file=sys.stderr)
+
+    return log
 
 
 def longest_first(ctx: RunContext, jobs: list[tuple[str, int]]) -> list[tuple[str, int]]:

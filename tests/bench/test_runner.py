@@ -138,7 +138,7 @@ def test_a_run_interrupted_before_its_first_scene_resumes(tmp_path):
     class Broken:
         """An executor interrupted before any worker finished a scene."""
 
-        def map(self, fn, jobs, setup, setup_arg, ordered):
+        def map(self, fn, jobs, setup, setup_arg, ordered, log):
             raise KeyboardInterrupt
             yield
 
