@@ -1,14 +1,23 @@
-"""Throughput of the benchmark runner from 1 to N workers, on local processes and on Ray.
+"""Throughput of the benchmark runner from 1 to N workers, on local processes and on Ray,
+and how soon a worker is ready.
 
 Every configuration runs the same suite into a fresh run directory: the heuristic on
 ATISS bedrooms, scored with the SAPIEN humanoid (the reference fidelity), no pictures.
 Scenes per minute count the whole run, the workers' start-up (library, checkpoints,
-SAPIEN) included; the start of the local Ray instance is timed apart, as a cluster is
-started once for many runs. Every configuration's rows must equal the one-worker run's
-(wall times aside), as the runner promises. Each worker computes with one thread
+SAPIEN) included; the start of a Ray cluster is timed apart, as a cluster is started once
+for many runs. Every configuration's rows must equal the one-worker run's (wall times
+aside), as the runner promises. Each worker computes with one thread
 (``OMP_NUM_THREADS=1``, as Ray gives its one-CPU actors), so N workers ask for N cores.
 
-    python -m benchmarks.bench_scale [--workers 2] [--scenes 24] [--no-ray]
+Ray runs twice: on a local instance, and on clusters of 1, 2 and 3 worker nodes started
+as separate ``ray start`` processes on the loopback address (``ray_cluster.py``; on one
+machine the nodes share its cores, so more nodes than cores cannot go faster).
+
+Ready: the seconds from a process pool's start until each worker has built its run
+context (library, scene source, agent, regressors), in a command's first pool (the fork
+server warms first: modules, library, kernels) and in its second.
+
+    python -m benchmarks.bench_scale [--workers 2] [--scenes 24] [--nodes 3] [--no-ray]
 """
 
 from __future__ import annotations
@@ -52,14 +61,62 @@ def timed_run(task: Task, backend: str, workers: int, out: Path) -> float:
     return time.perf_counter() - t0
 
 
+def ready_setup(arg) -> float:
+    """A worker's run context, built as the runner builds it; the seconds since ``start``."""
+    from haisor_bench.bench.runner import RunContext
+
+    spec, start = arg
+    RunContext(spec)
+    return time.time() - start
+
+
+def ready_after(state: float, job: int) -> float:
+    return state
+
+
+def ready_times(task: Task, workers: int, out: Path) -> list[list[float]]:
+    """Seconds to ready of each worker of a process pool, for two pools in a row."""
+    executor = make_executor("local", workers)
+    spec = RunSpec(task=task, agent="heuristic", out=out, images=False)
+    return [sorted(set(executor.map(ready_after, range(4 * workers), ready_setup, (spec, time.time()))))
+            for _ in range(2)]
+
+
+def ray_on_nodes(task: Task, nodes: int, out: Path) -> tuple[float, float]:
+    """(cluster start, run) seconds of the task on a loopback cluster of ``nodes`` worker nodes."""
+    import ray
+
+    from benchmarks.ray_cluster import loopback_cluster
+
+    t0 = time.perf_counter()
+    with loopback_cluster(nodes) as (address, _, env):
+        started = time.perf_counter() - t0
+        saved = dict(os.environ)
+        os.environ.update(env)  # the driver joins with the cluster's token
+        try:
+            executor = make_executor("ray", nodes, address)
+            t1 = time.perf_counter()
+            run_benchmark(RunSpec(task=task, agent="heuristic", out=out, images=False), executor, show_progress=False)
+            return started, time.perf_counter() - t1
+        finally:
+            ray.shutdown()
+            os.environ.clear()
+            os.environ.update(saved)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 2, help="the largest worker count")
     parser.add_argument("--scenes", type=int, default=24, help="ATISS bedrooms per configuration")
+    parser.add_argument("--nodes", type=int, default=3, help="the most Ray worker nodes on loopback")
     parser.add_argument("--no-ray", action="store_true", help="local processes only")
     args = parser.parse_args()
     task = Task(name="scale", generator="atiss", rooms=("bedroom",), scenes=args.scenes,
                 env=EnvConfig(manip="physics"))
+    with tempfile.TemporaryDirectory() as tmp:
+        first, second = ready_times(task, args.workers, Path(tmp) / "ready")
+    print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after the command's first pool starts "
+          f"(its fork server warming), {', '.join(f'{t:.2f}' for t in second)} s in the next (target <= 3 s)")
     backends = ["local"]
     if not args.no_ray:
         import ray
@@ -83,6 +140,17 @@ def main() -> None:
                 same = "equal" if got == reference else f"DIFFERENT: {first_difference(reference, got)}"
                 print(f"{backend:8} {workers:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
                       f"{serial_time / seconds:>7.2f}×  {same}")
+        if not args.no_ray:
+            import ray
+
+            ray.shutdown()  # the nodes' driver joins each cluster afresh
+            for nodes in range(1, args.nodes + 1):
+                out = Path(tmp) / f"nodes-{nodes}"
+                started, seconds = ray_on_nodes(task, nodes, out)
+                got = rows(out)
+                same = "equal" if got == reference else f"DIFFERENT: {first_difference(reference, got)}"
+                print(f"{'nodes':8} {nodes:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
+                      f"{serial_time / seconds:>7.2f}×  {same}   (cluster started in {started:.0f} s)")
 
 
 if __name__ == "__main__":

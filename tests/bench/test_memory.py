@@ -56,4 +56,6 @@ def test_workers_memory_stays_bounded_over_500_scenes(tmp_path):
     assert len(workers) >= 2, samples.keys()
     for pid, series in workers.items():
         after = [mb for done, mb in series if done >= 50]
+        print(f"process {pid}: {series[0][1]:.0f} MB at start, {after[0]:.0f} MB after 50 scenes, "
+              f"at most {max(after):.0f} MB after ({max(after) / after[0] - 1:+.1%})")
         assert max(after) <= 1.10 * after[0], (pid, after[0], max(after))

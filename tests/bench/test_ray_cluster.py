@@ -3,10 +3,6 @@ which is killed mid-run: the suite completes with every row once, equal to a loc
 and the run's log names the scenes that ran again."""
 
 import json
-import os
-import shutil
-import signal
-import socket
 import subprocess
 import sys
 import time
@@ -34,19 +30,6 @@ agents = ["heuristic", "random"]
 """
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _ray(*args, env) -> subprocess.Popen:
-    """``ray start ... --block`` in its own session: killing its group kills the node."""
-    return subprocess.Popen([shutil.which("ray"), "start", "--block", "--disable-usage-stats",
-                             "--node-ip-address", "127.0.0.1", *args], env=env, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-
 def _rows(run_dir: Path) -> list[str]:
     rows = [json.loads(line) for line in (run_dir / "results.jsonl").read_text().splitlines()]
     return sorted(json.dumps({k: v for k, v in r.items() if k != "wall_time_s"}, sort_keys=True) for r in rows)
@@ -60,33 +43,20 @@ def test_a_suite_survives_losing_a_ray_node(tmp_path):
     local = tmp_path / "local"
     run_suite(load_suite(tmp_path / "suite.toml"), local, show_progress=False, images=False)
 
-    port = _free_port()
-    env = {**os.environ, "RAY_TMPDIR": str(tmp_path / "ray"), "OMP_NUM_THREADS": "1"}
-    nodes = [_ray("--head", "--port", str(port), "--num-cpus", "0", "--include-dashboard", "false", env=env)]
+    from benchmarks.ray_cluster import kill, loopback_cluster
+
     out = tmp_path / "cluster"
-    try:
-        time.sleep(8)
-        nodes += [_ray("--address", f"127.0.0.1:{port}", "--num-cpus", "1", "--resources", f'{{"node{k}": 1}}',
-                       env=env) for k in (1, 2)]
-        time.sleep(10)
+    with loopback_cluster(2) as (address, nodes, env):
         command = [sys.executable, "-m", "haisor_bench", "run", "--task", str(tmp_path / "suite.toml"),
-                   "--backend", "ray", "--address", f"127.0.0.1:{port}", "--workers", "2", "--no-images",
-                   "--out", str(out)]
-        run = subprocess.Popen(command, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
+                   "--backend", "ray", "--address", address, "--workers", "2", "--no-images", "--out", str(out)]
+        run = subprocess.Popen(command, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         first = out / "cluster" / "heuristic" / "results.jsonl"
         deadline = time.monotonic() + 600
         while not (first.exists() and first.read_text().count("\n") >= 4) and time.monotonic() < deadline:
             time.sleep(0.5)
-        os.killpg(nodes[1].pid, signal.SIGKILL)  # a worker node, mid-run
+        kill(nodes[0])  # a worker node, mid-run
         _, err = run.communicate(timeout=1800)
         assert run.returncode == 0, err
-    finally:
-        for node in nodes:
-            try:
-                os.killpg(node.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
     log = "".join((d / "run.log").read_text() for d in (out / "cluster").iterdir() if (d / "run.log").exists())
     print(log)
     assert "was running on a Ray worker that was lost" in log
