@@ -113,10 +113,6 @@ def main() -> None:
     args = parser.parse_args()
     task = Task(name="scale", generator="atiss", rooms=("bedroom",), scenes=args.scenes,
                 env=EnvConfig(manip="physics"))
-    with tempfile.TemporaryDirectory() as tmp:
-        first, second = ready_times(task, args.workers, Path(tmp) / "ready")
-    print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after the command's first pool starts "
-          f"(its fork server warming), {', '.join(f'{t:.2f}' for t in second)} s in the next (target <= 3 s)")
     backends = ["local"]
     if not args.no_ray:
         import ray
@@ -127,8 +123,11 @@ def main() -> None:
         backends.append("ray")
     print(f"{args.scenes} ATISS bedrooms, heuristic, physics manipulation; {os.cpu_count()} cores, "
           f"{platform.processor() or platform.machine()}")
+    print("the local process pools below start from the fork server the ready times warmed, as every run of a "
+          "suite after its first does")
     print(f"{'backend':8} {'workers':>7} {'seconds':>8} {'scenes/min':>10} {'speed-up':>8}  rows")
     with tempfile.TemporaryDirectory() as tmp:
+        first, second = ready_times(task, args.workers, Path(tmp) / "ready")  # before any pool: a cold start
         reference, serial_time = None, None
         for backend in backends:
             for workers in range(1, args.workers + 1):
@@ -151,6 +150,8 @@ def main() -> None:
                 same = "equal" if got == reference else f"DIFFERENT: {first_difference(reference, got)}"
                 print(f"{'nodes':8} {nodes:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
                       f"{serial_time / seconds:>7.2f}×  {same}   (cluster started in {started:.0f} s)")
+    print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after a command's first pool starts "
+          f"(its fork server warming), {', '.join(f'{t:.2f}' for t in second)} s in its next (target <= 3 s)")
 
 
 if __name__ == "__main__":

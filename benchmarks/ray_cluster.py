@@ -6,7 +6,6 @@ Used by ``bench_scale`` (1, 2 and 3 nodes) and the node-loss test."""
 from __future__ import annotations
 
 import os
-import secrets
 import shutil
 import signal
 import socket
@@ -39,10 +38,13 @@ def loopback_cluster(workers: int, timeout: float = 300.0):
     """Yields ``(address, nodes, env)``: the head's address, the worker nodes' processes
     (``kill(node)`` takes one down) and the environment to run drivers in (it holds the
     cluster's token)."""
-    # Ray 2.61 authenticates every node and driver by one token: this cluster's own.
     folder = tempfile.mkdtemp(prefix="ray-", dir="/tmp")  # short: Ray's socket paths must fit 107 bytes
+    # Ray 2.61 authenticates every node and driver by one token: the user's (a driver in this
+    # process keeps the token it read first).
+    token = subprocess.run([shutil.which("ray"), "get-auth-token", "--generate"], capture_output=True, text=True,
+                           check=True).stdout.strip().splitlines()[-1]
     env = {**os.environ, "RAY_TMPDIR": folder, "OMP_NUM_THREADS": "1", "RAY_AUTH_MODE": "token",
-           "RAY_AUTH_TOKEN": secrets.token_hex(32)}
+           "RAY_AUTH_TOKEN": token}
     address = f"127.0.0.1:{free_port()}"
     head = _node(["--head", "--port", address.rpartition(":")[2], "--num-cpus", "0",
                   "--include-dashboard", "false"], env)

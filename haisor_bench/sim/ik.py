@@ -16,8 +16,6 @@ from haisor_bench.spatial import quat_to_matrix
 DAMPING = 1e-3  # λ² of (J Jᵀ + λ² I)
 ROTATION_WEIGHT = 0.5  # the orientation error's weight against the position's (m per rad)
 MAX_STEP = 0.2  # rad or m a joint moves in one iteration at most
-
-
 FIXED, SLIDE, TURN = 0, 1, 2  # joint kinds of a chain
 
 
@@ -63,8 +61,8 @@ class Chain:
     def solve(self, q: np.ndarray, dofs: np.ndarray, lo: np.ndarray, hi: np.ndarray, target_p: np.ndarray,
               target_rot: np.ndarray, free_axis: np.ndarray, q_rest: np.ndarray, rest_gain: float,
               tolerance: tuple[float, float], iterations: int) -> tuple[np.ndarray, float, float]:
-        """Up to ``iterations`` of ``dls_step`` from ``q`` (a copy is returned with the
-        errors of the last pose measured)."""
+        """Up to ``iterations`` steps (``_step``) from a copy of ``q``; returns it with the
+        errors of the last pose measured."""
         return _solve(np.array(q, dtype=float), dofs, lo, hi, target_p, target_rot, free_axis, q_rest,
                       rest_gain, tolerance[0], tolerance[1], iterations, self.in_parent, self.child_inverse,
                       self.kind, self.coordinate)
