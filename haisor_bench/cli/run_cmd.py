@@ -56,8 +56,10 @@ def configure(parser) -> None:
 
 
 def run(args) -> int:
+    # Made first: a process executor's fork server warms while the command prepares its run.
+    executor = make_executor(args.backend, args.workers, args.address)
     if args.task and is_suite(args.task):
-        return _run_suite(args)
+        return _run_suite(args, executor)
     if args.source:
         raise InputError("--source adds a scene source to a suite (--task generators); a single run takes --gen")
     if not args.agent:
@@ -83,7 +85,6 @@ def run(args) -> int:
     spec = RunSpec(task=task, agent=args.agent, out=out, assets=str(args.assets) if args.assets else None,
                    checkpoints=str(args.checkpoints) if args.checkpoints else None,
                    images=not args.no_images)
-    executor = make_executor(args.backend, args.workers, args.address)
     try:
         run_benchmark(spec, executor, resume=args.resume, command=args.command_line)
     except KeyboardInterrupt:
@@ -110,7 +111,7 @@ def own_rooms(gen: str, assets: Path | None) -> tuple[tuple[str, ...] | None, in
     return rooms, scenes
 
 
-def _run_suite(args) -> int:
+def _run_suite(args, executor) -> int:
     given = [flag for flag, value in (("--agent", args.agent), ("--agent-arg", args.agent_arg), ("--gen", args.gen),
                                       ("--room", args.room),
                                       *((f"--{key}", getattr(args, f"file_{key}")) for key in FILE_OPTIONS)) if value]
@@ -120,7 +121,6 @@ def _run_suite(args) -> int:
         scenes=args.scenes, seed=args.seed, steps=args.steps, manip=args.manip,
         free_space_sampling=args.free_space_sampling, body=args.body)
     out = args.out or Path("runs") / slug(f"{suite.name}-seed{suite.tasks[0].seed}")
-    executor = make_executor(args.backend, args.workers, args.address)
     try:
         run_suite(suite, out, executor, resume=args.resume, command=args.command_line,
                   assets=str(args.assets) if args.assets else None,

@@ -348,7 +348,14 @@ def test_sigint_writes_the_report_of_what_is_done_and_says_how_to_resume(tmp_pat
     out = tmp_path / "run"
     command = [sys.executable, "-m", "haisor_bench", "run", "--agent", "random", "--gen", "designer", "--scenes",
                "40", "--steps", "5", "--manip", "none", "--no-images", "--out", str(out)]
-    process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def as_a_terminal_job():
+        """SIGINT delivered and by default, as a terminal's foreground job has it, whatever
+        the test process ignores or blocks (both are inherited across exec)."""
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
+
+    process = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=as_a_terminal_job)
     results = out / "results.jsonl"
     deadline = time.monotonic() + 300
     while not (results.exists() and results.read_text().count("\n") >= 2) and time.monotonic() < deadline:
