@@ -14,8 +14,9 @@ from haisor_bench.geometry.body import ADULT
 from haisor_bench.geometry.kernels import box_overlap_volume, clip_area, ellipse_hits_convex, polygon_area
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
-    HAND_TURN, PATH_SAMPLES, REACH, PartTrial, _footprint_hits, body_plan, footprint_clear, grasp_stances,
-    handle_inside, handle_point, openable, part_world_frame, stand_facing, standing_pose,
+    HAND_TURN, PATH_SAMPLES, REACH, SLIDE, SLIDE_DIRECTIONS, SLIDE_STEP, THIN, PartTrial, _footprint_hits,
+    _only_thin_in_the_way, _pushed_clear, body_plan, footprint_clear, grasp_stances, handle_inside, handle_point,
+    openable, part_world_frame, stand_facing, standing_pose,
 )
 from haisor_bench.scene.model import Part
 from haisor_bench.spatial import quat_to_matrix
@@ -60,7 +61,7 @@ def reference_trial(layout: Layout, k: int, part: Part, samples: int = PATH_SAMP
     blocked = _first_blocked_reference(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
                              ADULT.width / 2, ADULT.depth / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
-                             WALL_TOLERANCE, ADULT.height)
+                             WALL_TOLERANCE, ADULT.height, THIN, SLIDE, SLIDE_STEP, SLIDE_DIRECTIONS)
     if blocked > samples:
         return PartTrial(i, k, True, 1.0, "opened")
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")
@@ -89,13 +90,14 @@ def _convex_hull(points: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, hand_turn, a, b, part_poly, part_y,
-                   owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
+                   owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom, thin, slide, step, directions):
     """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
     never is). ``plan`` holds the person's planned root and footprint axis angle per
-    sample: they follow it while their footprint is clear there, else stay put and pull
-    on with the arm. The pull stops when the handle is beyond ``reach`` of where they
-    stand, when the plan has turned more than ``hand_turn`` past the way they face, when
-    the part runs into them, or when it runs deeper into another object's part, or
+    sample: they follow it while their footprint is clear there, else step round what is
+    in the way where it is thin, else stay put, and pull on with the arm. The pull stops
+    when the handle is beyond ``reach`` of where they stand, when the plan has turned more
+    than ``hand_turn`` past the way they face, when the part runs into them off their
+    plan, or when it runs deeper into another object's part, or
     further out of the floor, than it was closed."""
     nf = floor.shape[0]
     n_parts = part_poly.shape[0]
@@ -107,20 +109,23 @@ def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, h
             closed[p] = box_overlap_volume(polys[0, :nv], nv, heights[0, 0], heights[0, 1],
                                            part_poly[p], 4, part_y[p, 0], part_y[p, 1])
     bx, bz, angle = plan[0, 0], plan[0, 1], plan[0, 2]
-    stuck = False
+    off_plan = False
     for s in range(1, polys.shape[0]):
-        if not _footprint_hits(plan[s, 0], plan[s, 1], plan[s, 2], a, b, part_poly, part_y, moving,
-                               floor, max_bottom):
-            bx, bz, angle = plan[s, 0], plan[s, 1], plan[s, 2]
-            stuck = False
-        else:
-            stuck = True
+        nv = n_vertices[s]
+        poly = polys[s, :nv]
+        x, z, turn = plan[s, 0], plan[s, 1], plan[s, 2]
+        off_plan = _footprint_hits(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom)
+        if not off_plan:
+            bx, bz, angle = x, z, turn
+        elif _only_thin_in_the_way(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom, thin):
+            found, px, pz = _pushed_clear(x, z, turn, bx, bz, a, b, part_poly, part_y, moving, floor, max_bottom,
+                                          poly, nv, slide, step, directions)
+            if found:
+                bx, bz, angle = px, pz, turn
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
         if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
-        nv = n_vertices[s]
-        poly = polys[s, :nv]
-        if stuck and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
+        if off_plan and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
             return s
         outside = abs(polygon_area(poly, nv)) - clip_area(floor, nf, poly, nv)
         if outside - closed_out > wall_tol:

@@ -18,8 +18,10 @@ humanoid by construction:
   handle along the part's path (an arc for hinges, a segment for sliders) and the person
   goes with it, keeping their grasp: they step back by a drawer's travel and walk an arc
   about a door's hinge; under a lid (a horizontal axis) they stay (``body_plan``). Where
-  furniture or a wall is in their way they stop there and pull on with the arm, until the
-  handle is out of reach (``REACH``), the part runs into them, or a door's handle has
+  furniture or a wall is in their way they stop there and pull on with the arm (round a
+  pole or a lamp's stand, at most ``THIN`` across, they step to the nearest clear root
+  within ``SLIDE`` of the planned one, as the humanoid's base is pushed round it), until
+  the handle is out of reach (``REACH``), the part runs into them, or a door's handle has
   turned the hand further than the wrist follows (``HAND_TURN``).
 - **Walls.** A handle behind a wall (outside the floor, the object pushed through it)
   cannot be taken.
@@ -62,6 +64,12 @@ REACH = 0.6  # m, the farthest the handle may be from the root, horizontally, an
 HAND_TURN = 0.3
 """rad a door's handle may turn the hand beyond the body once the person stands stuck: the
 humanoid's wrist and arm follow a door no further (its doors stop about where the body does)."""
+SLIDE = 0.4
+"""m a person stepping round a thin obstacle may stand from their planned root: the adult's
+half-width and a pole's, what a pole straight in their path takes."""
+SLIDE_STEP = 0.025  # m between the rings of roots tried
+SLIDE_DIRECTIONS = 16  # roots tried on each ring
+THIN = 0.3  # m across, both ways, at most: an obstacle a person steps round
 STANCE_RADIUS = max(STAND_DISTANCE, *(math.hypot(d, o) for d in GRASP_DISTANCES for o in GRASP_OFFSETS))
 """m, the farthest a standing or grasping root is from the handle."""
 
@@ -326,8 +334,9 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int, body: Body = AD
     turns = -np.arctan2(rotations[:, 0, 2], rotations[:, 0, 0])
     carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
     # Every root the person takes (standing, grasping, carried along rigidly with the
-    # handle) lies within STANCE_RADIUS of a handle sample; the footprint adds its corner.
-    margin = STANCE_RADIUS + math.hypot(body.width, body.depth) / 2 + 1e-6
+    # handle, pushed off it) lies within STANCE_RADIUS + SLIDE of a handle sample; the
+    # footprint adds its corner.
+    margin = STANCE_RADIUS + SLIDE + math.hypot(body.width, body.depth) / 2 + 1e-6
     xz = np.concatenate([corners.reshape(-1, 3)[:, [0, 2]], handles[:, [0, 2]]])
     lo = np.minimum(xz.min(axis=0), handles[:, [0, 2]].min(axis=0) - margin)
     hi = np.maximum(xz.max(axis=0), handles[:, [0, 2]].max(axis=0) + margin)
@@ -368,7 +377,7 @@ def _trial(layout: Layout, k: int, part: Part, samples: int, body: Body) -> Part
     blocked = _first_blocked(polys, n_vertices, heights, human, handles, REACH, HAND_TURN,
                              body.width / 2, body.depth / 2, layout.part_poly, layout.part_y,
                              layout.part_owner, k, i, layout.floor, VOLUME_TOLERANCE,
-                             WALL_TOLERANCE, body.height)
+                             WALL_TOLERANCE, body.height, THIN, SLIDE, SLIDE_STEP, SLIDE_DIRECTIONS)
     if blocked > samples:
         return PartTrial(i, k, True, 1.0, "opened")
     return PartTrial(i, k, True, (blocked - 1) / samples, "stopped")
@@ -442,15 +451,59 @@ def _footprint_hits(x, z, axis_angle, a, b, part_poly, part_y, exclude, floor, m
 
 
 @njit(cache=True)
+def _pushed_clear(x, z, axis_angle, from_x, from_z, a, b, part_poly, part_y, exclude, floor, max_bottom,
+                  moving_poly, moving_nv, slide, step, directions):
+    """(found, x, z): the clear root nearest the blocked planned root (``x``, ``z``) within
+    ``slide`` of it, on rings ``step`` apart, clear of the furniture and of the moving part
+    where it is now (``moving_poly``); of a ring's clear roots, the one nearest where the
+    person is (``from_x``, ``from_z``), so that they pass a pole on the side they came from."""
+    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    for ring in range(1, int(round(slide / step)) + 1):
+        r = ring * step
+        best, best_x, best_z = -1.0, x, z
+        for d in range(directions):
+            phi = 2.0 * np.pi * d / directions
+            cx, cz = x + r * np.cos(phi), z + r * np.sin(phi)
+            if not _footprint_hits(cx, cz, axis_angle, a, b, part_poly, part_y, exclude, floor, max_bottom) \
+                    and not ellipse_hits_convex(cx, cz, a, b, c, s, moving_poly, moving_nv):
+                dist = (cx - from_x) ** 2 + (cz - from_z) ** 2
+                if best < 0.0 or dist < best:
+                    best, best_x, best_z = dist, cx, cz
+        if best >= 0.0:
+            return True, best_x, best_z
+    return False, x, z
+
+
+@njit(cache=True)
+def _only_thin_in_the_way(x, z, axis_angle, a, b, part_poly, part_y, exclude, floor, max_bottom, thin):
+    """The ellipse is inside the floor and every part it overlaps (lower than ``max_bottom``,
+    other than ``exclude``) is at most ``thin`` across both ways: a pole or a lamp's stand,
+    which a person steps round."""
+    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    if not ellipse_inside_polygon(x, z, a, b, c, s, floor, floor.shape[0]):
+        return False
+    for p in range(part_poly.shape[0]):
+        if p != exclude and part_y[p, 0] < max_bottom and ellipse_hits_convex(x, z, a, b, c, s, part_poly[p], 4):
+            q = part_poly[p]
+            if (q[1, 0] - q[0, 0]) ** 2 + (q[1, 1] - q[0, 1]) ** 2 > thin * thin or \
+                    (q[2, 0] - q[1, 0]) ** 2 + (q[2, 1] - q[1, 1]) ** 2 > thin * thin:
+                return False
+    return True
+
+
+@njit(cache=True)
 def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, a, b, part_poly, part_y,
-                   owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom):
+                   owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom, thin, slide, step, directions):
     """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
     never is). ``plan`` holds the person's planned root and footprint axis angle per
-    sample: they follow it while their footprint is clear there, else stay put and pull
+    sample: they follow it while their footprint is clear there, else, where only thin
+    obstacles are in the way (``thin``), are pushed to the nearest clear root within
+    ``slide`` of it (``_pushed_clear``), else stay put, and pull
     on with the arm. The pull stops when the handle is beyond ``reach`` of where they
     stand, when the plan has turned more than ``hand_turn`` past the way they face (the
-    hand holding a door turns with it), when the part runs into them, or when it runs
-    deeper into another object's part, or further out of the floor, than it was closed."""
+    hand holding a door turns with it), when the part runs into them off their plan, or
+    when it runs deeper into another object's part, or further out of the floor, than it
+    was closed."""
     nf = floor.shape[0]
     n_parts = part_poly.shape[0]
     lo = np.empty((n_parts, 2))  # the other parts' bounding boxes: disjoint ones cannot overlap
@@ -467,20 +520,22 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, 
             closed[p] = box_overlap_volume(polys[0, :nv], nv, heights[0, 0], heights[0, 1],
                                            part_poly[p], 4, part_y[p, 0], part_y[p, 1])
     bx, bz, angle = plan[0, 0], plan[0, 1], plan[0, 2]
-    stuck = False
     for s in range(1, polys.shape[0]):
-        if not _footprint_hits(plan[s, 0], plan[s, 1], plan[s, 2], a, b, part_poly, part_y, moving,
-                               floor, max_bottom):
-            bx, bz, angle = plan[s, 0], plan[s, 1], plan[s, 2]
-            stuck = False
-        else:
-            stuck = True
+        nv = n_vertices[s]
+        poly = polys[s, :nv]
+        x, z, turn = plan[s, 0], plan[s, 1], plan[s, 2]
+        off_plan = _footprint_hits(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom)
+        if not off_plan:
+            bx, bz, angle = x, z, turn
+        elif _only_thin_in_the_way(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom, thin):
+            found, px, pz = _pushed_clear(x, z, turn, bx, bz, a, b, part_poly, part_y, moving, floor, max_bottom,
+                                          poly, nv, slide, step, directions)
+            if found:
+                bx, bz, angle = px, pz, turn
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
         if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
-        nv = n_vertices[s]
-        poly = polys[s, :nv]
-        if stuck and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
+        if off_plan and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
             return s
         outside = abs(polygon_area(poly, nv)) - clip_area(floor, nf, poly, nv)
         if outside - closed_out > wall_tol:

@@ -80,6 +80,20 @@ def test_a_door_whose_opener_meets_a_wall_stops_where_the_proxy_says(library):
     assert abs(door.p - proxy.p) <= 0.2
 
 
+def test_a_door_whose_arc_holds_a_thin_pole_stops_at_it_in_both(library):
+    # The pole 75° round the door's 110° arc: the humanoid's base is pushed round it and
+    # the door stops at the pole; the proxy's person steps round it too.
+    from tests.geometry.test_manipulation import pole_in_a_door_arc
+
+    for degrees in (75, 90):
+        scene = pole_in_a_door_arc(degrees, 0.8)
+        door = trials(scene, library)[("cabinet_0", "link_0")]
+        layout = Layout(scene, library.parts)
+        (proxy,) = [t for t in kinematic_trials(layout) if layout.parts[t.part_index].link == "link_0"]
+        assert 0.5 < door.p < degrees / 110 + 0.1, door
+        assert abs(door.p - proxy.p) <= 0.2, (door, proxy)
+
+
 def test_a_failing_simulation_fails_the_part_not_the_run(library, monkeypatch):
     scene = make_scene(BIG, [DRESSER])
     world = build_world(scene, library)
