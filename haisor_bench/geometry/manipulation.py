@@ -498,8 +498,8 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, 
     never is). ``plan`` holds the person's planned root and footprint axis angle per
     sample: they follow it while their footprint is clear there, else, where only thin
     obstacles are in the way (``thin``), are pushed to the nearest clear root within
-    ``slide`` of it (``_pushed_clear``), else stay put, and pull
-    on with the arm. The pull stops when the handle is beyond ``reach`` of where they
+    ``slide`` of it (``_pushed_clear``), else stay put; and they pull on with the arm.
+    The pull stops when the handle is beyond ``reach`` of where they
     stand, when the plan has turned more than ``hand_turn`` past the way they face (the
     hand holding a door turns with it), when the part runs into them off their plan, or
     when it runs deeper into another object's part, or further out of the floor, than it
