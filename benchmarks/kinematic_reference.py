@@ -14,9 +14,9 @@ from haisor_bench.geometry.body import ADULT
 from haisor_bench.geometry.kernels import box_overlap_volume, clip_area, ellipse_hits_convex, polygon_area
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.manipulation import (
-    HAND_TURN, PATH_SAMPLES, REACH, SLIDE, SLIDE_DIRECTIONS, SLIDE_STEP, THIN, PartTrial, _footprint_hits,
-    _only_thin_in_the_way, _pushed_clear, body_plan, footprint_clear, grasp_stances, handle_inside, handle_point,
-    openable, part_world_frame, stand_facing, standing_pose,
+    HAND_TURN, PATH_SAMPLES, REACH, SLIDE, SLIDE_DIRECTIONS, SLIDE_STEP, THIN, PartTrial, _where_they_stand,
+    body_plan, footprint_clear, grasp_stances, handle_inside, handle_point, openable, part_world_frame,
+    stand_facing, standing_pose,
 )
 from haisor_bench.scene.model import Part
 from haisor_bench.spatial import quat_to_matrix
@@ -109,19 +109,11 @@ def _first_blocked_reference(polys, n_vertices, heights, plan, handles, reach, h
             closed[p] = box_overlap_volume(polys[0, :nv], nv, heights[0, 0], heights[0, 1],
                                            part_poly[p], 4, part_y[p, 0], part_y[p, 1])
     bx, bz, angle = plan[0, 0], plan[0, 1], plan[0, 2]
-    off_plan = False
     for s in range(1, polys.shape[0]):
         nv = n_vertices[s]
         poly = polys[s, :nv]
-        x, z, turn = plan[s, 0], plan[s, 1], plan[s, 2]
-        off_plan = _footprint_hits(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom)
-        if not off_plan:
-            bx, bz, angle = x, z, turn
-        elif _only_thin_in_the_way(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom, thin):
-            found, px, pz = _pushed_clear(x, z, turn, bx, bz, a, b, part_poly, part_y, moving, floor, max_bottom,
-                                          poly, nv, slide, step, directions)
-            if found:
-                bx, bz, angle = px, pz, turn
+        off_plan, bx, bz, angle = _where_they_stand(plan[s], bx, bz, angle, a, b, part_poly, part_y, moving, floor,
+                                                    max_bottom, poly, nv, thin, slide, step, directions)
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
         if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s

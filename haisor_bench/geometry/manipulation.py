@@ -492,13 +492,30 @@ def _only_thin_in_the_way(x, z, axis_angle, a, b, part_poly, part_y, exclude, fl
 
 
 @njit(cache=True)
+def _where_they_stand(planned, bx, bz, angle, a, b, part_poly, part_y, moving, floor, max_bottom, moving_poly,
+                      moving_nv, thin, slide, step, directions):
+    """(off plan, x, z, facing axis angle) of the person at one path sample: at their
+    ``planned`` (x, z, axis angle) root where their footprint is clear; else, where only
+    thin obstacles are in the way, at the nearest clear root within ``slide`` of it
+    (``_pushed_clear``); else still where they were (``bx``, ``bz``, ``angle``)."""
+    x, z, turn = planned[0], planned[1], planned[2]
+    if not _footprint_hits(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom):
+        return False, x, z, turn
+    if _only_thin_in_the_way(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom, thin):
+        found, px, pz = _pushed_clear(x, z, turn, bx, bz, a, b, part_poly, part_y, moving, floor, max_bottom,
+                                      moving_poly, moving_nv, slide, step, directions)
+        if found:
+            return True, px, pz, turn
+    return True, bx, bz, angle
+
+
+@njit(cache=True)
 def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, a, b, part_poly, part_y,
                    owner, moving, moving_owner, floor, vol_tol, wall_tol, max_bottom, thin, slide, step, directions):
     """Index (≥ 1) of the first path sample where the pull is blocked (len(polys) when it
     never is). ``plan`` holds the person's planned root and footprint axis angle per
-    sample: they follow it while their footprint is clear there, else, where only thin
-    obstacles are in the way (``thin``), are pushed to the nearest clear root within
-    ``slide`` of it (``_pushed_clear``), else stay put; and they pull on with the arm.
+    sample: they follow it while their footprint is clear there, else step round thin
+    obstacles or stay put (``_where_they_stand``); and they pull on with the arm.
     The pull stops when the handle is beyond ``reach`` of where they
     stand, when the plan has turned more than ``hand_turn`` past the way they face (the
     hand holding a door turns with it), when the part runs into them off their plan, or
@@ -523,15 +540,8 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, 
     for s in range(1, polys.shape[0]):
         nv = n_vertices[s]
         poly = polys[s, :nv]
-        x, z, turn = plan[s, 0], plan[s, 1], plan[s, 2]
-        off_plan = _footprint_hits(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom)
-        if not off_plan:
-            bx, bz, angle = x, z, turn
-        elif _only_thin_in_the_way(x, z, turn, a, b, part_poly, part_y, moving, floor, max_bottom, thin):
-            found, px, pz = _pushed_clear(x, z, turn, bx, bz, a, b, part_poly, part_y, moving, floor, max_bottom,
-                                          poly, nv, slide, step, directions)
-            if found:
-                bx, bz, angle = px, pz, turn
+        off_plan, bx, bz, angle = _where_they_stand(plan[s], bx, bz, angle, a, b, part_poly, part_y, moving, floor,
+                                                    max_bottom, poly, nv, thin, slide, step, directions)
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
         if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
