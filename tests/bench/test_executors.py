@@ -121,14 +121,12 @@ def test_the_core_never_imports_ray():
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True).stdout.strip() == "False"
 
 
-@pytest.mark.xdist_group("ray")  # Ray clusters of one machine, one at a time
 def test_an_unreachable_ray_address_is_one_line_at_once():
     pytest.importorskip("ray")
     with pytest.raises(InputError, match="no Ray cluster answers there"):
         list(make_executor("ray", 1, address="127.0.0.1:1").map(add_offset, [1], setup=offset_setup, setup_arg=0))
 
 
-@pytest.mark.xdist_group("ray")  # Ray clusters of one machine, one at a time
 @pytest.mark.slow
 def test_ray_actors_give_the_same_results():
     pytest.importorskip("ray")

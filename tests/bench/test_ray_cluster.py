@@ -13,8 +13,6 @@ import pytest
 from haisor_bench.bench.suites import load_suite, run_suite
 from tests.conftest import REPO
 
-pytestmark = pytest.mark.xdist_group("ray")  # Ray clusters of one machine, one at a time
-
 TASK = """# physics on ten rooms, long enough to lose a node in the middle
 generator = "perturbed:designer"
 rooms = ["bedroom", "livingroom"]

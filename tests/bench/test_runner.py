@@ -79,7 +79,6 @@ def test_a_worker_hands_its_files_back_and_writes_nothing(tmp_path):
     assert picture.startswith(b"\x89PNG")
 
 
-@pytest.mark.xdist_group("ray")  # Ray clusters of one machine, one at a time
 @pytest.mark.slow
 def test_ray_rows_equal_the_local_rows(tmp_path):
     pytest.importorskip("ray")
