@@ -111,12 +111,10 @@ def test_a_door_stops_about_where_the_person_walking_its_arc_is_stopped(library,
     assert unlimited.p > door.p
 
 
-def pole_in_a_door_arc(degrees: float, radius: float, width: float = 0.03):
+def pole_in_a_door_arc(library, degrees: float, radius: float, width: float = 0.03):
     """cabinet-01 with an obstacle ``width`` across on its left door's arc, ``degrees``
     open and ``radius`` of the door's width out from the hinge."""
-    from haisor_bench.assets import AssetLibrary
-
-    model = AssetLibrary().model("cabinet-01")
+    model = library.model("cabinet-01")
     door = model.parts[0]
     rot, t = door.joint.motion(math.radians(degrees))
     front = door.center[2] + door.extent[2] / 2
@@ -130,9 +128,9 @@ def test_the_person_steps_round_a_thin_pole_but_not_round_furniture(library):
     # meets it at once. They step round it, and the door stops where it meets the pole
     # (the arc allows 75° of 110°, less the door's thickness); a 0.5 m cabinet there
     # stops them where they meet it, and the door soon after.
-    pole = trials(pole_in_a_door_arc(75, 0.8), library)[("cabinet_0", "link_0")]
+    pole = trials(pole_in_a_door_arc(library, 75, 0.8), library)[("cabinet_0", "link_0")]
     assert 0.55 <= pole.p <= 75 / 110
-    cabinet = trials(pole_in_a_door_arc(75, 0.8, width=0.5), library)[("cabinet_0", "link_0")]
+    cabinet = trials(pole_in_a_door_arc(library, 75, 0.8, width=0.5), library)[("cabinet_0", "link_0")]
     assert cabinet.p < 0.2
 
 
@@ -190,7 +188,7 @@ def test_the_vectorised_proxy_gives_the_outcomes_of_the_sample_by_sample_referen
                 assert [t.p for t in kinematic_trials(twin)] == pytest.approx([t.p for t in fast], abs=1e-12)
                 checked += len(fast)
     for degrees in (45, 75, 90):  # the person steps round a thin pole
-        layout = Layout(pole_in_a_door_arc(degrees, 0.8), library.parts)
+        layout = Layout(pole_in_a_door_arc(library, degrees, 0.8), library.parts)
         assert [(t.p, t.reason) for t in kinematic_trials(layout)] == \
             [(t.p, t.reason) for t in reference_trials(layout)]
     assert checked > 50

@@ -86,7 +86,7 @@ def test_a_door_whose_arc_holds_a_thin_pole_stops_at_it_in_both(library):
     from tests.geometry.test_manipulation import pole_in_a_door_arc
 
     for degrees in (75, 90):
-        scene = pole_in_a_door_arc(degrees, 0.8)
+        scene = pole_in_a_door_arc(library, degrees, 0.8)
         door = trials(scene, library)[("cabinet_0", "link_0")]
         layout = Layout(scene, library.parts)
         (proxy,) = [t for t in kinematic_trials(layout) if layout.parts[t.part_index].link == "link_0"]
