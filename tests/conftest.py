@@ -65,7 +65,10 @@ def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     os.chdir(cwd or REPO)
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            code = main([str(a) for a in args])
+            try:
+                code = main([str(a) for a in args])
+            except SystemExit as exc:  # argparse's usage errors
+                code = exc.code
     finally:
         os.chdir(here)
     return subprocess.CompletedProcess(["python", "-m", "haisor_bench", *map(str, args)], code, out.getvalue(),

@@ -12,7 +12,7 @@ import pytest
 
 from haisor_bench.agents import AGENTS, available_agents, load_agent, register_agent
 from haisor_bench.errors import InputError
-from tests.conftest import REPO, run_cli
+from tests.conftest import REPO, cli
 
 
 def readme_agent() -> str:
@@ -86,16 +86,15 @@ BROKEN = {"syntax": ("def broken(:\n", "SyntaxError"),
 
 
 @pytest.mark.parametrize("kind", sorted(BROKEN))
-def test_a_broken_plugin_is_bad_input(kind, tmp_path):
+def test_a_broken_plugin_is_bad_input(kind, tmp_path, monkeypatch):
     code, message = BROKEN[kind]
-    (tmp_path / "broken_agent.py").write_text(code)
-    command = ["run", "--agent", "broken_agent:Agent", "--gen", "designer", "--scenes", "1", "--manip", "kinematic",
+    (tmp_path / f"broken_{kind}.py").write_text(code)
+    monkeypatch.syspath_prepend(tmp_path)
+    command = ["run", "--agent", f"broken_{kind}:Agent", "--gen", "designer", "--scenes", "1", "--manip", "kinematic",
                "--no-images", "--out", str(tmp_path / "run")]
-    result = subprocess.run([sys.executable, "-m", "haisor_bench", *command], capture_output=True, text=True,
-                            env=_with_path(tmp_path), cwd=REPO)
+    result = cli(*command)
     assert result.returncode == 2 and result.stderr.count("\n") == 1 and message in result.stderr, result.stderr
-    debug = subprocess.run([sys.executable, "-m", "haisor_bench", "--debug", *command], capture_output=True,
-                           text=True, env=_with_path(tmp_path), cwd=REPO)
+    debug = cli("--debug", *command)
     assert debug.returncode == 2 and "Traceback" in debug.stderr and debug.stderr.rstrip().endswith(
         result.stderr.rstrip())
 
@@ -114,13 +113,11 @@ def test_installed_plugin_is_listed_and_runs(plugin_path, tmp_path):
     assert "greedy" in (out / "report.md").read_text()
 
 
-def test_module_colon_class(tmp_path):
+def test_module_colon_class(tmp_path, monkeypatch):
     (tmp_path / "my_agents.py").write_text(readme_agent())
-    out = tmp_path / "run"
-    result = subprocess.run([sys.executable, "-m", "haisor_bench", "run", "--agent", "my_agents:GreedyAgent",
-                             "--gen", "perturbed:designer", "--room", "livingroom", "--scenes", "1",
-                             "--steps", "3", "--no-images", "--out", str(out)],
-                            capture_output=True, text=True, env=_with_path(tmp_path), cwd=REPO)
+    monkeypatch.syspath_prepend(tmp_path)
+    result = cli("run", "--agent", "my_agents:GreedyAgent", "--gen", "perturbed:designer", "--room", "livingroom",
+                 "--scenes", "1", "--steps", "3", "--no-images", "--out", tmp_path / "run")
     assert result.returncode == 0, result.stderr
 
 
@@ -156,18 +153,18 @@ def test_baselines_are_entry_point_plugins():
 
 
 def test_bad_agent_on_the_command_line():
-    result = run_cli("run", "--agent", "randon", "--gen", "designer", "--scenes", "1")
+    result = cli("run", "--agent", "randon", "--gen", "designer", "--scenes", "1")
     assert result.returncode == 2 and "did you mean 'random'" in result.stderr
     assert result.stderr.count("\n") == 1
 
 
-def test_an_action_outside_the_space_fails_the_scene(tmp_path):
+def test_an_action_outside_the_space_fails_the_scene(tmp_path, monkeypatch):
     (tmp_path / "wild_agent.py").write_text("class Agent:\n    def reset(self, env, seed):\n        pass\n"
                                             "    def act(self, env):\n        return 10**6\n")
+    monkeypatch.syspath_prepend(tmp_path)
     out = tmp_path / "run"
-    result = subprocess.run([sys.executable, "-m", "haisor_bench", "run", "--agent", "wild_agent:Agent", "--gen",
-                             "designer", "--room", "bedroom", "--scenes", "1", "--manip", "kinematic", "--no-images",
-                             "--out", str(out)], capture_output=True, text=True, env=_with_path(tmp_path), cwd=REPO)
+    result = cli("run", "--agent", "wild_agent:Agent", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
+                 "--manip", "kinematic", "--no-images", "--out", out)
     assert result.returncode == 3, result.stderr
     rows = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
     failed = [r for r in rows if r["agent"] == "wild_agent:Agent"]

@@ -7,7 +7,7 @@ import pytest
 from haisor_bench.assets import AssetLibrary, partnet_category
 from haisor_bench.paths import bundled_library_dir
 from haisor_bench.scene import CATEGORIES, Object
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 
 def test_bundled_library_covers_every_category(library):
@@ -45,7 +45,7 @@ def test_models_are_made_of_real_parts(library):
 
 def test_build_reproduces_the_committed_library(tmp_path):
     out = tmp_path / "lib"
-    result = run_cli("assets", "build", "--out", out)
+    result = cli("assets", "build", "--out", out)
     assert result.returncode == 0, result.stderr
     committed = bundled_library_dir()
     cmp = filecmp.dircmp(out, committed)
@@ -62,12 +62,12 @@ def test_build_reproduces_the_committed_library(tmp_path):
 
 
 def test_list_json(fixtures):
-    result = run_cli("assets", "list", "--json")
+    result = cli("assets", "list", "--json")
     assert result.returncode == 0, result.stderr
     rows = json.loads(result.stdout)
     assert len(rows) >= 60
     assert all(set(r) == {"id", "category", "size", "n_movable"} for r in rows)
-    other = run_cli("assets", "list", "--json", "--assets", fixtures / "partnet_mobility")
+    other = cli("assets", "list", "--json", "--assets", fixtures / "partnet_mobility")
     rows = {r["id"]: r for r in json.loads(other.stdout)}
     assert rows["92001"]["category"] == "cabinet" and rows["92001"]["n_movable"] == 2
     assert rows["8102"]["category"] == "dining_table"

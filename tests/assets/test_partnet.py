@@ -8,7 +8,7 @@ import pytest
 from haisor_bench.assets import load_partnet_model
 from haisor_bench.assets.mesh import read_obj
 from haisor_bench.errors import AssetError
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 
 def by_link(model):
@@ -117,7 +117,7 @@ def test_broken_models_raise_asset_errors(tmp_path, fixtures):
     (dst / "textured_objs" / "original-3.obj").unlink()
     with pytest.raises(AssetError, match="missing mesh original-3.obj"):
         load_partnet_model(dst)
-    result = run_cli("assets", "inspect", dst, "--json")
+    result = cli("assets", "inspect", dst, "--json")
     assert result.returncode == 2 and "original-3.obj" in result.stderr
 
 
@@ -137,7 +137,7 @@ def test_a_mesh_outside_its_model_folder_is_refused(tmp_path, fixtures):
 
 
 def test_inspect_json_document(fixtures):
-    result = run_cli("assets", "inspect", fixtures / "partnet_mobility" / "8101", "--json")
+    result = cli("assets", "inspect", fixtures / "partnet_mobility" / "8101", "--json")
     assert result.returncode == 0, result.stderr
     doc = json.loads(result.stdout)
     assert set(doc) == {"id", "category", "size", "front", "parts", "warnings"} and doc["warnings"] == []

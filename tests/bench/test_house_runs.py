@@ -8,7 +8,7 @@ from haisor_bench.bench import RunSpec, Task, run_benchmark
 from haisor_bench.bench.tasks import override
 from haisor_bench.generators import make_source
 from haisor_bench.scene.house import load_house
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 SEEN: list[tuple[str, tuple[str, ...]]] = []
 
@@ -79,12 +79,12 @@ def test_a_house_run_writes_room_rows_and_a_house_row_and_resumes_by_house(tmp_p
 
 
 def test_house_runs_on_the_command_line_and_in_a_report(tmp_path):
-    bad = run_cli("run", "--agent", "random", "--gen", "designer-house", "--room", "bedroom", "--out", tmp_path / "x")
+    bad = cli("run", "--agent", "random", "--gen", "designer-house", "--room", "bedroom", "--out", tmp_path / "x")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "leave out --room" in bad.stderr
-    ran = run_cli("run", "--agent", "heuristic", "--gen", "designer-house", "--scenes", "1", "--manip", "kinematic",
+    ran = cli("run", "--agent", "heuristic", "--gen", "designer-house", "--scenes", "1", "--manip", "kinematic",
                   "--no-images", "--out", tmp_path / "h")
     assert ran.returncode == 0, ran.stderr
-    report = run_cli("report", tmp_path / "h", "--out", tmp_path / "report")
+    report = cli("report", tmp_path / "h", "--out", tmp_path / "report")
     assert report.returncode == 0, report.stderr
     text = (tmp_path / "report" / "report.md").read_text()
     assert "## Houses" in text and "### designer-house: 1 houses" in text and "Entrance reach (↑)" in text

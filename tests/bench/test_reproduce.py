@@ -44,6 +44,17 @@ def _steps(out):
     return json.loads((out / "reproduce.json").read_text())["steps"]
 
 
+@pytest.fixture(scope="module")
+def shipped_run(tmp_path_factory):
+    """A run of the shipped checkpoints, which were trained on designer rooms."""
+    out = tmp_path_factory.mktemp("shipped") / "heuristic"
+    done = cli("run", "--agent", "heuristic", "--gen", "atiss", "--room", "bedroom", "--scenes", "2", "--steps", "8",
+               "--manip", "kinematic", "--no-images", "--out", out)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out
+
+
+@pytest.mark.slow
 def test_designer_rooms_end_to_end_with_the_ablations(designer_run):
     reports = {name: (designer_run / "reports" / name / "report.md").read_text() for name in ("table1", "table3")}
     assert all("Models trained on designer rooms." in text for text in reports.values())
@@ -102,13 +113,12 @@ def test_a_3dfront_corpus_end_to_end(front_run, front_corpus):
                        for room, floor, openings in test_floors)
 
 
-def test_report_refuses_tables_of_models_from_different_data(designer_run, front_run, tmp_path):
-    done = cli("report", designer_run / "table1" / "atiss-bedroom" / "heuristic", front_run / "table1" / "atiss-bedroom" / "heuristic",
-               "--out", tmp_path / "r")
+def test_report_refuses_tables_of_models_from_different_data(shipped_run, front_run, tmp_path):
+    runs = (shipped_run, front_run / "table1" / "atiss-bedroom" / "heuristic")
+    done = cli("report", *runs, "--out", tmp_path / "r")
     assert done.returncode == 2
     assert "designer rooms" in done.stderr and "3dfront:" in done.stderr and "--allow-mixed" in done.stderr
-    done = cli("report", designer_run / "table1" / "atiss-bedroom" / "heuristic", front_run / "table1" / "atiss-bedroom" / "heuristic",
-               "--out", tmp_path / "r", "--allow-mixed")
+    done = cli("report", *runs, "--out", tmp_path / "r", "--allow-mixed")
     assert done.returncode == 0, done.stderr
     assert "**Mixed data** (reported with --allow-mixed)" in (tmp_path / "r" / "report.md").read_text()
 

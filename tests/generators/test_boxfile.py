@@ -9,7 +9,7 @@ import pytest
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.generators.formats import ImportOptions, ReadContext, read_rooms
-from tests.conftest import make_scene, run_cli
+from tests.conftest import make_scene, cli
 
 # ATISS's bedroom classes (dataset_stats.txt's class_labels), start and end included.
 ATISS_BEDROOM = ["armchair", "bookshelf", "cabinet", "ceiling_lamp", "chair", "children_cabinet", "coffee_table",
@@ -129,13 +129,13 @@ def test_a_folder_with_broken_files_imports_the_good_ones_and_lists_the_bad(tmp_
 
 def test_bad_box_files_are_bad_input(tmp_path):
     np.savez(tmp_path / "partial.npz", class_labels=np.eye(3), translations=np.zeros((3, 3)))
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'partial.npz'}", "--room", "bedroom", "--scenes", "1",
+    done = cli("gen", "--gen", f"file:{tmp_path / 'partial.npz'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "no sizes, angles, floor_plan_vertices, floor_plan_faces" in done.stderr
     write_boxes(tmp_path / "nameless.npz", ["desk"])
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nameless.npz'}", "--room", "bedroom", "--scenes", "1",
+    done = cli("gen", "--gen", f"file:{tmp_path / 'nameless.npz'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "dataset_stats.txt" in done.stderr
-    done = run_cli("gen", "--gen", f"file:{tmp_path / 'nowhere'}", "--room", "bedroom", "--scenes", "1",
+    done = cli("gen", "--gen", f"file:{tmp_path / 'nowhere'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "out")
     assert done.returncode == 2 and "no such file or folder" in done.stderr

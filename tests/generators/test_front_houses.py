@@ -11,20 +11,20 @@ import pytest
 from haisor_bench.generators import make_source
 from haisor_bench.metrics.house import compute_house_metrics
 from haisor_bench.scene.house import OUTSIDE, load_house, save_house
-from tests.conftest import run_cli
+from tests.conftest import cli
 from tests.geometry.test_houses import flat
 
 
 def imported(tmp_path, houses, name="front"):
     for k, house in enumerate(houses):
         save_house(house, tmp_path / "houses" / f"{k}.json")
-    exported = run_cli("export", tmp_path / "houses", "--format", "3dfront", "--out", tmp_path / name)
+    exported = cli("export", tmp_path / "houses", "--format", "3dfront", "--out", tmp_path / name)
     assert exported.returncode == 0, exported.stderr
     return tmp_path / name
 
 
 def run_import(folder, out):
-    return run_cli("import-3dfront", folder / "3D-FRONT", "--future-dir", folder / "3D-FUTURE-model", "--model-info",
+    return cli("import-3dfront", folder / "3D-FRONT", "--future-dir", folder / "3D-FUTURE-model", "--model-info",
                    folder / "3D-FUTURE-model" / "model_info.json", "--out", out, "--houses")
 
 

@@ -1,14 +1,14 @@
 import filecmp
 
 from haisor_bench.scene import load_scene
-from tests.conftest import cli, run_cli
+from tests.conftest import cli
 
 
 def test_gen_writes_loadable_scenes_and_n_is_a_prefix(tmp_path):
     small, large = tmp_path / "small", tmp_path / "large"
-    assert run_cli("gen", "--gen", "designer", "--room", "bedroom", "--scenes", "2", "--seed", "5",
+    assert cli("gen", "--gen", "designer", "--room", "bedroom", "--scenes", "2", "--seed", "5",
                    "--out", small).returncode == 0
-    result = run_cli("gen", "--gen", "designer", "--room", "bedroom", "--scenes", "4", "--seed", "5",
+    result = cli("gen", "--gen", "designer", "--room", "bedroom", "--scenes", "4", "--seed", "5",
                      "--out", large)
     assert result.returncode == 0, result.stderr
     files = sorted(p.name for p in large.iterdir())
@@ -21,9 +21,9 @@ def test_gen_writes_loadable_scenes_and_n_is_a_prefix(tmp_path):
 
 
 def test_gen_rejects_bad_input(tmp_path):
-    bad = run_cli("gen", "--gen", "atis", "--room", "bedroom", "--scenes", "1", "--out", tmp_path)
+    bad = cli("gen", "--gen", "atis", "--room", "bedroom", "--scenes", "1", "--out", tmp_path)
     assert bad.returncode == 2 and "unknown generator" in bad.stderr
-    room = run_cli("gen", "--gen", "designer", "--room", "kitchen", "--scenes", "1", "--out", tmp_path)
+    room = cli("gen", "--gen", "designer", "--room", "kitchen", "--scenes", "1", "--out", tmp_path)
     assert room.returncode == 2 and room.stderr.count("\n") == 1
 
 

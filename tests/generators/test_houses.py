@@ -60,13 +60,13 @@ def test_the_learned_generators_furnish_the_same_plans_and_block_doors(designer_
 
 def test_a_house_source_is_not_a_room_source(tmp_path):
     from haisor_bench.errors import InputError
-    from tests.conftest import run_cli
+    from tests.conftest import cli
 
     with pytest.raises(InputError, match="makes houses, not single rooms"):
         make_source("designer-house").scene("bedroom", 0, 0)
-    wrote = run_cli("gen", "--gen", "designer-house", "-n", "2", "--out", tmp_path / "houses")
+    wrote = cli("gen", "--gen", "designer-house", "-n", "2", "--out", tmp_path / "houses")
     assert wrote.returncode == 0 and len(list((tmp_path / "houses").glob("*.json"))) == 2
-    assert run_cli("validate", tmp_path / "houses").returncode == 0
+    assert cli("validate", tmp_path / "houses").returncode == 0
     for args, message in (((), "--room is needed"), (("--room", "bedroom", "--gen", "designer-house"), "leave out")):
-        bad = run_cli("gen", *(args or ("--gen", "designer")), "-n", "1", "--out", tmp_path / "x")
+        bad = cli("gen", *(args or ("--gen", "designer")), "-n", "1", "--out", tmp_path / "x")
         assert bad.returncode == 2 and message in bad.stderr and bad.stderr.count("\n") == 1

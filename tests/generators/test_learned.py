@@ -11,7 +11,7 @@ import torch
 from haisor_bench.generators.learned import (
     FloorEncoder, MixtureOfLogistics, decode_boxes, encode_scene, floor_image, floor_walls, transformed,
 )
-from tests.conftest import make_scene, run_cli
+from tests.conftest import make_scene, cli
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +85,7 @@ def test_mixture_of_logistics_is_a_distribution_and_samples_follow_it():
 
 def test_measuring_during_training_records_the_rooms_and_changes_no_weight(tmp_path):
     def train(out, *extra):
-        done = run_cli("train", "atiss", "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
+        done = cli("train", "atiss", "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
                        "--stats-rooms", "4", "--out", out, *extra)
         assert done.returncode == 0, done.stderr
         return out / "atiss-bedroom.pt"
@@ -100,15 +100,16 @@ def test_measuring_during_training_records_the_rooms_and_changes_no_weight(tmp_p
     assert "across_wall" not in plain.with_suffix(".csv").read_text()
 
 
-@pytest.mark.parametrize("kind, net", [
-    ("atiss", []), ("atiss", ["--net", "floor_encoder=walls", "--net", "bins=4096"]),
-    ("sync2gen", []),
+@pytest.mark.parametrize("kind, net", [  # the default networks are the slow ones' (each option changes one part)
+    pytest.param("atiss", [], marks=pytest.mark.slow),
+    ("atiss", ["--net", "floor_encoder=walls", "--net", "bins=4096"]),
+    pytest.param("sync2gen", [], marks=pytest.mark.slow),
     ("sync2gen", ["--net", "floor_encoder=walls", "--net", "uncertainty=yes", "--net", "relative=yes",
                   "--net", "yaw_classes=8"]),
 ])
 def test_train_tiny_and_generate(kind, net, tmp_path):
     out = tmp_path / "ckpt"
-    done = run_cli("train", kind, "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
+    done = cli("train", kind, "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
                    "--out", out, *net)
     assert done.returncode == 0, done.stderr
     config = torch.load(out / f"{kind}-bedroom.pt", weights_only=True)["config"]
@@ -120,16 +121,16 @@ def test_train_tiny_and_generate(kind, net, tmp_path):
     history = (out / f"{kind}-bedroom.csv").read_text().splitlines()
     assert history[0].startswith("epoch,train_") and len(history) == 2  # one validation, at the last epoch
     scenes = tmp_path / "scenes"
-    done = run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--out", scenes)
+    done = cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--out", scenes)
     assert done.returncode == 0, done.stderr
     again = tmp_path / "again"
-    assert run_cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "2", "--out", again).returncode == 0
+    assert cli("gen", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "2", "--out", again).returncode == 0
     for f in sorted(again.iterdir()):  # scene i depends only on (generator, room, seed, i)
         assert f.read_text() == (scenes / f.name).read_text()
     generated = json.loads((out / "manifest.json").read_text())[f"{kind}-bedroom.pt"]["metrics"]["generated"]
     assert 0 <= generated["near_copies"] <= 1 and 0 <= generated["accuracy"] <= 100
     # gen-stats finds the training rooms from the manifest and searches them for near-copies.
-    done = run_cli("gen-stats", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--workers", "1")
+    done = cli("gen-stats", "--gen", f"{kind}:{path}", "--room", "bedroom", "--scenes", "3", "--workers", "1")
     assert done.returncode == 0, done.stderr
     for row in ("rooms with an object across a wall", "near-copies of a training room", "accuracy (regressor B)"):
         assert row in done.stdout
@@ -176,12 +177,12 @@ def test_the_network_and_training_settings_are_checked(tmp_path):
                                  ("atiss", ["--net", "bins=many"], "bins"),
                                  ("atiss", ["--set", "epochs=3"], "give --epochs and --seed as themselves"),
                                  ("sync2gen", ["--net", "relative=yes"], "needs uncertainty=yes")):
-        done = run_cli("train", kind, "--room", "bedroom", "--scenes", "24", "--out", tmp_path, *extra)
+        done = cli("train", kind, "--room", "bedroom", "--scenes", "24", "--out", tmp_path, *extra)
         assert done.returncode == 2 and message in done.stderr, (kind, extra, done.stderr)
 
 
 def test_a_missing_generator_checkpoint_is_bad_input(tmp_path):
-    done = run_cli("gen", "--gen", f"atiss:{tmp_path / 'atiss-bedroom.pt'}", "--room", "bedroom", "--scenes", "1",
+    done = cli("gen", "--gen", f"atiss:{tmp_path / 'atiss-bedroom.pt'}", "--room", "bedroom", "--scenes", "1",
                    "--out", tmp_path / "x")
     assert done.returncode == 2
     assert "python -m haisor_bench train atiss --room bedroom" in done.stderr

@@ -8,7 +8,7 @@ from haisor_bench.generators import make_source
 from haisor_bench.generators.threedfront import floor_outline, import_house, load_model_info
 from haisor_bench.scene import load_scene
 from haisor_bench.scene.model import signed_area
-from tests.conftest import FIXTURES, run_cli
+from tests.conftest import FIXTURES, cli
 
 HOUSE2 = FIXTURES / "3dfront_house2"
 SAMPLE = FIXTURES / "3dfront"
@@ -92,7 +92,7 @@ def test_floor_outline_welds_and_orients():
 
 def test_cli_import_and_folder_source(tmp_path, library):
     out = tmp_path / "front"
-    result = run_cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
+    result = cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
                      "--model-info", HOUSE2 / "model_info.json", "--out", out, "--filters", "none")
     assert result.returncode == 0, result.stderr
     # 3 objects and a window far from every wall dropped, model_info.json skipped
@@ -106,14 +106,14 @@ def test_cli_import_and_folder_source(tmp_path, library):
     assert source.scene("bedroom", 0, 0).id == "house-2-MasterBedroom-1"
     with pytest.raises(Exception, match="has 1 bedroom scenes"):
         source.scene("bedroom", 0, 1)
-    missing = run_cli("import-3dfront", tmp_path / "nope.json", "--future-dir", HOUSE2,
+    missing = cli("import-3dfront", tmp_path / "nope.json", "--future-dir", HOUSE2,
                       "--model-info", HOUSE2 / "model_info.json", "--out", out)
     assert missing.returncode == 2 and "nope.json" in missing.stderr
 
 
 def test_atiss_filters_leave_out_the_hand_written_rooms(tmp_path):
     # The bedroom lacks a model, the living room holds two objects: ATISS takes neither.
-    result = run_cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
+    result = cli("import-3dfront", HOUSE2, "--future-dir", HOUSE2 / "3D-FUTURE-model",
                      "--model-info", HOUSE2 / "model_info.json", "--out", tmp_path / "o")
     assert result.returncode == 0, result.stderr
     assert ("imported 0 rooms from 1 houses, skipped 3: 1 ATISS filter: 3–21 objects, 1 missing model, "
@@ -123,6 +123,6 @@ def test_atiss_filters_leave_out_the_hand_written_rooms(tmp_path):
 def test_broken_house_is_bad_input(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"uid": "x"}))
-    result = run_cli("import-3dfront", bad, "--future-dir", HOUSE2 / "3D-FUTURE-model",
+    result = cli("import-3dfront", bad, "--future-dir", HOUSE2 / "3D-FUTURE-model",
                      "--model-info", HOUSE2 / "model_info.json", "--out", tmp_path / "o")
     assert result.returncode == 2 and "not a 3D-FRONT house" in result.stderr

@@ -140,22 +140,22 @@ def test_another_body_measures_physics_with_the_kinematic_trial():
 
 def test_metrics_for_a_body_on_the_command_line(tmp_path):
     from haisor_bench.scene import save_scene
-    from tests.conftest import run_cli
+    from tests.conftest import cli
 
     path = tmp_path / "barrier.json"
     save_scene(barrier(0.7), path)
-    ok = run_cli("metrics", path, "--body", "wheelchair", "--manip", "none", "--no-accuracy", "--json")
+    ok = cli("metrics", path, "--body", "wheelchair", "--manip", "none", "--no-accuracy", "--json")
     assert ok.returncode == 0, ok.stderr
     assert 0 < json.loads(ok.stdout)["free_space"] < 0.5
-    told = run_cli("metrics", path, "--body", "child", "--no-accuracy")  # physics asked for, by default
+    told = cli("metrics", path, "--body", "child", "--no-accuracy")  # physics asked for, by default
     assert told.returncode == 0 and "kinematic, the child's reach: the physics humanoid is an adult" in told.stdout
-    bad = run_cli("metrics", path, "--no-accuracy", "--body", "giant")
+    bad = cli("metrics", path, "--no-accuracy", "--body", "giant")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "invalid choice" in bad.stderr
 
 
 def test_the_env_and_a_run_measure_the_body(tmp_path):
     from haisor_bench.env import EnvConfig, SceneOptEnv
-    from tests.conftest import run_cli
+    from tests.conftest import cli
 
     env = SceneOptEnv(scene=barrier(0.7), body="wheelchair", manip="none", rationality=lambda layout, room: 0.0)
     env.reset(seed=0)
@@ -165,22 +165,22 @@ def test_the_env_and_a_run_measure_the_body(tmp_path):
     runs = {}
     for body in ("adult", "wheelchair"):
         runs[body] = tmp_path / body
-        ran = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "2",
+        ran = cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "2",
                       "--manip", "none", "--body", body, "--no-images", "--out", runs[body])
         assert ran.returncode == 0, ran.stderr
     rows = [json.loads(line) for line in (runs["wheelchair"] / "results.jsonl").read_text().splitlines()]
     assert {r["body"] for r in rows} == {"wheelchair"}
     adult = [json.loads(line) for line in (runs["adult"] / "results.jsonl").read_text().splitlines()]
     assert sum(r["free_space"] for r in rows) < sum(r["free_space"] for r in adult)
-    child = run_cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
+    child = cli("run", "--agent", "heuristic", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
                     "--body", "child", "--no-images", "--out", tmp_path / "child")  # physics asked for, by default
     assert child.returncode == 0, child.stderr
     child_rows = [json.loads(line) for line in (tmp_path / "child" / "results.jsonl").read_text().splitlines()]
     assert {r["manip"] for r in child_rows} == {"kinematic"}
     assert all(r["movable_manipulation"] is not None for r in child_rows)
-    mixed = run_cli("report", runs["adult"], runs["wheelchair"], "--out", tmp_path / "report")
+    mixed = cli("report", runs["adult"], runs["wheelchair"], "--out", tmp_path / "report")
     assert mixed.returncode == 2 and "different bodies (adult, wheelchair)" in mixed.stderr
-    side_by_side = run_cli("report", runs["adult"], runs["wheelchair"], "--metrics", "accessibility",
+    side_by_side = cli("report", runs["adult"], runs["wheelchair"], "--metrics", "accessibility",
                            "--out", tmp_path / "report")
     assert side_by_side.returncode == 0, side_by_side.stderr
     report = (tmp_path / "report" / "report.md").read_text()

@@ -13,7 +13,7 @@ from haisor_bench.metrics.rationality import HALVES, RationalityRegressor, check
 from haisor_bench.metrics.rationality_train import PerturbedRooms, evaluate
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.training.heldout import RATIONALITY_CHECK_SEED as SEED
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 CHECKPOINTS = [(room, half) for room in ROOM_TYPES for half in HALVES]
 
@@ -69,13 +69,13 @@ def test_a_missing_checkpoint_is_bad_input_with_the_remedy(tmp_path):
 
     scene = tmp_path / "room.json"
     save_scene(make_scene([(0, 0), (4, 0), (4, 4), (0, 4)], []), scene)
-    done = run_cli("metrics", scene, "--manip", "none", "--checkpoints", tmp_path / "none")
+    done = cli("metrics", scene, "--manip", "none", "--checkpoints", tmp_path / "none")
     assert done.returncode == 2
     assert "rationality-bedroom-B.pt" in done.stderr
     assert "python -m haisor_bench train rationality --room bedroom --half B" in done.stderr
-    assert run_cli("metrics", scene, "--manip", "none", "--no-accuracy",
+    assert cli("metrics", scene, "--manip", "none", "--no-accuracy",
                    "--checkpoints", tmp_path / "none").returncode == 0
-    done = run_cli("run", "--agent", "random", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
+    done = cli("run", "--agent", "random", "--gen", "designer", "--room", "bedroom", "--scenes", "1",
                    "--manip", "none", "--checkpoints", tmp_path / "none", "--out", tmp_path / "run")
     assert done.returncode == 2 and "rationality-bedroom-B.pt" in done.stderr
     assert not (tmp_path / "run" / "results.jsonl").exists()
@@ -114,7 +114,7 @@ def test_a_checkpoint_is_checked_against_its_manifest_its_name_and_its_weights(t
 
 
 def test_runs_record_the_checkpoints_they_used(tmp_path):
-    done = run_cli("run", "--agent", "random", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
+    done = cli("run", "--agent", "random", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
                    "--steps", "3", "--manip", "none", "--no-images", "--out", tmp_path / "run")
     assert done.returncode == 0, done.stderr
     config = json.loads((tmp_path / "run" / "config.json").read_text())

@@ -8,7 +8,7 @@ import pytest
 
 from haisor_bench.errors import SceneFormatError
 from haisor_bench.scene.house import house_from_dict, house_to_dict, load_house, save_house
-from tests.conftest import run_cli
+from tests.conftest import cli
 from tests.geometry.test_houses import flat
 
 
@@ -81,16 +81,16 @@ def test_broken_house_files_on_the_command_line(tmp_path):
     broken_dir.mkdir()
     (broken_dir / "notjson.json").write_text('{"format": "haisor-house/1", ')
     (broken_dir / "missing.json").write_text(json.dumps(broken(BROKEN["a door naming a missing room"][0])))
-    checked = run_cli("validate", broken_dir)
+    checked = cli("validate", broken_dir)
     lines = checked.stderr.strip().splitlines()
     assert checked.returncode == 2 and len(lines) == 3 and lines[-1] == "2 of 2 files invalid", checked.stderr
     assert "names room \"attic\"" in lines[0] and "invalid JSON" in lines[1]
-    measured = run_cli("metrics", broken_dir / "missing.json", "--no-accuracy", "--manip", "none")
+    measured = cli("metrics", broken_dir / "missing.json", "--no-accuracy", "--manip", "none")
     assert measured.returncode == 2 and measured.stderr.count("\n") == 1 and "names room \"attic\"" in measured.stderr
     save_house(flat(), tmp_path / "flat.json")
-    body = run_cli("metrics", tmp_path / "flat.json", "--body", "giant")
+    body = cli("metrics", tmp_path / "flat.json", "--body", "giant")
     assert body.returncode == 2 and body.stderr.count("\n") == 1 and "invalid choice" in body.stderr
-    ok = run_cli("metrics", tmp_path / "flat.json", "--no-accuracy", "--manip", "none", "--json")
+    ok = cli("metrics", tmp_path / "flat.json", "--no-accuracy", "--manip", "none", "--json")
     assert ok.returncode == 0 and json.loads(ok.stdout)["house_entrance_reach"] == 1.0
-    drawn = run_cli("render", tmp_path / "flat.json", "--body", "wheelchair", "--out", tmp_path / "flat.png")
+    drawn = cli("render", tmp_path / "flat.json", "--body", "wheelchair", "--out", tmp_path / "flat.png")
     assert drawn.returncode == 0 and (tmp_path / "flat.png").stat().st_size > 10_000

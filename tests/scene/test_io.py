@@ -6,7 +6,7 @@ import pytest
 from haisor_bench.cli import main
 from haisor_bench.errors import SceneFormatError
 from haisor_bench.scene import Object, Opening, Room, Scene, load_scene, save_scene
-from tests.conftest import run_cli
+from tests.conftest import cli
 
 GOOD = {
     "format": "haisor-scene/1",
@@ -173,11 +173,11 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case, doc, object_id,
 def test_bad_input_through_a_real_process(tmp_path):
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(_with(obj_size=[0.45, -1.0, 0.4])))
-    result = run_cli("validate", path)
+    result = cli("validate", path)
     assert result.returncode == 2
     assert result.stderr.count("\n") == 2 and "Traceback" not in result.stderr
     assert 'object "nightstand_0": field "size"' in result.stderr
-    assert run_cli("validate", tmp_path / "missing.json").returncode == 2
+    assert cli("validate", tmp_path / "missing.json").returncode == 2
 
 
 def test_validate_reports_every_problem_of_every_file(tmp_path, capsys):

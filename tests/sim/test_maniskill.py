@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from haisor_bench.errors import InputError
-from tests.conftest import make_scene, run_cli
+from tests.conftest import make_scene, cli
 
 BIG = [(0, 0), (6, 0), (6, 6), (0, 6)]
 DRESSER = ("dresser", "dresser-01", (2.0, 2.0), 0.0, (0.8, 0.85, 0.506))
@@ -118,16 +118,16 @@ def test_manip_trace_draws_a_trial(tmp_path, library):
     path = tmp_path / "room.json"
     save_scene(scene, path)
     out = tmp_path / "trace.png"
-    done = run_cli("manip-trace", path, "--part", "wardrobe_0/link_0", "--out", out)
+    done = cli("manip-trace", path, "--part", "wardrobe_0/link_0", "--out", out)
     assert done.returncode == 0, done.stderr
     assert "wardrobe_0/link_0: p = " in done.stdout and out.stat().st_size > 20_000
     import cv2
 
     image = cv2.imread(str(out))
     assert image is not None and min(image.shape[:2]) > 400
-    bad = run_cli("manip-trace", path, "--part", "wardrobe_0/link_7", "--out", out)
+    bad = cli("manip-trace", path, "--part", "wardrobe_0/link_7", "--out", out)
     assert bad.returncode == 2 and "movable parts: wardrobe_0/link_0" in bad.stderr
-    bad = run_cli("manip-trace", path, "--part", "wardrobe_0", "--out", out)
+    bad = cli("manip-trace", path, "--part", "wardrobe_0", "--out", out)
     assert bad.returncode == 2 and "OBJECT/LINK" in bad.stderr
 
 

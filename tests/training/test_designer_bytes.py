@@ -44,7 +44,8 @@ def weights_sha256(path) -> str:
     return digest.hexdigest()
 
 
-@pytest.mark.parametrize("model", sorted(RECIPES))
+@pytest.mark.parametrize("model", [pytest.param(m, marks=pytest.mark.slow) if m in ("atiss", "sync2gen") else m
+                                   for m in sorted(RECIPES)])  # the small generators take the same path
 def test_designer_data_gives_the_checkpoint_of_before(model, tmp_path):
     def checkpoint(folder, *extra):
         done = cli("train", model, *RECIPES[model], "--workers", "1", "--out", folder, *extra)

@@ -11,7 +11,7 @@ from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import HaisorQNet, save_qnet
 from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
-from tests.conftest import RECT, make_scene, run_cli
+from tests.conftest import RECT, make_scene, cli
 
 SCENE = make_scene(RECT, [("cabinet", None, (1.5, 1.0), 0.0, (1.0, 1.0, 1.0)),
                           ("cabinet", None, (2.4, 1.0), 0.0, (1.0, 1.0, 1.0))])  # 0.1 m overlap
@@ -55,7 +55,7 @@ def test_a_network_from_a_checkpoint_acts_greedily_and_searches(tmp_path):
 
 
 def test_a_missing_checkpoint_names_the_command_that_trains_it(tmp_path):
-    done = run_cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--gen", "designer",
+    done = cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--gen", "designer",
                    "--room", "livingroom", "--scenes", "1", "--no-images", "--out", tmp_path / "run")
     assert done.returncode == 2 and done.stderr.count("\n") == 1
     assert "train it with: python -m haisor_bench train haisor --room livingroom" in done.stderr
@@ -70,7 +70,7 @@ def test_a_run_records_the_hash_of_the_network_it_searched_with(tmp_path):
     torch.manual_seed(0)
     path = tmp_path / "haisor-livingroom.pt"
     save_qnet(path, HaisorQNet(QNetConfig(hidden=16, part_hidden=8)), "livingroom", "haisor")
-    done = run_cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--agent-arg", "iterations=2",
+    done = cli("run", "--agent", "haisor", "--agent-arg", f"checkpoint={tmp_path}", "--agent-arg", "iterations=2",
                    "--agent-arg", "rollout=1", "--gen", "designer", "--room", "livingroom", "--scenes", "1",
                    "--steps", "2", "--manip", "kinematic", "--no-images", "--out", tmp_path / "run")
     assert done.returncode == 0, done.stderr

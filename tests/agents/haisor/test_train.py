@@ -16,7 +16,7 @@ from haisor_bench.agents.haisor.dqn import DQNLearner
 from haisor_bench.bench import make_executor
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.training import fit_configs
-from tests.conftest import RECT, make_scene, run_cli
+from tests.conftest import RECT, make_scene, cli
 
 
 def rooms(n):
@@ -89,7 +89,7 @@ def test_an_interrupted_training_resumes_to_the_same_weights(library, tmp_path):
 @pytest.mark.slow
 def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
     out = tmp_path / "ckpt"
-    done = run_cli("train", "haisor", "--room", "bedroom", "--env-steps", "200", "--pool", "2", "--workers", "1",
+    done = cli("train", "haisor", "--room", "bedroom", "--env-steps", "200", "--pool", "2", "--workers", "1",
                    "--out", out, "--set", "steps_per_round=100", "--set", "updates_per_round=5",
                    "--set", "val_rooms=1", "--set", "parallel_envs=2")
     assert done.returncode == 0, done.stderr
@@ -133,5 +133,5 @@ def test_n_step_returns_sum_the_discounted_rewards_and_end_with_the_episode(libr
 
 
 def test_train_refuses_an_n_step_below_one():
-    done = run_cli("train", "haisor", "--room", "bedroom", "--set", "n_step=0", "--workers", "1", "--pool", "2")
+    done = cli("train", "haisor", "--room", "bedroom", "--set", "n_step=0", "--workers", "1", "--pool", "2")
     assert done.returncode == 2 and "n_step ≥ 1" in done.stderr
