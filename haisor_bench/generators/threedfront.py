@@ -714,7 +714,8 @@ def _nearest_wall(floor: np.ndarray, point: np.ndarray):
         t = float((point - a) @ (b - a)) / length
         if not 0.0 <= t <= length:
             continue
-        d = abs(float(np.cross(b - a, point - a))) / length
+        (ux, uz), (vx, vz) = b - a, point - a
+        d = abs(float(ux * vz - uz * vx)) / length
         if best is None or d < best[0]:
             best = (d, a, b)
     return best
