@@ -10,8 +10,8 @@ from functools import cache, cached_property
 from pathlib import Path
 
 from haisor_bench.assets.mesh import Mesh
-from haisor_bench.assets.partnet import AssetModel, link_visual_meshes, load_partnet_model, mesh_frames, read_json
-from haisor_bench.assets.urdf import Transform, Urdf, parse_urdf
+from haisor_bench.assets.partnet import AssetModel, load_partnet_model, mesh_frames, read_json, read_model_files
+from haisor_bench.assets.urdf import Transform, Urdf
 from haisor_bench.errors import AssetError
 from haisor_bench.paths import bundled_library_dir, library_model_ids
 from haisor_bench.scene.categories import CATEGORY_INDEX
@@ -107,19 +107,18 @@ class AssetLibrary:
                     raise AssetError(self.broken[model_id])
                 raise AssetError(f"{self.directory}: no furniture model {model_id!r}")
             info = self.infos[model_id]
-            model = load_partnet_model(self.directory / model_id, info.category)
+            urdf, meshes = files = read_model_files(self.directory / model_id)
+            model = load_partnet_model(self.directory / model_id, info.category, files)
             for line in model.warnings:
                 self.warn(line)
             self._models[model_id] = model
+            self._geometry[model_id] = ModelGeometry(urdf, mesh_frames(urdf), meshes)
         return self._models[model_id]
 
     def geometry(self, model_id: str) -> ModelGeometry:
-        """The model's URDF and meshes, read once (every room's physics world rebuilds its
-        furniture from them)."""
-        if model_id not in self._geometry:
-            path = self.model(model_id).path / "mobility.urdf"
-            urdf = parse_urdf(path)
-            self._geometry[model_id] = ModelGeometry(urdf, mesh_frames(urdf), link_visual_meshes(urdf, path))
+        """The model's URDF and meshes, read with the model (every room's physics world
+        rebuilds its furniture from them)."""
+        self.model(model_id)
         return self._geometry[model_id]
 
     def parts(self, obj: Object) -> tuple[Part, ...]:

@@ -85,28 +85,38 @@ class AssetModel:
         return tuple(scale_part(p, s) for p in self.parts)
 
 
-def load_partnet_model(model_dir: str | Path, category: str | None = None) -> AssetModel:
+def read_model_files(model_dir: str | Path) -> tuple[Urdf, dict[str, list[Mesh]]]:
+    """A PartNet-Mobility model folder's URDF and every link's visual meshes at rest, in the
+    mesh frame (``link_visual_meshes``): its files, read once for both the model and physics."""
+    urdf_path = Path(model_dir) / "mobility.urdf"
+    if not urdf_path.is_file():
+        raise AssetError(f"{model_dir}: no mobility.urdf (not a PartNet-Mobility model folder)")
+    urdf = parse_urdf(urdf_path)
+    return urdf, link_visual_meshes(urdf, urdf_path)
+
+
+def load_partnet_model(model_dir: str | Path, category: str | None = None,
+                       files: tuple[Urdf, dict[str, list[Mesh]]] | None = None) -> AssetModel:
     """Read a PartNet-Mobility model folder.
 
     Args:
         model_dir: the folder holding ``mobility.urdf``.
         category: our category when the caller already knows it (the library decides it
             from ``meta.json`` and the size); stored as given.
+        files: the folder's ``read_model_files``, when the caller has read them already.
     Raises:
         AssetError: when the folder does not follow the data set's format.
     """
     model_dir = Path(model_dir)
     urdf_path = model_dir / "mobility.urdf"
-    if not urdf_path.is_file():
-        raise AssetError(f"{model_dir}: no mobility.urdf (not a PartNet-Mobility model folder)")
-    urdf = parse_urdf(urdf_path)
+    urdf, meshes = files or read_model_files(model_dir)
     annotations = _read_annotations(model_dir / "mobility_v2.json")
     meta = read_json(model_dir / "meta.json", default={})
 
     frames = mesh_frames(urdf)
     links = []  # (name, entry, joint, closed-state vertices in the mesh frame)
     warnings: list[str] = []
-    for name, mesh in rest_link_meshes(urdf, urdf_path).items():
+    for name, mesh in merged_link_meshes(meshes).items():
         entry = annotations.get(name, {})
         joint = _mesh_joint(urdf, name, entry, frames, urdf_path, warnings)
         links.append((name, entry, joint, rest_to_closed(joint, mesh.vertices)))
@@ -169,11 +179,10 @@ def link_visual_meshes(urdf: Urdf, urdf_path: Path) -> dict[str, list[Mesh]]:
     return out
 
 
-def rest_link_meshes(urdf: Urdf, urdf_path: Path) -> dict[str, Mesh]:
-    """The visual geometry of every link with any, at rest, in the mesh frame, one mesh
-    per link."""
+def merged_link_meshes(link_meshes: dict[str, list[Mesh]]) -> dict[str, Mesh]:
+    """``link_visual_meshes`` as one mesh per link."""
     out = {}
-    for name, meshes in link_visual_meshes(urdf, urdf_path).items():
+    for name, meshes in link_meshes.items():
         offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
         out[name] = Mesh(np.concatenate([m.vertices for m in meshes]),
                          np.concatenate([m.faces + o for m, o in zip(meshes, offsets)]))
@@ -194,7 +203,7 @@ def canonical_mesh(model: AssetModel) -> Mesh:
     urdf_path = model.path / "mobility.urdf"
     joints = {p.link: p.joint for p in model.parts}
     vertices, faces, offset = [], [], 0
-    for link, mesh in rest_link_meshes(parse_urdf(urdf_path), urdf_path).items():
+    for link, mesh in merged_link_meshes(link_visual_meshes(parse_urdf(urdf_path), urdf_path)).items():
         v = rest_to_closed(joints.get(link), model.mesh_to_canonical.apply(mesh.vertices))
         vertices.append(v)
         faces.append(mesh.faces + offset)

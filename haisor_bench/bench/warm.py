@@ -30,7 +30,7 @@ def warm() -> None:
 def _load() -> None:
     library = AssetLibrary.bundled()
     for model_id in sorted(library.ids):
-        library.geometry(model_id)  # loads the model too
+        library.model(model_id)  # its geometry too
     scene = DesignerGenerator(library).scene("livingroom", 0, 0)
     compute_metrics(scene, manip="none", accuracy=False, library=library)
     kinematic_trials(Layout(scene, library.parts))
