@@ -110,7 +110,7 @@ def test_measuring_during_training_records_the_rooms_and_changes_no_weight(tmp_p
 def test_train_tiny_and_generate(kind, net, tmp_path):
     out = tmp_path / "ckpt"
     done = cli("train", kind, "--room", "bedroom", "--scenes", "24", "--epochs", "2", "--workers", "1",
-                   "--out", out, *net)
+               "--stats-rooms", "4", "--out", out, *net)
     assert done.returncode == 0, done.stderr
     config = torch.load(out / f"{kind}-bedroom.pt", weights_only=True)["config"]
     assert all(str(config[k]).lower() in (v, "true" if v == "yes" else v)
