@@ -14,10 +14,13 @@ as separate ``ray start`` processes on the loopback address (``ray_cluster.py``;
 machine the nodes share its cores, so more nodes than cores cannot go faster).
 
 Ready: the seconds from a process pool's start until each worker has built its run
-context (library, scene source, agent, regressors), in a command's first pool (the fork
-server warms first: modules, library, kernels) and in its second.
+context (library, scene source, agent, regressors), each in a fresh interpreter: in a
+command's first pool made at once (the fork server warms first: modules, library,
+kernels), in a first pool made as ``python -m haisor_bench run --workers N`` makes it (the
+fork server started before the command's imports, so that it warms while the command imports
+and builds its own run context), and in a command's second pool.
 
-    python -m benchmarks.bench_scale [--workers 2] [--scenes 24] [--nodes 3] [--no-ray]
+    python -m benchmarks.bench_scale [--workers 2] [--scenes 24] [--nodes 3] [--no-ray] [--ready-only]
 """
 
 from __future__ import annotations
@@ -26,13 +29,21 @@ import argparse
 import json
 import os
 import platform
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # before torch loads, here and in the spawned workers
 
+from haisor_bench import forkserver  # noqa: E402
+
+if __name__ == "__main__" and "--as-run" in sys.argv:
+    forkserver.start()  # before the imports below, as `python -m haisor_bench` does for a command with workers
+
 from haisor_bench.bench import RunSpec, Task, make_executor, run_benchmark  # noqa: E402
+from haisor_bench.bench.runner import RunContext  # noqa: E402
 from haisor_bench.env import EnvConfig  # noqa: E402
 
 VOLATILE = ("wall_time_s",)
@@ -63,8 +74,6 @@ def timed_run(task: Task, backend: str, workers: int, out: Path) -> float:
 
 def ready_setup(arg) -> float:
     """A worker's run context, built as the runner builds it; the seconds since ``start``."""
-    from haisor_bench.bench.runner import RunContext
-
     spec, start = arg
     RunContext(spec)
     return time.time() - start
@@ -74,12 +83,23 @@ def ready_after(state: float, job: int) -> float:
     return state
 
 
-def ready_times(task: Task, workers: int, out: Path) -> list[list[float]]:
-    """Seconds to ready of each worker of a process pool, for two pools in a row."""
+def ready_times(task: Task, workers: int, out: Path, as_run: bool) -> list[list[float]]:
+    """Seconds to ready of each worker of a process pool, for two pools in a row; with
+    ``as_run``, the driver first builds its run context, as ``run_benchmark`` does (and
+    its fork server was started before its imports: see the module's top)."""
     executor = make_executor("local", workers)
     spec = RunSpec(task=task, agent="heuristic", out=out, images=False)
+    if as_run:
+        RunContext(spec)
     return [sorted(set(executor.map(ready_after, range(4 * workers), ready_setup, (spec, time.time()))))
             for _ in range(2)]
+
+
+def cold_ready_times(workers: int, as_run: bool) -> list[list[float]]:
+    """``ready_times`` in a fresh interpreter: its fork server starts cold."""
+    command = [sys.executable, "-m", "benchmarks.bench_scale", "--ready-in-this-process", "--workers", str(workers)]
+    done = subprocess.run(command + ["--as-run"] * as_run, capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
 
 def ray_on_nodes(task: Task, nodes: int, out: Path) -> tuple[float, float]:
@@ -110,9 +130,23 @@ def main() -> None:
     parser.add_argument("--scenes", type=int, default=24, help="ATISS bedrooms per configuration")
     parser.add_argument("--nodes", type=int, default=3, help="the most Ray worker nodes on loopback")
     parser.add_argument("--no-ray", action="store_true", help="local processes only")
+    parser.add_argument("--ready-only", action="store_true", help="only how soon workers are ready")
+    parser.add_argument("--ready-in-this-process", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--as-run", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     task = Task(name="scale", generator="atiss", rooms=("bedroom",), scenes=args.scenes,
                 env=EnvConfig(manip="physics"))
+    if args.ready_in_this_process:
+        with tempfile.TemporaryDirectory() as tmp:
+            print(json.dumps(ready_times(task, args.workers, Path(tmp) / "ready", args.as_run)))
+        return
+    (first, second), (as_run, _) = (cold_ready_times(args.workers, as_run) for as_run in (False, True))
+    print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after a command's first pool starts at once "
+          f"(its fork server warming), {', '.join(f'{t:.2f}' for t in as_run)} s after the first pool of a command "
+          f"made as `run --workers N` makes it, {', '.join(f'{t:.2f}' for t in second)} s in its next "
+          "(target <= 3 s)", flush=True)
+    if args.ready_only:
+        return
     backends = ["local"]
     if not args.no_ray:
         import ray
@@ -123,11 +157,11 @@ def main() -> None:
         backends.append("ray")
     print(f"{args.scenes} ATISS bedrooms, heuristic, physics manipulation; {os.cpu_count()} cores, "
           f"{platform.processor() or platform.machine()}")
-    print("the local process pools below start from the fork server the ready times warmed, as every run of a "
-          "suite after its first does")
+    print("the local process pools below start from a warm fork server, as every run of a suite after its first "
+          "does")
     print(f"{'backend':8} {'workers':>7} {'seconds':>8} {'scenes/min':>10} {'speed-up':>8}  rows")
     with tempfile.TemporaryDirectory() as tmp:
-        first, second = ready_times(task, args.workers, Path(tmp) / "ready")  # before any pool: a cold start
+        ready_times(task, args.workers, Path(tmp) / "ready", as_run=False)  # warms this process's fork server
         reference, serial_time = None, None
         for backend in backends:
             for workers in range(1, args.workers + 1):
@@ -150,8 +184,6 @@ def main() -> None:
                 same = "equal" if got == reference else f"DIFFERENT: {first_difference(reference, got)}"
                 print(f"{'nodes':8} {nodes:>7} {seconds:>8.1f} {60 * args.scenes / seconds:>10.2f} "
                       f"{serial_time / seconds:>7.2f}×  {same}   (cluster started in {started:.0f} s)")
-    print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after a command's first pool starts "
-          f"(its fork server warming), {', '.join(f'{t:.2f}' for t in second)} s in its next (target <= 3 s)")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ Data flows one way through the subpackages:
 ``scene`` → ``assets`` → ``geometry`` → ``raster`` → ``sim`` → ``metrics`` → ``generators``
 → ``env`` → ``agents`` → ``bench`` → ``cli``. Lower layers never import higher ones; beneath
 them all are the shared pieces (errors, paths, the registry type, typed settings, the
-manifest and ``training``).
+manifest, the fork server and ``training``).
 
 Importing the package registers the Gymnasium environment ``haisor_bench/SceneOpt-v0``
 (by name only: nothing else is imported until it is made).

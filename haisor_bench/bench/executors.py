@@ -11,7 +11,8 @@ addressed workers (``haisor_bench.actors``).
 - ``serial``: in this process, in order.
 - ``process``: ``workers`` processes on this machine, forked from a fork server that has
   loaded what every benchmark worker needs (``haisor_bench.bench.warm``), so that they
-  start ready; no state or threads are shared with the parent. Actors are spawned.
+  start ready (``haisor_bench.forkserver``: a command line with local workers starts it
+  before anything else); no state or threads are shared with the parent. Actors are spawned.
 - ``ray``: one long-lived actor per worker on a Ray cluster (``address``; a local instance
   without one). Ray is an optional extra (``pip install -e '.[ray]'``), imported only here
   and only when this engine is made.
@@ -24,12 +25,12 @@ from __future__ import annotations
 
 import multiprocessing
 import pickle
-from multiprocessing import forkserver
 import socket
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
 
+from haisor_bench import forkserver
 from haisor_bench.actors import ActorGroup, Job, LocalActors, Setup
 from haisor_bench.errors import InputError
 from haisor_bench.registry import Registry
@@ -162,9 +163,6 @@ class _ProcessActors:
         self.connections, self.processes = [], []
 
 
-WARM = "haisor_bench.bench.warm"  # the module the fork server imports before forking workers
-
-
 class ProcessExecutor:
     """``workers`` processes on this machine, forked from a warmed fork server (started
     here, so that it warms while the caller prepares its run)."""
@@ -174,8 +172,7 @@ class ProcessExecutor:
             raise InputError("the process executor runs on this machine: an address needs --backend ray")
         self.workers = workers
         self._context = multiprocessing.get_context("forkserver")
-        self._context.set_forkserver_preload([WARM])
-        forkserver.ensure_running()
+        forkserver.start()  # a no-op when the command line started it
 
     def map(self, fn: Job, jobs: Iterable, setup: Setup, setup_arg: Any = None, ordered: bool = True,
             log: Log | None = None) -> Iterator:

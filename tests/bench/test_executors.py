@@ -142,3 +142,16 @@ def test_ray_actors_give_the_same_results():
         group.close()
     with pytest.raises(InputError, match="no library here"):
         ray.actors(1, cannot_start)
+
+
+def test_the_command_lines_that_start_the_fork_server_before_their_imports():
+    from haisor_bench.forkserver import asks_for_local_workers
+
+    assert asks_for_local_workers(["run", "--task", "table1", "--workers", "2"])
+    assert asks_for_local_workers(["train", "haisor", "--workers=3", "--room", "bedroom"])
+    assert not asks_for_local_workers(["run", "--workers", "2", "--backend", "ray"])
+    assert not asks_for_local_workers(["run", "--backend=ray", "--workers=2"])
+    assert not asks_for_local_workers(["run", "--workers", "1"])
+    assert not asks_for_local_workers(["run", "--agent", "haisor"])
+    assert not asks_for_local_workers(["run", "--workers", "two"])  # the parser's to refuse
+    assert not asks_for_local_workers(["run", "--workers"])
