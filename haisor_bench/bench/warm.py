@@ -10,13 +10,19 @@ preloads modules by name)."""
 
 from __future__ import annotations
 
-import sapien  # noqa: F401  (its import is a second of a worker's start)
+import warnings
 
-from haisor_bench.assets import AssetLibrary
-from haisor_bench.bench import runner  # noqa: F401  (every module a scene needs)
-from haisor_bench.generators import DesignerGenerator
-from haisor_bench.geometry import Layout, kinematic_trials
-from haisor_bench.metrics import compute_metrics
+# The fork server is a fresh interpreter: as in ``python -m haisor_bench``, SAPIEN's fallback
+# to its own Vulkan loader is no news (physics needs none).
+warnings.filterwarnings("ignore", message="Failed to find system libvulkan")
+
+import sapien  # noqa: E402,F401  (its import is a second of a worker's start)
+
+from haisor_bench.assets import AssetLibrary  # noqa: E402
+from haisor_bench.bench import runner  # noqa: E402,F401  (every module a scene needs)
+from haisor_bench.generators import DesignerGenerator  # noqa: E402
+from haisor_bench.geometry import Layout, kinematic_trials  # noqa: E402
+from haisor_bench.metrics import compute_metrics  # noqa: E402
 
 
 def warm() -> None:
