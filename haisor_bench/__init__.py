@@ -6,8 +6,8 @@ Data flows one way through the subpackages:
 them all are the shared pieces (errors, paths, the registry type, typed settings, the
 manifest, the fork server and ``training``).
 
-Importing the package registers the Gymnasium environment ``haisor_bench/SceneOpt-v0``
-(by name only: nothing else is imported until it is made).
+Importing the package registers the Gymnasium environments ``haisor_bench/SceneOpt-v0`` and
+``haisor_bench/SceneOptContinuous-v0`` (by name only: nothing else is imported until it is made).
 """
 
 import gymnasium
@@ -16,3 +16,6 @@ __version__ = "0.1.0"
 
 if "haisor_bench/SceneOpt-v0" not in gymnasium.registry:
     gymnasium.register("haisor_bench/SceneOpt-v0", entry_point="haisor_bench.env.scene_opt:SceneOptEnv")
+if "haisor_bench/SceneOptContinuous-v0" not in gymnasium.registry:
+    gymnasium.register("haisor_bench/SceneOptContinuous-v0",
+                       entry_point="haisor_bench.env.continuous:SceneOptContinuousEnv")

@@ -149,14 +149,20 @@ class SceneOptEnv(gym.Env):
         if self.geometry is None:
             raise RuntimeError("call reset() before step()")
         action = self._checked(action)
+        stop = action in self.stop_actions
+        return self._transition(stop, lambda: self._move(action), 0.0 if stop else self.extension_cost(action))
+
+    def _transition(self, stop: bool, apply: Callable[[], bool], cost: float):
+        """``step``'s rewards, termination and observation around ``apply``, which changes
+        the state unless ``stop`` and says whether the action was legal; ``cost`` is the
+        action's own reward when legal (an extension's)."""
         self._steps += 1
         rc = self.reward_config
         terms = {"collision": 0.0, "free_space": 0.0, "first_clear": 0.0}
-        terminated = action in self.stop_actions
+        terminated = stop
         legal = True
         if not terminated:
-            cost = self.extension_cost(action)
-            legal = self._move(action)
+            legal = apply()
             if legal and cost:
                 terms["extension"] = cost
             phi_c, phi_f = self._collision_potential(), self._free_potential()
