@@ -140,7 +140,7 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             print(json.dumps(ready_times(task, args.workers, Path(tmp) / "ready", args.as_run)))
         return
-    (first, second), (as_run, _) = (cold_ready_times(args.workers, as_run) for as_run in (False, True))
+    (first, second), (as_run, _) = (cold_ready_times(args.workers, prepared) for prepared in (False, True))
     print(f"workers ready: {', '.join(f'{t:.2f}' for t in first)} s after a command's first pool starts at once "
           f"(its fork server warming), {', '.join(f'{t:.2f}' for t in as_run)} s after the first pool of a command "
           f"made as `run --workers N` makes it, {', '.join(f'{t:.2f}' for t in second)} s in its next "
