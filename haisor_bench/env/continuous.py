@@ -27,8 +27,9 @@ class SceneOptContinuousEnv(SceneOptEnv):
     (dx, dz) of at most ``max_shift`` metres along each axis and a turn dθ of at most
     ``max_turn`` radians about the object's position. The object is turned first, then
     shifted, each along a straight path (the turn's angle, the shift's line) that is cut
-    where it would take the object's footprint further through a wall than it is: the
-    object stops at the wall, as a person pushing it would. An object already through a
+    where a part's footprint would first cross a wall (by more than the wall tolerance of
+    the discrete task's legal moves): the object stops at the wall, as a person pushing it
+    would. An object already through a
     wall moves freely, as in the discrete task. Object ``n`` (after the ``n`` real
     objects) is the stop action; objects beyond it are padding and leave the scene as it is.
 
