@@ -1,9 +1,10 @@
 """What an agent is.
 
 An agent is a class with ``reset(self, env, seed)`` (a new episode on ``env``, a
-``SceneOptEnv``) and ``act(self, env) -> int`` (the next action). ``name`` labels it in
-reports. Its constructor's keyword arguments are its settings (``agents/settings.py``):
-``--agent-arg KEY=VALUE`` on the command line, the ``[agent]`` table of a task file.
+``SceneOptEnv``) and ``act(self, env)`` (the next action: an int, a dict in the continuous
+task). ``name`` labels it in reports. Its constructor's keyword arguments are its settings
+(``agents/settings.py``): ``--agent-arg KEY=VALUE`` on the command line, the ``[agent]``
+table of a task file.
 Nothing needs to be inherited; ``Agent`` is the protocol the runner checks.
 
 A run makes one instance per worker and calls ``reset`` before every episode, so ``reset``
@@ -13,7 +14,9 @@ checkpoints, so that a missing one stops the run before it starts (exit status 2
 ``configure_env(self, config) -> config``, the ``EnvConfig`` it acts in (e.g. with the
 action-space extensions of §7.5); and ``checkpoints(self, rooms) -> list[Path]``, the files
 it loads for those room types, whose SHA-256 the run's ``config.json`` records beside the
-regressors'; and ``report_note``, a sentence a reader of its results should know (how it
+regressors'; and ``make_env(self, **kwargs)``, the task it acts in, built from
+``SceneOptEnv``'s keywords (the continuous agent's ``SceneOptContinuousEnv``); and
+``report_note``, a sentence a reader of its results should know (how it
 differs from the others), which the run records and reports print beside its name.
 
 An agent reads the env and looks ahead on copies of it (``clone``, ``simulate``, ``replace``,
@@ -44,6 +47,17 @@ def prepare(agent, rooms: tuple[str, ...], config: EnvConfig) -> EnvConfig:
         agent.setup(rooms)
     configure_env = getattr(agent, "configure_env", None)
     return configure_env(config) if callable(configure_env) else config
+
+
+def make_env(agent, **kwargs):
+    """The task ``agent`` acts in, from ``SceneOptEnv``'s keywords: its optional
+    ``make_env(**kwargs)`` hook, else ``SceneOptEnv(**kwargs)``."""
+    hook = getattr(agent, "make_env", None)
+    if callable(hook):
+        return hook(**kwargs)
+    from haisor_bench.env import SceneOptEnv  # the env's libraries load with the first episode
+
+    return SceneOptEnv(**kwargs)
 
 
 def agent_checkpoints(agent, rooms: tuple[str, ...]) -> list[Path]:

@@ -12,21 +12,30 @@ StopReason = Literal["stop", "budget"]
 
 @dataclass(frozen=True)
 class Step:
-    """One action and what it did. ``object`` is the moved object's id, ``"stop"`` for a
-    stop action, or None for an action that names no object; ``direction`` is the move's
-    (``+x``, ``-x``, ``+z``, ``-z``), None for the rest."""
+    """One action and what it did. ``action`` is the env's action in plain values (an int;
+    a dict in the continuous task). ``object`` is the moved object's id, ``"stop"`` for a
+    stop action, or None for an action that names no object; ``direction`` is a discrete
+    move's (``+x``, ``-x``, ``+z``, ``-z``), None for the rest. ``shift`` (metres) and
+    ``turn`` (radians) are what a continuous move made, None in the discrete task."""
 
     step: int
-    action: int
+    action: int | dict
     object: str | None
     direction: str | None
     reward: float
     collision: int
     free_space: float
     illegal: bool
+    shift: tuple[float, float] | None = None
+    turn: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """The step's fields; a discrete step's without the continuous ones."""
+        out = asdict(self)
+        for key in ("shift", "turn"):
+            if out[key] is None:
+                del out[key]
+        return out
 
 
 @dataclass
@@ -42,7 +51,7 @@ class Episode:
     """Time of ``agent.reset`` and every ``act`` and ``step``."""
 
     @property
-    def actions(self) -> list[int]:
+    def actions(self) -> list[int | dict]:
         return [s.action for s in self.steps]
 
     @property
@@ -77,11 +86,13 @@ def run_episode(env, agent, seed: int) -> Episode:
     t0 = time.perf_counter()
     agent.reset(env, seed)
     while True:
-        action = int(agent.act(env))
+        action = agent.act(env)
+        plain = env.plain_action(action)
         obj, direction = env.describe_action(action)
         _, reward, terminated, truncated, info = env.step(action)
-        episode.steps.append(Step(env.steps, action, obj, direction, float(reward), int(info["collision"]),
-                                  float(info["free_space"]), bool(info["illegal"])))
+        episode.steps.append(Step(env.steps, plain, obj, direction, float(reward), int(info["collision"]),
+                                  float(info["free_space"]), bool(info["illegal"]), info.get("shift"),
+                                  info.get("turn")))
         if terminated or truncated:
             episode.stop_reason = "stop" if terminated else "budget"
             break

@@ -18,8 +18,7 @@ from __future__ import annotations
 import json
 import zlib
 
-from haisor_bench.agents import run_episode
-from haisor_bench.env import SceneOptEnv
+from haisor_bench.agents import make_env, run_episode
 from haisor_bench.metrics.house import HOUSE_METRICS, compute_house_metrics
 from haisor_bench.raster.render import houses_png
 from haisor_bench.scene.house import HALL, House, house_to_dict, format_house_json
@@ -91,9 +90,9 @@ def optimise_house(ctx, house: House, seed: int) -> tuple[House, dict]:
         room = house.room(room_id)
         if room.room_type == HALL or not room.objects:
             continue
-        env = SceneOptEnv(scene=house.room_scene(room_id), library=ctx.library, config=ctx.env_config,
-                          reward=task.reward, physics=task.physics, trial=task.trial,
-                          rationality=ctx.reward_rationality)
+        env = make_env(ctx.agent, scene=house.room_scene(room_id), library=ctx.library, config=ctx.env_config,
+                       reward=task.reward, physics=task.physics, trial=task.trial,
+                       rationality=ctx.reward_rationality)
         episodes[room_id] = run_episode(env, ctx.agent, room_seed(seed, room_id))
         house = house.with_room(env.scene)
     return house, episodes

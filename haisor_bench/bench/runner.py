@@ -36,14 +36,13 @@ from tqdm import tqdm
 
 from haisor_bench import __version__
 from haisor_bench.agents import (
-    agent_checkpoints, agent_name, agent_note, load_agent, make_agent, prepare, resolve_settings, run_episode,
+    agent_checkpoints, agent_name, agent_note, load_agent, make_agent, make_env, prepare, resolve_settings, run_episode,
 )
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.bench.executors import Executor, SerialExecutor
 from haisor_bench.bench.houses import HOUSE, house_rows, is_house_source, row_key
 from haisor_bench.bench.report import write_report
 from haisor_bench.bench.tasks import Task, recorded_task
-from haisor_bench.env import SceneOptEnv
 from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
@@ -219,8 +218,8 @@ def _scene_rows(ctx: RunContext, job: tuple[str, int], files: list) -> list[dict
         except Exception as exc:  # noqa: BLE001
             before, input_row = None, _failed(common, "input", "evaluation", exc, files)
     try:
-        env = SceneOptEnv(scene=scene, library=ctx.library, config=ctx.env_config, reward=task.reward,
-                          physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
+        env = make_env(ctx.agent, scene=scene, library=ctx.library, config=ctx.env_config, reward=task.reward,
+                       physics=task.physics, trial=task.trial, rationality=ctx.reward_rationality)
         episode = run_episode(env, ctx.agent, seed)
         after_scene = env.scene
         files.extend([("scenes", f"{scene.id}.json", scene_text(after_scene, f"scenes/{scene.id}.json").encode()),

@@ -6,10 +6,10 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
-from haisor_bench.agents import agent_name, load_agent, make_agent, parse_agent_args, prepare, run_episode
+from haisor_bench.agents import agent_name, load_agent, make_agent, make_env, parse_agent_args, prepare, run_episode
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_agent_options, add_assets_option, add_checkpoints_option, add_env_options
-from haisor_bench.env import EnvConfig, SceneOptEnv
+from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import Rationality, native_bfloat16
 from haisor_bench.scene import load_scene, save_scene
@@ -37,8 +37,8 @@ def run(args) -> int:
     agent = make_agent(cls, parse_agent_args(args.agent_arg), name)
     config = replace(EnvConfig(), steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
                      body=args.body)
-    env = SceneOptEnv(scene=scene, library=library, config=prepare(agent, (scene.room_type,), config),
-                      rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
+    env = make_env(agent, scene=scene, library=library, config=prepare(agent, (scene.room_type,), config),
+                   rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
     episode = run_episode(env, agent, args.seed)
     save_scene(env.scene, args.out)
     write_text_atomic(args.out.with_suffix(".actions.json"), json.dumps(episode.log(), indent=1) + "\n")

@@ -41,7 +41,13 @@ class SceneOptContinuousEnv(SceneOptEnv):
     **Observation, rewards, termination.** Those of ``SceneOptEnv``, computed by the same
     code: the discounted potential differences every step, the first-clear bonus, the final
     terms at a stop or after ``steps`` actions. ``info["kept"]`` is the fraction of the
-    asked shift and turn the walls left (1 when nothing stopped it).
+    asked shift and turn the walls left (1 when nothing stopped it), ``info["shift"]`` and
+    ``info["turn"]`` the shift (metres) and turn (radians) made, None at a stop or a padded
+    object.
+
+    ``action_mask()``, ``encode()`` and ``stop_actions`` stay the discrete task's (which 0.1 m
+    moves create no new wall collision), for agents of that task acting here, as the
+    heuristic does as the continuous agent's demonstrator.
 
     Args:
         max_shift: metres an action may move an object along each axis (0.5).
@@ -71,6 +77,9 @@ class SceneOptContinuousEnv(SceneOptEnv):
         obs, reward, terminated, truncated, info = self._transition(i == self.n_objects,
                                                                     lambda: self._shift_and_turn(i, shift, turn), 0.0)
         info["kept"] = self._kept
+        moved = i < self.n_objects
+        info["shift"] = tuple(float(v) for v in self._kept[0] * shift) if moved else None
+        info["turn"] = float(self._kept[1] * turn) if moved else None
         return obs, reward, terminated, truncated, info
 
     def simulate(self, action) -> bool:
@@ -82,6 +91,20 @@ class SceneOptContinuousEnv(SceneOptEnv):
     def stop_action(self) -> dict[str, Any]:
         """The action that ends the episode."""
         return {"object": self.n_objects, "shift": np.zeros(2, np.float32), "turn": np.zeros(1, np.float32)}
+
+    def plain_action(self, action) -> dict[str, Any]:
+        """``action`` as JSON-ready plain values (an action log's ``action``)."""
+        i, shift, turn = self._checked(action)
+        return {"object": i, "shift": [float(v) for v in np.asarray(action["shift"], float).reshape(2)],
+                "turn": [float(np.asarray(action["turn"], float).reshape(1)[0])]}
+
+    def describe_action(self, action) -> tuple[str | None, str | None]:
+        """(object id, None) of a move, ("stop", None) of the stop action, (None, None) of a
+        padded object's."""
+        i = self._checked(action)[0]
+        if i > self.n_objects:
+            return None, None
+        return ("stop" if i == self.n_objects else self._scene.objects[i].id), None
 
     def _checked(self, action) -> tuple[int, np.ndarray, float]:
         """(object, shift in metres, turn in radians) of an action of the action space;

@@ -324,9 +324,9 @@ class SceneOptEnv(gym.Env):
         return [self.per_object * n + d for d in range(self.per_object)]
 
     def action_mask(self) -> np.ndarray:
-        """(action_space.n,) bool: moves that create no new wall collision, the extensions'
+        """(K·(V + 1),) bool, the discrete action space's: moves that create no new wall collision, the extensions'
         actions likewise (a removal always, but of the last object), and stop."""
-        mask = np.zeros(self.action_space.n, dtype=bool)
+        mask = np.zeros(self.per_object * (self.config.max_objects + 1), dtype=bool)
         n, k = self.n_objects, self.per_object
         legal = np.zeros((n, k), dtype=bool)
         legal[:, :N_DIRECTIONS] = self.geometry.legal_moves(self.config.step_size)
@@ -340,6 +340,10 @@ class SceneOptEnv(gym.Env):
         """The action number of object ``i``'s action ``action`` (0–3 the moves of
         ``MOVE_DIRECTIONS``, then the extensions in ``EnvConfig.extensions``' order)."""
         return i * self.per_object + action
+
+    def plain_action(self, action) -> int:
+        """``action`` as JSON-ready plain values (an action log's ``action``)."""
+        return int(action)
 
     def describe_action(self, action: int) -> tuple[str | None, str | None]:
         """(object id, direction or extension name) of an object's action, ("stop", None)

@@ -1,149 +1,48 @@
 """The HAISOR Q-network's training (paper §6.2): a dueling double DQN with prioritized replay
-and imitation of a demonstrator, as a ``Learner`` of the shared training loop.
+and imitation of a demonstrator, on the off-policy collection it shares with the continuous
+agent (``offpolicy``: collection, replay, validation).
 
-Every round of the loop (an "epoch"):
-
-1. **Collection** (``start_epoch``). ``parallel_envs`` environments step together on random
-   rooms of the training pool, the final reward with the kinematic proxy. For the first
-   ``imitation_steps`` steps the demonstrator acts and its transitions are demonstrations;
-   then the network acts ε-greedily, ε falling linearly. A transition carries the discounted
-   rewards of its next ``n_step`` steps. Every episode a round starts ends in that round, so a
-   round's end is a clean state to save and resume from.
+1. **Collection**: for the first ``imitation_steps`` steps the demonstrator acts; then the
+   network acts ε-greedily, ε falling linearly.
 2. **Updates** (``training_step``). Prioritized batches are fitted to the double-DQN target
    (Eq. 11) by an importance-weighted Huber loss, plus the large-margin loss (Eq. 12) on
    demonstrations; the target network is a hard copy every ``target_update`` updates.
-3. **Validation** (``validate``, every ``val_every`` rounds). The network acts greedily on
-   fixed rooms; the return and the four metrics go into the history, and the loop keeps the
-   weights of the best mean return.
-
-The learner draws every random number and takes every decision of the collection, so the
-training is the same on any number of rollout workers (``rollout``).
+3. **Validation**: the network acts greedily on fixed rooms.
 """
 
 from __future__ import annotations
 
 import copy
-from collections import deque
-from dataclasses import dataclass
 
 import numpy as np
 import torch
 
-from haisor_bench.agents.episode import run_episode
 from haisor_bench.agents.haisor.config import HaisorTrainConfig, QNetConfig
 from haisor_bench.agents.haisor.losses import double_dqn_target, large_margin_loss, td_loss
-from haisor_bench.agents.haisor.qnet import QEvaluator, SceneGraphData, collate, make_qnet
-from haisor_bench.agents.haisor.replay import PrioritizedReplay
-from haisor_bench.agents.haisor.rollout import RolloutEnvs, RolloutSetup, reset_job, step_job
-from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
-from haisor_bench.metrics import compute_metrics
-from haisor_bench.training import Learner
+from haisor_bench.agents.haisor.offpolicy import OffPolicyLearner
+from haisor_bench.agents.haisor.qnet import QEvaluator, collate, make_qnet
+from haisor_bench.env import EnvConfig, RewardConfig
 
 
-@dataclass
-class Transition:
-    state: object  # SceneGraphData
-    action: int
-    reward: float
-    """The n-step return: the rewards of the ``n_step`` steps from ``state``, discounted."""
-    next_state: object  # SceneGraphData (the state itself when done)
-    done: bool
-    demo: bool
-    discount: float
-    """γ^k for the k steps to ``next_state`` (Eq. 11's bootstrap factor)."""
-
-    def to_plain(self) -> dict:
-        """Tensors and plain values, for a state file (None: the next state is the state)."""
-        return {**vars(self), "state": self.state.to_dict(),
-                "next_state": None if self.next_state is self.state else self.next_state.to_dict()}
-
-    @classmethod
-    def from_plain(cls, plain: dict) -> Transition:
-        state = SceneGraphData.from_dict(plain["state"])
-        following = state if plain["next_state"] is None else SceneGraphData.from_dict(plain["next_state"])
-        return cls(**{**plain, "state": state, "next_state": following})
-
-
-class DQNLearner(Learner):
+class DQNLearner(OffPolicyLearner):
     """Args: the training pool and validation rooms, the training and network configs, the
     environments' config and reward, the demonstrator (an agent), the asset library, the
     reward's rationality regressors, and the executor whose actors hold the rollout workers
     (None: all in this process)."""
 
-    monitor = "val_return"
-    maximize = True
     title = "haisor: DQN"
 
     def __init__(self, pool: list, val: list, cfg: HaisorTrainConfig, net_cfg: QNetConfig, env_config: EnvConfig,
                  reward: RewardConfig, demonstrator, library, rationality, executor=None):
         self.model = make_qnet(net_cfg, env_config.max_objects)
         self.target = copy.deepcopy(self.model)
-        self.cfg, self.pool, self.val = cfg, pool, val
-        self.epochs = max(1, cfg.env_steps // cfg.steps_per_round)
-        self.steps_per_epoch, self.val_every = cfg.updates_per_round, cfg.val_every
-        self.learning_rate, self.weight_decay = cfg.learning_rate, cfg.weight_decay
-        self.clip_grad_norm = cfg.clip_grad_norm
-        demonstrations = cfg.imitation_steps + cfg.parallel_envs if cfg.keep_demonstrations else 0
-        self.replay = PrioritizedReplay(cfg.replay_capacity + demonstrations, cfg.per_alpha)
-        self.template = SceneOptEnv(scene=pool[0], library=library, config=env_config, reward=reward,
-                                    rationality=rationality)
-        self.rollout = RolloutSetup(cfg.parallel_envs, env_config, reward, demonstrator, pool[0],
-                                    str(library.directory), rationality)
-        self.executor, self.library, self.rationality = executor, library, rationality
-        self.envs: RolloutEnvs | None = None  # started at the first collection (again after a resume)
-        self.env_steps = self.updates = 0
-        self.returns: list[float] = []
-
-    def end(self) -> None:
-        if self.envs is not None:
-            self.envs.close()
-            self.envs = None
+        super().__init__(pool, val, cfg, env_config, reward, demonstrator, library, rationality, executor)
 
     # -- 1. collection ----------------------------------------------------------------------
     def epsilon(self) -> float:
         cfg = self.cfg
         progress = min(1.0, max(0, self.env_steps - cfg.imitation_steps) / max(1, cfg.epsilon_steps))
         return cfg.epsilon_start + (cfg.epsilon_end - cfg.epsilon_start) * progress
-
-    def start_epoch(self, epoch: int, rng: np.random.Generator) -> None:
-        """Collect a round of experience: episodes on random pool rooms, to their end."""
-        if self.envs is None:
-            self.envs = RolloutEnvs.start(self.rollout, self.executor, self.library, self.rationality)
-        envs = self.envs
-        target = self.env_steps + self.cfg.steps_per_round
-        state = envs.call(reset_job, {i: self._begin(rng) for i in range(envs.count)})
-        returns = dict.fromkeys(state, 0.0)
-        recent = {i: deque() for i in state}  # each environment's steps whose n-step return is not complete
-        live = list(state)
-        while live:
-            demo = self.env_steps < self.cfg.imitation_steps
-            results = envs.call(step_job, dict(zip(live, self._actions([state[i] for i in live], rng, demo))))
-            still, begins = [], {}
-            for i in live:
-                action, reward, done, nxt = results[i]
-                returns[i] += reward
-                nxt = state[i] if done else nxt
-                recent[i].append((state[i], action, reward, demo))
-                self._store(recent[i], nxt, done)
-                self.env_steps += 1
-                state[i] = nxt
-                if not done:
-                    still.append(i)
-                else:
-                    self.returns.append(returns[i])
-                    if self.env_steps < target:
-                        begins[i], returns[i] = self._begin(rng), 0.0
-                        still.append(i)
-            state.update(envs.call(reset_job, begins) if begins else {})
-            live = still
-        self.model.train()
-
-    def _begin(self, rng: np.random.Generator) -> tuple:
-        """An episode's start: a pool room, its seed and, while imitating, the demonstrator's."""
-        scene = self.pool[int(rng.integers(len(self.pool)))]
-        seed = int(rng.integers(2**31))
-        demo_seed = int(rng.integers(2**31)) if self.env_steps < self.cfg.imitation_steps else None
-        return scene, seed, demo_seed
 
     def _actions(self, states: list, rng: np.random.Generator, demo: bool) -> list[int | None]:
         """The network's ε-greedy actions; ``None`` each (the demonstrator's) while imitating."""
@@ -163,21 +62,6 @@ class DQNLearner(Learner):
             else:
                 out.append(int(np.argmax(values)))
         return out
-
-    def _store(self, recent: deque, nxt, done: bool) -> None:
-        """Store the transitions of ``recent`` (an environment's latest steps, oldest first)
-        whose n-step return is complete: the oldest once it has ``n_step`` steps, all of them
-        when the episode has ended (each then its own state as the next)."""
-        cfg = self.cfg
-        while recent and (done or len(recent) == cfg.n_step):
-            s, action, ret, demo = recent[0]
-            discount = cfg.gamma
-            for _, _, reward, _ in list(recent)[1:]:
-                ret += discount * reward
-                discount *= cfg.gamma
-            self.replay.add(Transition(s, action, ret, s if done else nxt, done, demo, discount),
-                            keep=demo and cfg.keep_demonstrations)
-            recent.popleft()
 
     # -- 2. updates (Eq. 11, Eq. 12) ----------------------------------------------------------
     def training_step(self, epoch: int, step: int, rng: np.random.Generator):
@@ -206,37 +90,18 @@ class DQNLearner(Learner):
         return loss, {"td_loss": loss_td.item(), "margin_loss": loss_margin.item()}
 
     # -- 3. validation ----------------------------------------------------------------------
-    def validate(self, epoch: int) -> dict[str, float]:
-        greedy = _Greedy(QEvaluator(self.model))
-        rows = []
-        for k, scene in enumerate(self.val):
-            t = self.template
-            env = SceneOptEnv(scene=scene, library=t.library, config=t.config, reward=t.reward_config,
-                              rationality=t.rationality)
-            episode = run_episode(env, greedy, seed=k)
-            metrics = compute_metrics(env.scene, manip="kinematic", library=self.library)
-            rows.append((episode.total_return, metrics["collision"], metrics["free_space"],
-                         metrics["movable_manipulation"], metrics["accuracy"], episode.moves))
-        self.model.train()
-        ret, col, fs, manip, acc, moves = zip(*rows)
-        recent = self.returns[-100:]
-        return {"train_return": float(np.mean(recent)) if recent else float("nan"),
-                "val_return": float(np.mean(ret)), "val_collision": float(np.mean(col)),
-                "val_free_space": float(np.mean(fs)),
-                "val_manipulation": float(np.mean([m for m in manip if m is not None] or [np.nan])),
-                "val_accuracy": float(np.mean(acc)), "val_moves": float(np.mean(moves)),
-                "epsilon": self.epsilon(), "env_steps": float(self.env_steps)}
+    def greedy(self):
+        return _Greedy(QEvaluator(self.model))
+
+    def validation_extras(self, episodes: list) -> dict[str, float]:
+        return {"epsilon": self.epsilon()}
 
     # -- resuming ---------------------------------------------------------------------------
-    def extra_state(self) -> dict:
-        return {"target": self.target.state_dict(), "replay": self.replay.state_dict(Transition.to_plain),
-                "env_steps": self.env_steps, "updates": self.updates, "returns": self.returns}
+    def learner_state(self) -> dict:
+        return {"target": self.target.state_dict()}
 
-    def load_extra_state(self, state: dict) -> None:
+    def load_learner_state(self, state: dict) -> None:
         self.target.load_state_dict(state["target"])
-        self.replay = PrioritizedReplay.from_state_dict(state["replay"], Transition.from_plain)
-        self.env_steps, self.updates = state["env_steps"], state["updates"]
-        self.returns = state["returns"]
 
 
 class _Greedy:

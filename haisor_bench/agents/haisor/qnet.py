@@ -89,7 +89,8 @@ def collate(states: list[SceneGraphData]) -> Batch:
     return batch
 
 
-def _mlp(n_in: int, hidden: int, n_out: int) -> nn.Sequential:
+def mlp(n_in: int, hidden: int, n_out: int) -> nn.Sequential:
+    """Linear, LayerNorm, ReLU, Linear: the heads' shape."""
     return nn.Sequential(nn.Linear(n_in, hidden), nn.LayerNorm(hidden), nn.ReLU(inplace=True), nn.Linear(hidden, n_out))
 
 
@@ -156,21 +157,21 @@ class EdgeMeanConv(MessagePassing):
         return self.out(aggregated)
 
 
-class HaisorQNet(nn.Module):
-    """Q-values of every action of a batch of states (Fig. 6).
+class SceneGraphEncoder(nn.Module):
+    """The two-layer scene graph's message passing (Fig. 6, before the heads): parts on the
+    part graph (Eq. 6), averaged into their objects (Eq. 7), joined with the objects' own
+    features and wall distances, then objects on the object graph (Eq. 6).
 
     Args:
-        config: widths and rounds (``QNetConfig``).
-        max_objects: V, the objects the action space has room for (``EnvConfig.max_objects``).
+        config: widths and rounds (``QNetConfig``; ``gcn`` is not read).
 
     Shapes:
-        - input: a ``collate``d batch of B states
-        - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
+        - input: a ``collate``d batch of B states with N objects in all
+        - output of ``object_features``: (N, config.hidden)
     """
 
-    def __init__(self, config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.max_objects):
+    def __init__(self, config: QNetConfig = QNetConfig()):
         super().__init__()
-        self.config, self.max_objects = config, max_objects
         h, hp = config.hidden, config.part_hidden
         self.part_convs = nn.ModuleList(
             EdgeMeanConv(PART_FEATURES if k == 0 else hp, hp, hp) for k in range(config.part_rounds))
@@ -179,9 +180,6 @@ class HaisorQNet(nn.Module):
             EdgeMeanConv(joined if k == 0 else h, h, h) for k in range(config.object_rounds))
         self.part_norms = nn.ModuleList(nn.LayerNorm(hp) for _ in range(config.part_rounds))
         self.object_norms = nn.ModuleList(nn.LayerNorm(h) for _ in range(config.object_rounds))
-        self.f_state = _mlp(h, h, 1)  # Eq. 8
-        self.f_action = _mlp(h, h, N_MOVES)  # Eq. 9
-        self.f_stop = _mlp(h, h, 1)  # §5.2: the virtual stop object's value
 
     def object_features(self, batch: Batch) -> torch.Tensor:
         """(N, hidden): every object's features after both graphs' message passing."""
@@ -193,6 +191,28 @@ class HaisorQNet(nn.Module):
         for conv, norm in zip(self.object_convs, self.object_norms):
             x = torch.relu(norm(conv(x, batch.edge_index_obj, batch.x_obj[:, :3])))
         return x
+
+
+class HaisorQNet(SceneGraphEncoder):
+    """Q-values of every action of a batch of states (Fig. 6): the encoder's object
+    features, then the dueling heads.
+
+    Args:
+        config: widths and rounds (``QNetConfig``).
+        max_objects: V, the objects the action space has room for (``EnvConfig.max_objects``).
+
+    Shapes:
+        - input: a ``collate``d batch of B states
+        - output: (B, 4·(V + 1)) Q-values; −∞ where the mask is false or no object is.
+    """
+
+    def __init__(self, config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.max_objects):
+        super().__init__(config)
+        self.config, self.max_objects = config, max_objects
+        h = config.hidden
+        self.f_state = mlp(h, h, 1)  # Eq. 8
+        self.f_action = mlp(h, h, N_MOVES)  # Eq. 9
+        self.f_stop = mlp(h, h, 1)  # §5.2: the virtual stop object's value
 
     def forward(self, batch: Batch) -> torch.Tensor:
         x = self.object_features(batch)

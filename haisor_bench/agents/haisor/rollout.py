@@ -10,7 +10,7 @@ executor (``haisor_bench.bench.executors``) starts in other processes or on Ray.
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import torch
@@ -19,6 +19,7 @@ from haisor_bench.actors import ActorGroup, LocalActors
 from haisor_bench.agents.haisor.qnet import observation_data
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptEnv
+from haisor_bench.env.scene_opt import final_rewards
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,13 @@ class RolloutSetup:
     library_dir: str
     rationality: object
     """The reward's regressors (``Rationality``), loaded again where the worker runs."""
+    task: type = SceneOptEnv
+    """The environment class (``SceneOptEnv`` or a subclass such as the continuous task)."""
+    task_kwargs: dict = field(default_factory=dict)
+    """Its own keywords beside the scene, library, config, reward and regressors."""
+    stop_values: bool = False
+    """Give every observation its state's final reward (``stop_value``, (1,)): what
+    stopping there earns, for learners that take it as known rather than learn it."""
 
 
 class RolloutWorker:
@@ -42,9 +50,10 @@ class RolloutWorker:
     def __init__(self, setup: RolloutSetup, library=None, rationality=None):
         library = AssetLibrary(Path(setup.library_dir)) if library is None else library
         rationality = setup.rationality if rationality is None else rationality
-        self.envs = [SceneOptEnv(scene=setup.scene, library=library, config=setup.env_config, reward=setup.reward,
-                                 rationality=rationality) for _ in range(setup.envs)]
+        self.envs = [setup.task(scene=setup.scene, library=library, config=setup.env_config, reward=setup.reward,
+                                rationality=rationality, **setup.task_kwargs) for _ in range(setup.envs)]
         self.demonstrator = setup.demonstrator
+        self.stop_values = setup.stop_values
         self.demonstrators: list = [None] * setup.envs  # kept across episodes, as the environments are
 
     def reset(self, jobs: list[tuple[int, tuple]]) -> list:
@@ -57,20 +66,29 @@ class RolloutWorker:
             if demo_seed is not None:
                 self.demonstrators[slot] = copy.copy(self.demonstrator)
                 self.demonstrators[slot].reset(env, demo_seed)
+        self._add_stop_values([slot for slot, _ in jobs], out)
         return out
 
     def step(self, jobs: list[tuple[int, int | None]]) -> list:
-        """``(slot, action, or None for the demonstrator's)`` each: ``(action, reward, done,
-        next observation or None when done)``."""
+        """``(slot, action, or None for the demonstrator's)`` each: ``(action in plain values,
+        reward, done, next observation or None when done)``."""
         out = []
         for slot, action in jobs:
             env = self.envs[slot]
-            action = int(self.demonstrators[slot].act(env)) if action is None else action
+            action = env.plain_action(self.demonstrators[slot].act(env) if action is None else action)
             obs, reward, terminated, truncated, _ = env.step(action)
             done = terminated or truncated
             nxt = None if done else observation_data(obs, env.action_mask())
             out.append((action, float(reward), done, nxt))
+        live = [(slot, answer[3]) for (slot, _), answer in zip(jobs, out) if answer[3] is not None]
+        self._add_stop_values([slot for slot, _ in live], [data for _, data in live])
         return out
+
+    def _add_stop_values(self, slots: list[int], observations: list) -> None:
+        """Each observation's ``stop_value``, regressor A scoring the states in one batch."""
+        if self.stop_values and slots:
+            for data, value in zip(observations, final_rewards([self.envs[slot] for slot in slots])):
+                data.stop_value = torch.tensor([value], dtype=torch.float32)
 
 
 def reset_job(worker: RolloutWorker, jobs: list) -> list:

@@ -1,0 +1,80 @@
+"""Every constant of the continuous agent, beside the task's (``max_shift``, ``max_turn``) and
+the reward's (``haisor_bench.env.RewardConfig``); the defaults are the shipped networks'.
+Why a value is what it is is in ``docs/continuous.md``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from haisor_bench.agents.haisor.config import QNetConfig
+
+
+@dataclass(frozen=True)
+class ActorCriticConfig:
+    """The hybrid actor-critic on HAISOR's scene-graph encoder."""
+
+    encoder: QNetConfig = field(default_factory=QNetConfig)
+    """The two-layer GCN (HAISOR's ``SceneGraphEncoder``: widths and rounds; ``gcn`` unused)."""
+    max_shift: float = 0.5
+    """Metres a move may shift an object along each axis (the task's ``max_shift``)."""
+    max_turn: float = 0.7853981633974483
+    """Radians a move may turn an object either way (π/4, the task's ``max_turn``)."""
+    log_std_min: float = -5.0
+    log_std_max: float = 1.0
+    """Bounds of the Gaussian's log standard deviation before the tanh."""
+
+
+@dataclass(frozen=True)
+class SACTrainConfig:
+    """The hybrid soft actor-critic's training: collection, updates, validation."""
+
+    env_steps: int = 40_000
+    """Environment steps of the whole training (rounds × ``steps_per_round``)."""
+    steps_per_round: int = 1000
+    updates_per_round: int = 250
+    batch_size: int = 32
+    learning_rate: float = 3e-4
+    """Adam's step size, of the critics, the actor and the temperatures alike."""
+    weight_decay: float = 0.0
+    """Off: it would pull the temperatures' logarithms toward 0."""
+    gamma: float = 0.99
+    """γ of the bootstrap: the shaping's own (``RewardConfig.gamma``), so that its potential
+    differences telescope; at HAISOR's 0.95 the final reward of a room put right after 30
+    demonstrated moves is worth a fifth of stopping at once, and the greedy agent stopped at
+    once."""
+    n_step: int = 5
+    """n of the n-step return: the final reward reaches a move five steps sooner than by
+    one-step bootstraps through critics that know little of it yet."""
+    tau: float = 0.01
+    """Polyak factor of the target critics: θ' ← (1 − τ) θ' + τ θ after every update."""
+    replay_capacity: int = 20_000
+    keep_demonstrations: bool = True
+    per_alpha: float = 0.4
+    """α of prioritized replay (priority |y − Q|^α over the two critics' mean error)."""
+    per_beta_start: float = 0.2
+    per_beta_end: float = 0.8
+    imitation_steps: int = 10_000
+    """The first environment steps, taken by the demonstrator (0: no demonstrations)."""
+    imitation_weight: float = 1.0
+    """Weight of the actor's imitation of the demonstrations (they stay in the replay): the
+    cross-entropy of the demonstrated object (or stop) plus the squared distance of the
+    actor's mean move to the demonstrated one, in the action's units. The critics' gradient
+    moves the actor past the demonstrator's 0.1 m steps where they value a longer move."""
+    object_entropy: float = 0.3
+    """Target entropy of the choice among the n objects and stop, as a fraction of its most,
+    log(n + 1)."""
+    move_entropy: float = -3.0
+    """Target entropy of a move's (dx, dz, dθ), before weighting by the object's probability
+    (SAC's −dim)."""
+    initial_alpha: float = 0.05
+    """The temperatures' start, of the object choice's and the move's entropy: small beside
+    the rewards, since an entropy bonus of α·2 a step, summed over an 80-step episode at
+    γ = 0.95, would outweigh the final reward and keep the agent from ever stopping."""
+    clip_grad_norm: float = 10.0
+    parallel_envs: int = 8
+    pool_rooms: int = 150
+    """Training rooms per source (ATISS, Sync2Gen, perturbed designer): HAISOR's pool."""
+    val_rooms: int = 4
+    val_every: int = 5
+    seed: int = 0
+    threads: int = 2
