@@ -3,8 +3,9 @@
 
 It acts in the continuous task (``SceneOptContinuousEnv``, through its ``make_env`` hook)
 with the bounds its network was trained with, greedily: every object's move is the tanh of
-the actor's mean, and it moves the object (or stops) whose move the critics value most;
-``sample=true`` draws the object and its move from the actor instead, from the episode's seed.
+the actor's mean, the critics rank them, and the best-ranked few are tried once each
+(``GreedyActor``); ``sample=true`` draws the object and its move from the actor instead, from
+the episode's seed.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from haisor_bench.agents.continuous.config import ActingConfig
 from haisor_bench.agents.continuous.networks import load_actor_critic
 from haisor_bench.agents.continuous.sac import GreedyActor, sample_actions
 from haisor_bench.agents.haisor.qnet import collate, observation_data
@@ -40,15 +42,19 @@ class ContinuousAgent:
         checkpoint: a network checkpoint, or a folder of ``continuous-ROOM.pt`` files
             (default: the shipped ones).
         sample: draw the object and its move from the actor (seeded by the episode) instead
-            of acting greedily (the actor's mean moves, the object the critics value most).
+            of acting greedily (the actor's mean moves, ranked by the critics).
+        candidates, gamma: the best-ranked moves tried once each on a search copy before one
+            is taken, and the discount of a tried move's value (``ActingConfig``: 8, 0.99).
     """
 
     name = "continuous"
     report_note = ("acts in the continuous task: any shift within ±0.5 m and turn within ±π/4 a step, "
                    "cut at the first wall contact, not four 0.1 m moves")
 
-    def __init__(self, checkpoint: Path | None = None, sample: bool = False):
-        self.checkpoint, self.sample = checkpoint, sample
+    def __init__(self, checkpoint: Path | None = None, sample: bool = False, acting: ActingConfig = ActingConfig()):
+        if acting.candidates < 0 or not 0 < acting.gamma <= 1:
+            raise InputError(f"agent {self.name!r}: candidates must be at least 0 and gamma in (0, 1]")
+        self.checkpoint, self.sample, self.acting = checkpoint, sample, acting
         self._actors: dict[str, GreedyActor] = {}
 
     def setup(self, rooms: tuple[str, ...]) -> None:
@@ -75,7 +81,7 @@ class ContinuousAgent:
             net, data = load_actor_critic(path, f" (train it with: {train_command(room)})")
             if data["room_type"] != room:
                 raise InputError(f"{path} was trained on {data['room_type']}s, not {room}s")
-            self._actors[room] = GreedyActor(net)
+            self._actors[room] = GreedyActor(net, self.acting)
         return self._actors[room]
 
     def reset(self, env, seed: int) -> None:

@@ -25,6 +25,18 @@ class ActorCriticConfig:
 
 
 @dataclass(frozen=True)
+class ActingConfig:
+    """How the agent acts without exploring (``GreedyActor``)."""
+
+    candidates: int = 8
+    """The critics' best-ranked moves tried once each on a search copy of the task before
+    one is taken (0: the best-ranked move, untried, while its advantage is positive)."""
+    gamma: float = 0.99
+    """γ of a tried move's value, its reward plus γ times the final reward it reaches (the
+    training's)."""
+
+
+@dataclass(frozen=True)
 class SACTrainConfig:
     """The hybrid soft actor-critic's training: collection, updates, validation."""
 

@@ -8,9 +8,10 @@ Eq. 6–7); every object's row is its features joined with the mean over its sta
   ``f_pick(z_o)`` and ``f_pick_stop(\\bar h)``, and for each object a tanh-squashed Gaussian
   move ``a_o = tanh(μ_o + σ_o ε)`` in (−1, 1)³, (μ_o, log σ_o) = ``f_move(z_o)``: the shift
   (dx, dz) in units of ``max_shift`` and the turn dθ in units of ``max_turn``;
-- **twin critics** of moves: ``Q_j(s, o, a) = f_q_j([z_o; a])``. Stopping needs none: its
-  value is the state's final reward, which the task computes (``stop_value``, the kinematic
-  proxy and regressor A, as HAISOR's search values its leaves);
+- **twin critics** of moves, as advantages over stopping: ``Q_j(s, o, a) = F(s) +
+  f_q_j([z_o; a])``, with F(s) the state's final reward, what stopping earns, which the task
+  computes (``stop_value``, the kinematic proxy and regressor A, as HAISOR's search values its
+  leaves). Stopping needs no critic, and the critics learn only what a move adds to it;
 - the two **temperatures** α_pick and α_move of the entropy terms, as their logarithms.
 
 The actor reads the encoder's features detached, so that only the critics' loss shapes the
@@ -111,7 +112,7 @@ class HybridActorCritic(nn.Module):
     Shapes:
         - input of ``encode``: a ``collate``d batch of B states with N objects in all
         - ``policy``: a ``Policy`` of N objects and B states
-        - ``critic_values``: (2, K) values of K objects' moves
+        - ``critic_values``: (2, K) advantages over stopping of K objects' moves
     """
 
     def __init__(self, config: ActorCriticConfig = ActorCriticConfig(), max_objects: int = EnvConfig.max_objects):
@@ -141,9 +142,9 @@ class HybridActorCritic(nn.Module):
         return Policy(log_pick, log_stop, mean, log_std.clamp(self.config.log_std_min, self.config.log_std_max))
 
     def critic_values(self, objects: torch.Tensor, moves: torch.Tensor, frozen: bool = False) -> torch.Tensor:
-        """(2, K): both critics' values of moving the objects of rows ``objects`` (K, 2·hidden)
-        by ``moves`` (K, 3). ``frozen``: no gradient reaches the critics' weights (it still
-        reaches the inputs)."""
+        """(2, K): both critics' advantages over stopping, Q − F(s), of moving the objects of
+        rows ``objects`` (K, 2·hidden) by ``moves`` (K, 3). ``frozen``: no gradient reaches the
+        critics' weights (it still reaches the inputs)."""
         joined = torch.cat([objects, moves], dim=-1)
         return torch.stack([self._head(f, joined, frozen)[:, 0] for f in self.q_move])
 

@@ -15,7 +15,8 @@ stop, and a move of it), on the off-policy collection HAISOR's DQN uses
 
    with the target critics Q' and F(s) the final reward of s, which is what stopping there
    earns: the task computes it for every state of the replay (the kinematic proxy and
-   regressor A, ``RolloutSetup.stop_values``), so no critic learns it. The critics fit
+   regressor A, ``RolloutSetup.stop_values``), so no critic learns it, and the critics
+   learn a move's advantage over it, Q(s, o, a) = F(s) + A(s, o, a). The critics fit
    :math:`y = R + \gamma^k (1 - d) V(s')` on moves by an importance-weighted Huber loss;
    the actor minimises the same sum at s with the online critics, negated, its moves
    reparameterised; each temperature moves the entropy of its part toward its target
@@ -24,9 +25,8 @@ stop, and a move of it), on the off-policy collection HAISOR's DQN uses
    stop) and the squared distance of its mean move to the demonstrated move (TD3+BC's),
    which keeps it near what the critics have seen where they know little else. The target
    critics follow by Polyak averaging (``tau``).
-3. **Validation**: the agent acts greedily (``GreedyActor``: the tanh of the actor's mean
-   move for every object, the object the critics value most, or stop where F(s) is worth
-   more) on fixed rooms.
+3. **Validation**: the agent acts as it ships (``GreedyActor``: the tanh of the actor's
+   mean move for every object, the critics' best-ranked moves tried once each) on fixed rooms.
 
 All losses are summed into the one loss the training loop steps: the actor's loss reaches
 neither the critics' weights nor the encoder, the critics' loss not the actor's heads.
@@ -42,7 +42,7 @@ import torch
 from torch import nn
 from torch_geometric.utils import scatter
 
-from haisor_bench.agents.continuous.config import ActorCriticConfig, SACTrainConfig
+from haisor_bench.agents.continuous.config import ActingConfig, ActorCriticConfig, SACTrainConfig
 from haisor_bench.agents.continuous.networks import MOVE_DIMS, Encoded, HybridActorCritic, Policy
 from haisor_bench.agents.haisor.offpolicy import OffPolicyLearner
 from haisor_bench.agents.haisor.qnet import collate, observation_data
@@ -107,7 +107,8 @@ class SACLearner(OffPolicyLearner):
         n_objects = torch.bincount(enc.graph, minlength=len(items))
         moved = chosen < n_objects
         rows = enc.start + torch.minimum(chosen, n_objects - 1)  # a stop's row is unused
-        q_taken = model.critic_values(enc.objects[rows[moved]], moves[moved])
+        stop_value = _stop_values(items, "state")
+        q_taken = stop_value[moved] + model.critic_values(enc.objects[rows[moved]], moves[moved])
         weights = torch.from_numpy(sample.weights).float()[moved]
         critic_loss = sum((weights * nn.functional.smooth_l1_loss(q, y[moved], reduction="none")).sum()
                           for q in q_taken) / len(items)
@@ -115,8 +116,7 @@ class SACLearner(OffPolicyLearner):
         # the actor at s, on the encoder's features detached and the critics frozen
         detached = enc.detach()
         policy = model.policy(detached)
-        value = soft_value(model, detached, policy, _stop_values(items, "state"), alpha, _noise(rng, policy),
-                           frozen=True)
+        value = soft_value(model, detached, policy, stop_value, alpha, _noise(rng, policy), frozen=True)
         actor_loss = -value.mean()
         picked = torch.where(moved, policy.log_pick[rows], policy.log_stop)
         off_move = torch.zeros(len(items))
@@ -153,7 +153,7 @@ class SACLearner(OffPolicyLearner):
 
     # -- 3. validation ----------------------------------------------------------------------
     def greedy(self):
-        return GreedyActor(self.model)
+        return GreedyActor(self.model, ActingConfig(gamma=self.cfg.gamma))
 
     def validation_extras(self, episodes: list) -> dict[str, float]:
         moved = [sum(math.hypot(*s.shift) for s in e.steps if s.shift is not None) for e in episodes]
@@ -176,7 +176,7 @@ def soft_value(net: HybridActorCritic, enc: Encoded, policy: Policy, stop: torch
     final rewards and every object's move drawn with ``noise``; ``frozen``: no gradient to
     the critics' weights (the actor's loss)."""
     moves, log_density = policy.sample(noise)
-    move_q = net.critic_values(enc.objects, moves, frozen=frozen)
+    move_q = stop[enc.graph] + net.critic_values(enc.objects, moves, frozen=frozen)
     per_object = policy.log_pick.exp() * (move_q.min(0).values - alpha[0] * policy.log_pick
                                           - alpha[1] * log_density)
     stopping = policy.log_stop.exp() * (stop - alpha[0] * policy.log_stop)
@@ -219,13 +219,21 @@ def move_action(obj: int, move: np.ndarray) -> dict:
 
 
 class GreedyActor:
-    """Acts greedily: every object's move is the tanh of the actor's mean, and it moves the
-    object whose move the critics value most (the smaller of the two), as P-DQN picks the
-    discrete part of a parameterised action, or stops where the state's final reward (the
-    kinematic proxy's, as in training) is worth more."""
+    """Acts without exploring. Every object's move is the tanh of the actor's mean; the
+    critics rank the objects by their move's advantage over stopping (the smaller of the
+    two), as P-DQN picks the discrete part of a parameterised action.
 
-    def __init__(self, net: HybridActorCritic):
-        self.net = net.eval()
+    With ``acting.candidates`` = k > 0 the k best-ranked moves are each tried once on a
+    search copy of the task (a one-step look-ahead, as the agents of ``docs/agent-api.md``
+    do): a move is worth its reward plus γ times the final reward of the state it reaches,
+    and the agent takes the best move if that beats stopping now (the final reward of the
+    current state), else stops. The critics alone overvalue the best of many noisy
+    advantages, and the agent would move to the step budget. With k = 0 it takes the
+    best-ranked move while its advantage is positive.
+    """
+
+    def __init__(self, net: HybridActorCritic, acting: ActingConfig = ActingConfig()):
+        self.net, self.acting = net.eval(), acting
 
     def reset(self, env, seed: int) -> None:
         pass
@@ -234,8 +242,24 @@ class GreedyActor:
         with torch.inference_mode():
             enc = self.net.encode(collate([observation_data(env.observation(), env.action_mask())]))
             moves = self.net.policy(enc).greedy_move()
-            values = self.net.critic_values(enc.objects, moves).min(0).values
-        o = int(torch.argmax(values))
-        if float(values[o]) <= final_rewards([env.search_copy()])[0]:
-            return env.plain_action(env.stop_action)
-        return move_action(o, moves[o].numpy())
+            advantages = self.net.critic_values(enc.objects, moves).min(0).values
+        order = torch.argsort(advantages, descending=True).tolist()
+        if self.acting.candidates == 0:
+            best = order[0]
+            return move_action(best, moves[best].numpy()) if advantages[best] > 0 else env.plain_action(env.stop_action)
+        actions = [move_action(o, moves[o].numpy()) for o in order[:self.acting.candidates]]
+        here, twins = env.search_copy(), []
+        values = []
+        for action in actions:
+            twin = here.clone()
+            _, reward, _, truncated, _ = twin.step(action)
+            values.append(reward)
+            twins.append(None if truncated else twin)  # a truncated step's reward holds the final reward
+        going = [t for t in twins if t is not None]
+        finals = iter(final_rewards([here, *going]))
+        stop_value = next(finals)
+        for k, twin in enumerate(twins):
+            if twin is not None:
+                values[k] += self.acting.gamma * next(finals)
+        best = int(np.argmax(values))
+        return actions[best] if values[best] > stop_value else env.plain_action(env.stop_action)
