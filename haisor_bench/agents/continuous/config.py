@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from haisor_bench.agents.haisor.config import QNetConfig
+from haisor_bench.agents.haisor.config import OffPolicyConfig, QNetConfig
 
 
 @dataclass(frozen=True)
@@ -37,16 +37,12 @@ class ActingConfig:
 
 
 @dataclass(frozen=True)
-class SACTrainConfig:
-    """The hybrid soft actor-critic's training: collection, updates, validation."""
+class SACTrainConfig(OffPolicyConfig):
+    """The hybrid soft actor-critic's training: HAISOR's collection, replay and validation
+    (``OffPolicyConfig``, where a default here is not its), and the SAC's own constants."""
 
     env_steps: int = 40_000
-    """Environment steps of the whole training (rounds × ``steps_per_round``)."""
-    steps_per_round: int = 1000
     updates_per_round: int = 250
-    batch_size: int = 32
-    learning_rate: float = 3e-4
-    """Adam's step size, of the critics, the actor and the temperatures alike."""
     weight_decay: float = 0.0
     """Off: it would pull the temperatures' logarithms toward 0."""
     gamma: float = 0.99
@@ -57,16 +53,10 @@ class SACTrainConfig:
     n_step: int = 5
     """n of the n-step return: the final reward reaches a move five steps sooner than by
     one-step bootstraps through critics that know little of it yet."""
-    tau: float = 0.01
-    """Polyak factor of the target critics: θ' ← (1 − τ) θ' + τ θ after every update."""
-    replay_capacity: int = 20_000
-    keep_demonstrations: bool = True
-    per_alpha: float = 0.4
-    """α of prioritized replay (priority |y − Q|^α over the two critics' mean error)."""
-    per_beta_start: float = 0.2
-    per_beta_end: float = 0.8
     imitation_steps: int = 10_000
     """The first environment steps, taken by the demonstrator (0: no demonstrations)."""
+    tau: float = 0.01
+    """Polyak factor of the target critics: θ' ← (1 − τ) θ' + τ θ at every update."""
     imitation_weight: float = 1.0
     """Weight of the actor's imitation of the demonstrations (they stay in the replay): the
     cross-entropy of the demonstrated object (or stop) plus the squared distance of the
@@ -80,13 +70,5 @@ class SACTrainConfig:
     (SAC's −dim)."""
     initial_alpha: float = 0.05
     """The temperatures' start, of the object choice's and the move's entropy: small beside
-    the rewards, since an entropy bonus of α·2 a step, summed over an 80-step episode at
-    γ = 0.95, would outweigh the final reward and keep the agent from ever stopping."""
-    clip_grad_norm: float = 10.0
-    parallel_envs: int = 8
-    pool_rooms: int = 150
-    """Training rooms per source (ATISS, Sync2Gen, perturbed designer): HAISOR's pool."""
-    val_rooms: int = 4
-    val_every: int = 5
-    seed: int = 0
-    threads: int = 2
+    the rewards, since an entropy bonus of α·2 a step, summed over an 80-step episode, would
+    outweigh the final reward and keep the agent from ever stopping (as it did from 1)."""

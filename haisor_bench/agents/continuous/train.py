@@ -12,9 +12,8 @@ from haisor_bench.agents.continuous.agent import DiscreteDemonstrator, continuou
 from haisor_bench.agents.continuous.config import ActorCriticConfig, SACTrainConfig
 from haisor_bench.agents.continuous.networks import save_actor_critic
 from haisor_bench.agents.continuous.sac import SACLearner
-from haisor_bench.agents.haisor.train import HEURISTIC_DEMONSTRATION, HaisorTrainer
-from haisor_bench.agents.registry import load_agent
-from haisor_bench.agents.settings import make_agent, parse_agent_args
+from haisor_bench.agents.haisor.train import HaisorTrainer, add_agent_training_options, make_demonstrator
+from haisor_bench.agents.settings import parse_agent_args
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import Rationality, native_bfloat16
@@ -39,24 +38,8 @@ class ContinuousTrainer(Trainer):
                               "moves as demonstrations first.")
         parser.add_argument("--room", required=True, choices=ROOM_TYPES,
                             help="the room type the agent acts in (one network per room type)")
-        parser.add_argument("--env-steps", type=int, default=SACTrainConfig.env_steps,
-                            help="environment steps (default: %(default)s)")
-        parser.add_argument("--pool", type=int, default=SACTrainConfig.pool_rooms,
-                            help="training rooms per source (default: %(default)s)")
-        parser.add_argument("--demonstrator", default="heuristic", metavar="AGENT",
-                            help="the discrete-task agent whose moves are the first steps (default: heuristic)")
-        parser.add_argument("--demonstrator-arg", action="append", default=None, metavar="KEY=VALUE",
-                            help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
-                                 f"{' '.join(HEURISTIC_DEMONSTRATION)})")
-        parser.add_argument("--generators", type=Path, default=None, metavar="DIR",
-                            help="folder of the atiss-ROOM.pt and sync2gen-ROOM.pt whose rooms it trains on, trained "
-                                 "on the same --data (default: the shipped ones)")
-        parser.add_argument("--checkpoints", type=Path, default=None, metavar="DIR",
-                            help="folder of the reward's rationality regressor A, trained on the same --data "
-                                 "(default: the shipped ones)")
-        parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                            help="any other field of the training config (SACTrainConfig), repeatable "
-                                 "(default: none)")
+        add_agent_training_options(parser, SACTrainConfig,
+                                   "the discrete-task agent whose moves are the first steps")
 
     def run(self, args, ctx: TrainContext) -> Path:
         if ctx.data.procedural:
@@ -70,10 +53,7 @@ class ContinuousTrainer(Trainer):
         net_cfg = ActorCriticConfig()
         out = continuous_checkpoint(args.room, ctx.out)
         pool, val, details = HaisorTrainer.rooms(args, ctx, cfg)
-        demonstrator_args = args.demonstrator_arg
-        if demonstrator_args is None:
-            demonstrator_args = list(HEURISTIC_DEMONSTRATION) if args.demonstrator == "heuristic" else []
-        discrete = make_agent(load_agent(args.demonstrator), parse_agent_args(demonstrator_args), "--demonstrator-arg")
+        discrete, demonstrator_args = make_demonstrator(args)
         demonstrator = DiscreteDemonstrator(discrete)
         env_config, reward = EnvConfig(manip="kinematic"), RewardConfig()
         ctx.data.require_same(checkpoint_path(args.room, "A", args.checkpoints), "regressor A")

@@ -46,8 +46,9 @@ class SearchConfig:
 
 
 @dataclass(frozen=True)
-class HaisorTrainConfig:
-    """The DQN's training (§6.2): collection, updates (Eq. 11, 12), validation."""
+class OffPolicyConfig:
+    """What every off-policy agent's training reads (``offpolicy.OffPolicyLearner``):
+    collection, replay, updates, validation; the defaults are HAISOR's DQN's."""
 
     env_steps: int = 60_000
     """Environment steps of the whole training (rounds × ``steps_per_round``)."""
@@ -64,8 +65,6 @@ class HaisorTrainConfig:
     n_step: int = 1
     r"""n of the n-step return :math:`\sum_{k<n} \gamma^k r_{t+k} + \gamma^n \max Q(s_{t+n})`
     (1: Eq. 11's one-step target; ≥ ``EnvConfig.steps``: the Monte-Carlo return)."""
-    target_update: int = 100
-    """Updates between hard copies of the online network into the target network (Eq. 11)."""
     replay_capacity: int = 20_000
     """The network's own transitions kept (the ring buffer's), beside the demonstrations."""
     keep_demonstrations: bool = True
@@ -75,18 +74,8 @@ class HaisorTrainConfig:
     per_beta_start: float = 0.2
     per_beta_end: float = 0.8
     """β of the importance weights, annealed linearly over the training."""
-    epsilon_start: float = 0.7
-    epsilon_end: float = 0.05
-    epsilon_steps: int = 30_000
-    """Environment steps over which ε falls from its start to its end, after the imitation."""
-    explore_stop: bool = True
-    """Whether an ε-random action may be a stop action."""
     imitation_steps: int = 20_000
     """The first environment steps, taken by the demonstrator (0: no imitation, Table 3)."""
-    margin: float = 5.0
-    """c of the large-margin loss (Eq. 12)."""
-    margin_weight: float = 1.0
-    """λ: weight of Eq. 12's loss beside the TD loss."""
     clip_grad_norm: float = 10.0
     parallel_envs: int = 8
     """Environments stepping together, so the network acts on a batch."""
@@ -99,3 +88,21 @@ class HaisorTrainConfig:
     seed: int = 0
     threads: int = 2
     """torch threads of the learner."""
+
+
+@dataclass(frozen=True)
+class HaisorTrainConfig(OffPolicyConfig):
+    """The DQN's training (§6.2): collection, updates (Eq. 11, 12), validation."""
+
+    target_update: int = 100
+    """Updates between hard copies of the online network into the target network (Eq. 11)."""
+    epsilon_start: float = 0.7
+    epsilon_end: float = 0.05
+    epsilon_steps: int = 30_000
+    """Environment steps over which ε falls from its start to its end, after the imitation."""
+    explore_stop: bool = True
+    """Whether an ε-random action may be a stop action."""
+    margin: float = 5.0
+    """c of the large-margin loss (Eq. 12)."""
+    margin_weight: float = 1.0
+    """λ: weight of Eq. 12's loss beside the TD loss."""

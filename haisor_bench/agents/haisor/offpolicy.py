@@ -18,10 +18,7 @@ Every round of the loop (an "epoch"):
 The learner draws every random number and takes every decision of the collection, so the
 training is the same on any number of rollout workers (``rollout``).
 
-The training config (a dataclass) has the fields read here: ``env_steps``,
-``steps_per_round``, ``updates_per_round``, ``val_every``, ``learning_rate``,
-``weight_decay``, ``clip_grad_norm``, ``replay_capacity``, ``keep_demonstrations``,
-``per_alpha``, ``imitation_steps``, ``parallel_envs``, ``n_step`` and ``gamma``.
+The training config is an ``OffPolicyConfig`` (``agents/haisor/config.py``) or a subclass.
 """
 
 from __future__ import annotations
@@ -32,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from haisor_bench.agents.episode import Episode, run_episode
+from haisor_bench.agents.haisor.config import OffPolicyConfig
 from haisor_bench.agents.haisor.qnet import SceneGraphData
 from haisor_bench.agents.haisor.replay import PrioritizedReplay
 from haisor_bench.agents.haisor.rollout import RolloutEnvs, RolloutSetup, reset_job, step_job
@@ -79,9 +77,9 @@ class OffPolicyLearner(Learner):
     monitor = "val_return"
     maximize = True
 
-    def __init__(self, pool: list, val: list, cfg, env_config: EnvConfig, reward: RewardConfig, demonstrator,
-                 library, rationality, executor=None, task: type = SceneOptEnv, task_kwargs: dict | None = None,
-                 stop_values: bool = False):
+    def __init__(self, pool: list, val: list, cfg: OffPolicyConfig, env_config: EnvConfig, reward: RewardConfig,
+                 demonstrator, library, rationality, executor=None, task: type = SceneOptEnv,
+                 task_kwargs: dict | None = None, stop_values: bool = False):
         self.cfg, self.pool, self.val = cfg, pool, val
         self.epochs = max(1, cfg.env_steps // cfg.steps_per_round)
         self.steps_per_epoch, self.val_every = cfg.updates_per_round, cfg.val_every

@@ -32,6 +32,38 @@ HEURISTIC_DEMONSTRATION = ("choice=deepest",)
 Eq. 12 can reach 0."""
 
 
+def add_agent_training_options(parser, config: type, demonstrator: str) -> None:
+    """The options every learned agent's recipe shares: its length, pool, demonstrator, the
+    rooms' generators, the reward's regressors, and ``--set`` for any field of ``config``."""
+    parser.add_argument("--env-steps", type=int, default=config.env_steps,
+                        help="environment steps (default: %(default)s)")
+    parser.add_argument("--pool", type=int, default=config.pool_rooms,
+                        help="training rooms per source (default: %(default)s)")
+    parser.add_argument("--demonstrator", default="heuristic", metavar="AGENT",
+                        help=f"{demonstrator} (default: heuristic)")
+    parser.add_argument("--demonstrator-arg", action="append", default=None, metavar="KEY=VALUE",
+                        help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
+                             f"{' '.join(HEURISTIC_DEMONSTRATION)}, its state-determined choice)")
+    parser.add_argument("--generators", type=Path, default=None, metavar="DIR",
+                        help="folder of the atiss-ROOM.pt and sync2gen-ROOM.pt whose rooms it trains on, trained "
+                             "on the same --data (default: the shipped ones)")
+    parser.add_argument("--checkpoints", type=Path, default=None, metavar="DIR",
+                        help="folder of the reward's rationality regressor A, trained on the same --data "
+                             "(default: the shipped ones)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help=f"any other field of the training config ({config.__name__}), repeatable "
+                             "(default: none)")
+
+
+def make_demonstrator(args) -> tuple[object, list[str]]:
+    """The demonstrator ``--demonstrator`` and ``--demonstrator-arg`` name, and its settings
+    as given (the heuristic's state-determined choice by default)."""
+    settings = args.demonstrator_arg
+    if settings is None:
+        settings = list(HEURISTIC_DEMONSTRATION) if args.demonstrator == "heuristic" else []
+    return make_agent(load_agent(args.demonstrator), parse_agent_args(settings), "--demonstrator-arg"), settings
+
+
 @register_trainer("haisor")
 class HaisorTrainer(Trainer):
     """The HAISOR Q-network of one room type (or of an ablation's variant)."""
@@ -49,24 +81,7 @@ class HaisorTrainer(Trainer):
         variants = sorted(v.variant.removeprefix("haisor-") for v in VARIANTS if v.variant != "haisor")
         parser.add_argument("--variant", default=None, choices=variants,
                             help="an ablation of Table 3 that trains differently (default: haisor itself)")
-        parser.add_argument("--env-steps", type=int, default=HaisorTrainConfig.env_steps,
-                            help="environment steps (default: %(default)s)")
-        parser.add_argument("--pool", type=int, default=HaisorTrainConfig.pool_rooms,
-                            help="training rooms per source (default: %(default)s)")
-        parser.add_argument("--demonstrator", default="heuristic", metavar="AGENT",
-                            help="the agent whose moves are imitated first (default: heuristic)")
-        parser.add_argument("--demonstrator-arg", action="append", default=None, metavar="KEY=VALUE",
-                            help=f"a setting of the demonstrator, repeatable (default for the heuristic: "
-                                 f"{' '.join(HEURISTIC_DEMONSTRATION)}, its state-determined choice)")
-        parser.add_argument("--generators", type=Path, default=None, metavar="DIR",
-                            help="folder of the atiss-ROOM.pt and sync2gen-ROOM.pt whose rooms it trains on, trained "
-                                 "on the same --data (default: the shipped ones)")
-        parser.add_argument("--checkpoints", type=Path, default=None, metavar="DIR",
-                            help="folder of the reward's rationality regressor A, trained on the same --data "
-                                 "(default: the shipped ones)")
-        parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                            help="any other field of the training config (HaisorTrainConfig), repeatable "
-                                 "(default: none)")
+        add_agent_training_options(parser, HaisorTrainConfig, "the agent whose moves are imitated first")
 
     def run(self, args, ctx: TrainContext) -> Path:
         if ctx.data.procedural:
@@ -84,11 +99,7 @@ class HaisorTrainer(Trainer):
         net_cfg = QNetConfig(gcn=name != "haisor-no-gcn")
         out = qnet_checkpoint(name, args.room, ctx.out)
         pool, val, details = self.rooms(args, ctx, cfg)
-        demonstrator_args = args.demonstrator_arg
-        if demonstrator_args is None:
-            demonstrator_args = list(HEURISTIC_DEMONSTRATION) if args.demonstrator == "heuristic" else []
-        demonstrator = make_agent(load_agent(args.demonstrator), parse_agent_args(demonstrator_args),
-                                  "--demonstrator-arg")
+        demonstrator, demonstrator_args = make_demonstrator(args)
         env_config = EnvConfig(manip="kinematic")
         ctx.data.require_same(checkpoint_path(args.room, "A", args.checkpoints), "regressor A")
         rationality = Rationality("A", args.checkpoints, bfloat16=native_bfloat16())
