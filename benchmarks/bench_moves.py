@@ -44,17 +44,20 @@ def episode_moves(steps: list[dict], step_size: float) -> dict[str, float]:
 
 
 def summarize(run: Path) -> list[dict]:
-    """One row per agent and cell of a run folder."""
+    """One row per agent and cell of a run folder; an agent run with settings is labelled
+    with them, as reports label it (``haisor[iterations=40]``)."""
     config = json.loads((run / "config.json").read_text(encoding="utf-8"))
     step_size = config["task"]["env"]["step_size"]
+    settings = config["task"].get("agent") or {}
     rows = [json.loads(line) for line in (run / "results.jsonl").read_text(encoding="utf-8").splitlines()]
     episodes: dict[tuple, list[dict]] = {}
     for row in rows:
         if row["agent"] == "input" or row["status"] != "ok":
             continue
+        label = row["agent"] + (f"[{','.join(f'{k}={v}' for k, v in sorted(settings.items()))}]" if settings else "")
         log = run / "actions" / f"{row['scene_id']}.json"
         steps = json.loads(log.read_text(encoding="utf-8"))
-        key = (row["agent"], row["generator"], row["room_type"])
+        key = (label, row["generator"], row["room_type"])
         episodes.setdefault(key, []).append(episode_moves(steps, step_size))
     out = []
     for (agent, generator, room), eps in episodes.items():

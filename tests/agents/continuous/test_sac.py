@@ -186,3 +186,45 @@ def test_the_train_command_writes_a_checkpoint_the_agent_loads(tmp_path):
     assert {"val_return", "val_distance", "val_turn"} <= set(entry["metrics"])
     assert entry["data"]["demonstrator"] == {"agent": "heuristic", "settings": ["choice=deepest"]}
     ContinuousAgent(checkpoint=out).setup(("bedroom",))
+
+
+def test_acting_takes_a_move_only_when_it_beats_stopping_by_one_simulated_step(library, tmp_path):
+    from haisor_bench.agents.continuous.config import ActingConfig
+    from haisor_bench.env.scene_opt import final_rewards
+
+    torch.manual_seed(3)
+    save_actor_critic(tmp_path / "continuous-bedroom.pt", HybridActorCritic(NET), "bedroom")
+    scene = rooms(1)[0]
+    make = lambda: SceneOptContinuousEnv(scene=scene, library=library, config=ENV, rationality=half_rational)  # noqa: E731
+    episode = run_episode(make(), ContinuousAgent(checkpoint=tmp_path, acting=ActingConfig(candidates=3)), seed=0)
+    assert episode.stop_reason == "stop" and episode.moves > 0  # the untrained actor's moves still separate boxes
+    replay = make()
+    replay.reset(seed=0)
+    for step in episode.steps[:-1]:
+        stop_now = final_rewards([replay.search_copy()])[0]
+        _, reward, *_ = replay.step(step.action)
+        assert reward + 0.99 * final_rewards([replay.search_copy()])[0] > stop_now
+    untried = run_episode(make(), ContinuousAgent(checkpoint=tmp_path, acting=ActingConfig(candidates=0)), seed=0)
+    assert untried.log() != episode.log()
+    with pytest.raises(InputError, match="candidates"):
+        ContinuousAgent(acting=ActingConfig(candidates=-1))
+
+
+@pytest.mark.parametrize("room, moves", [
+    ("bedroom", [(2, -0.181, -0.004, -0.006), (3, -0.154, 0.008, -0.003), (4, -0.127, 0.007, -0.008),
+                 (1, -0.042, -0.09, -0.014), (2, -0.157, -0.048, -0.025), (4, -0.119, 0.016, -0.008)]),
+    ("livingroom", [(3, 0.414, 0.464, 0.16), (3, 0.384, 0.437, 0.171), (3, 0.318, 0.345, 0.158),
+                    (3, 0.236, 0.314, 0.164), (3, 0.228, 0.224, 0.174), (4, 0.138, 0.11, 0.121)])])
+def test_the_shipped_networks_take_their_moves(room, moves):
+    """The shipped networks, ranking their moves by the critics alone (no move tried), on the
+    fourth ATISS room of seed 0 take the moves recorded for them (a change of the networks'
+    code or inputs shows here)."""
+    from haisor_bench.agents.continuous.config import ActingConfig
+    from haisor_bench.generators import make_source
+
+    agent = ContinuousAgent(acting=ActingConfig(candidates=0))
+    agent.setup((room,))
+    env = agent.make_env(scene=make_source("atiss").scene(room, 0, 3), manip="none", steps=6)
+    taken = [(s.action["object"], *s.action["shift"], *s.action["turn"]) for s in run_episode(env, agent, 3).steps]
+    assert [m[0] for m in taken] == [m[0] for m in moves]
+    assert np.allclose([m[1:] for m in taken], [m[1:] for m in moves], atol=2e-3)
