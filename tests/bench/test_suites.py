@@ -91,8 +91,8 @@ def test_a_bad_suite_file_is_refused_with_what_is_wrong(tmp_path, body, message)
 
 
 def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
-    assert available_suites() == ["accessibility", "generators", "houses", "table1", "table3"]
-    assert not {"accessibility", "generators", "houses", "table1", "table3"} & set(available_tasks())
+    assert available_suites() == ["accessibility", "continuous", "generators", "houses", "table1", "table3"]
+    assert not {"accessibility", "continuous", "generators", "houses", "table1", "table3"} & set(available_tasks())
     houses = load_suite("houses")
     assert [(t.name, t.generator, t.rooms, t.scenes) for t in houses.tasks] == [
         (g, g, ("bedroom", "livingroom"), 30) for g in ("designer-house", "atiss-house")]
@@ -113,7 +113,11 @@ def test_the_shipped_suites_name_shipped_tasks_and_registered_agents():
     assert all(t.scenes == 50 and t.env.manip == "physics" for t in table1.tasks)
     assert table1.agents == ("random", "heuristic", "sync2gen-opt", "sa", "haisor")
     assert len(table3.agents) == 9 and all(t.generator == "sync2gen" and t.scenes == 30 for t in table3.tasks)
-    for agent in {*table1.agents, *table3.agents, *accessibility.agents, *houses.agents}:
+    continuous = load_suite("continuous")
+    assert [t.name for t in continuous.tasks] == [t.name for t in table1.tasks]
+    assert all(t.scenes == 50 and t.env.manip == "physics" for t in continuous.tasks)
+    assert continuous.agents == ("continuous",) and all(t.seed == 0 for t in continuous.tasks)
+    for agent in {*table1.agents, *table3.agents, *accessibility.agents, *houses.agents, *continuous.agents}:
         load_agent(agent)
 
 
