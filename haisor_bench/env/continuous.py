@@ -93,8 +93,9 @@ class SceneOptContinuousEnv(SceneOptEnv):
         return {"object": self.n_objects, "shift": np.zeros(2, np.float32), "turn": np.zeros(1, np.float32)}
 
     def plain_action(self, action) -> dict[str, Any]:
-        """``action`` as JSON-ready plain values (an action log's ``action``)."""
-        i, shift, turn = self._checked(action)
+        """``action`` as JSON-ready plain values (an action log's ``action``), in the space's
+        units; an action outside the space is bad input."""
+        i = self._checked(action)[0]
         return {"object": i, "shift": [float(v) for v in np.asarray(action["shift"], float).reshape(2)],
                 "turn": [float(np.asarray(action["turn"], float).reshape(1)[0])]}
 
