@@ -75,6 +75,19 @@ def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
                                        err.getvalue())
 
 
+def interrupted_and_resumed(train, state: Path, epoch: int):
+    """``train(state_path=..., log=...)`` stopped by a KeyboardInterrupt when it logs epoch
+    ``epoch``, then run again on its state file: the resumed result and the lines it logged."""
+    def stop(line):
+        if line.startswith(f"epoch {epoch}:"):
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        train(state_path=state, log=stop)
+    lines = []
+    return train(state_path=state, log=lines.append), lines
+
+
 @pytest.fixture(scope="session")
 def fixtures() -> Path:
     return FIXTURES

@@ -25,7 +25,7 @@ from haisor_bench.env import EnvConfig, RewardConfig, SceneOptContinuousEnv, Sce
 from haisor_bench.errors import InputError
 from haisor_bench.training import fit_configs
 from tests.agents.haisor.test_train import half_rational, rooms
-from tests.conftest import cli
+from tests.conftest import cli, interrupted_and_resumed
 
 CFG = SACTrainConfig(env_steps=300, steps_per_round=100, updates_per_round=30, batch_size=16, replay_capacity=1000,
                      imitation_steps=100, parallel_envs=2, val_every=1, learning_rate=1e-3)
@@ -109,16 +109,7 @@ def test_training_lowers_the_critic_loss_and_repeats_on_two_workers(library):
 
 def test_an_interrupted_training_resumes_to_the_same_weights(library, tmp_path):
     whole = train(library)
-    state = tmp_path / "state"
-
-    def stop(line):
-        if line.startswith("epoch 2:"):
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        train(library, state_path=state, log=stop)
-    lines = []
-    resumed = train(library, state_path=state, log=lines.append)
+    resumed, lines = interrupted_and_resumed(lambda **kw: train(library, **kw), tmp_path / "state", 2)
     assert lines[0].startswith("resuming after epoch 2")
     weights = whole.model.state_dict()
     assert all(torch.equal(weights[k], resumed.model.state_dict()[k]) for k in weights)

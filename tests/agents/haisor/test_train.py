@@ -16,7 +16,7 @@ from haisor_bench.agents.haisor.dqn import DQNLearner
 from haisor_bench.bench import make_executor
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.training import fit_configs
-from tests.conftest import RECT, make_scene, cli
+from tests.conftest import RECT, cli, interrupted_and_resumed, make_scene
 
 
 def rooms(n):
@@ -71,16 +71,7 @@ def test_training_on_ray_actors_gives_the_same_weights(library):
 
 def test_an_interrupted_training_resumes_to_the_same_weights(library, tmp_path):
     whole = train(library)
-    state = tmp_path / "state"
-
-    def stop(line):
-        if line.startswith("epoch 1:"):
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        train(library, state_path=state, log=stop)
-    lines = []
-    resumed = train(library, state_path=state, log=lines.append)
+    resumed, lines = interrupted_and_resumed(lambda **kw: train(library, **kw), tmp_path / "state", 1)
     assert lines[0].startswith("resuming after epoch 1")
     weights = whole.model.state_dict()
     assert all(torch.equal(weights[k], resumed.model.state_dict()[k]) for k in weights)
