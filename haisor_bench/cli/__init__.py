@@ -17,7 +17,7 @@ from tqdm import tqdm
 from haisor_bench import __version__
 from haisor_bench.cli import (
     agents_cmd, assets_cmd, export_cmd, gen_cmd, import_cmd, metrics_cmd, optimize_cmd, render_cmd, report_cmd,
-    reproduce_cmd, run_cmd, stats_cmd, trace_cmd, train_cmd, validate_cmd,
+    reproduce_cmd, run_cmd, stats_cmd, study_cmd, trace_cmd, train_cmd, validate_cmd,
 )
 from haisor_bench.cli.common import examples
 from haisor_bench.errors import HaisorError, InputError
@@ -51,6 +51,9 @@ COMMANDS = [
     ("reproduce", "the paper's protocol on one data set: split, train every model, Tables 1 and 3, reports",
      reproduce_cmd, ["reproduce --data designer --budget tiny --out runs/reproduce-tiny",
                      "reproduce --data 3dfront:front/ --budget small --out runs/front-small --ablations"]),
+    ("study", "the paper's perceptual study as a kit: rating sets, a survey page, Table 2 from the answers",
+     study_cmd, ["study make runs/table1 --out study/",
+                 "study report answers/*.json --key study/key.json --out study-report/"]),
     ("train", "train a model the benchmark ships (rationality regressors, generators, HAISOR)", train_cmd,
      ["train", "train haisor --room bedroom --out assets/checkpoints"]),
     ("validate", "check scene files against the haisor-scene/1 format", validate_cmd,

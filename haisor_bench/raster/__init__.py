@@ -5,9 +5,10 @@ from haisor_bench.raster.channels import (
     FLOOR, LAYOUT, N_CHANNELS, WINDOW_HALF_EXTENT, pixel_transform, rasterize, rasterize_layout,
     rasterize_polygons, rasterize_shifted,
 )
-from haisor_bench.raster.render import render_scenes, render_trace, scenes_png
+from haisor_bench.raster.render import plain_png, render_scenes, render_trace, scene_extent, scenes_png
 
 __all__ = [
     "FLOOR", "LAYOUT", "N_CHANNELS", "WINDOW_HALF_EXTENT", "pixel_transform", "rasterize",
-    "rasterize_layout", "rasterize_polygons", "rasterize_shifted", "render_scenes", "render_trace", "scenes_png",
+    "rasterize_layout", "rasterize_polygons", "rasterize_shifted", "plain_png", "render_scenes", "render_trace",
+    "scene_extent", "scenes_png",
 ]

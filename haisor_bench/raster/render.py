@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import matplotlib
 
@@ -39,13 +40,16 @@ def _path_color(p: float | None) -> str:
 
 
 def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths: bool = True,
-               frame: bool = True) -> None:
+               frame: bool = True, neutral: bool = False) -> None:
     """Draw one scene on matplotlib axes (x to the right, z down, as seen from above);
-    ``frame=False`` leaves the axes' limits and labels to the caller (a house's rooms)."""
+    ``frame=False`` leaves the axes' limits and labels to the caller (a house's rooms).
+    ``neutral`` shows nothing measured (no paths, no blocked openings in red) and names the
+    objects by category alone: the style a study's participants judge."""
     floor = scene.room.vertices
     ax.add_patch(Polygon(floor, closed=True, facecolor="#f4efe6", edgecolor="#3b3b3b", lw=3, zorder=0))
     layout = Layout(scene, parts_of)
-    _draw_openings(ax, scene, layout)
+    show_paths = show_paths and not neutral
+    _draw_openings(ax, scene, layout, show_blocked=not neutral)
     trials = {t.part_index: t.p for t in kinematic_trials(layout)} if show_paths else {}
     for k, part in enumerate(layout.parts):
         i = int(layout.part_owner[k])
@@ -59,7 +63,8 @@ def draw_scene(ax, scene: Scene, parts_of, title: str | None = None, show_paths:
             _draw_path(ax, layout, k, trials.get(k))
     for i, obj in enumerate(scene.objects):
         x, _, z = obj.position
-        ax.text(x, z, obj.id.replace("_", " "), fontsize=5.5, ha="center", va="center", zorder=10,
+        name = obj.category if neutral else obj.id
+        ax.text(x, z, name.replace("_", " "), fontsize=7 if neutral else 5.5, ha="center", va="center", zorder=10,
                 color="#111111", clip_on=True)
     if frame:
         _frame(ax, floor.min(axis=0), floor.max(axis=0), title)
@@ -77,10 +82,13 @@ def _frame(ax, lo, hi, title: str | None) -> None:
         ax.set_title(title, fontsize=9)
 
 
-def _draw_openings(ax, scene: Scene, layout: Layout) -> None:
+def _draw_openings(ax, scene: Scene, layout: Layout, show_blocked: bool = True) -> None:
     """Windows as breaks in the wall; doors as a break, the leaf opened square to the wall
-    with the arc it swings through, and the clearance box in front. Blocked in red."""
-    for opening, state in zip(scene.openings, opening_states(layout, scene.room, scene.openings)):
+    with the arc it swings through, and the clearance box in front. Blocked in red
+    (``show_blocked``)."""
+    states = (opening_states(layout, scene.room, scene.openings) if show_blocked
+              else [_UNMEASURED] * len(scene.openings))
+    for opening, state in zip(scene.openings, states):
         start, end, inward = opening.span(scene.room)
         ax.plot(*np.array([start, end]).T, color="white", lw=4.5, solid_capstyle="butt", zorder=1)
         color = OPENING_COLORS["blocked"] if state.blocked else OPENING_COLORS[opening.kind]
@@ -103,6 +111,9 @@ def _draw_openings(ax, scene: Scene, layout: Layout) -> None:
             a0, a1 = a1, a0
         ax.add_patch(Wedge(hinge, opening.width, a0, a1, fill=False, ls="-", lw=0.7, edgecolor=swing_color,
                            zorder=9))
+
+
+_UNMEASURED = SimpleNamespace(blocked=False, swing_blocked=False)
 
 
 def _draw_path(ax, layout: Layout, k: int, p: float | None) -> None:
@@ -184,6 +195,36 @@ def scenes_png(scenes: list[Scene], parts_of, titles: list[str] | None = None, s
                fontsize=7, frameon=False)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=130)
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+def scene_extent(scene: Scene, parts_of) -> tuple[np.ndarray, np.ndarray]:
+    """The (x, z) corners of the rectangle around the floor and every part, also those
+    across a wall."""
+    points = np.vstack([scene.room.vertices, *Layout(scene, parts_of).part_poly])
+    return points.min(axis=0), points.max(axis=0)
+
+
+def plain_png(scene: Scene, parts_of, lo, hi, pixels_per_metre: float) -> bytes:
+    """The PNG bytes of one scene in the neutral style (``draw_scene(neutral=True)``), no
+    axes or title, showing the floor rectangle ``lo``–``hi`` (x, z metres) at a fixed scale,
+    so that pictures of several scenes framed alike can be compared; a 1 m bar sits at the
+    lower left."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    dpi = 100
+    width, depth = (hi - lo) * pixels_per_metre / dpi
+    fig = plt.figure(figsize=(width, depth), dpi=dpi)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    draw_scene(ax, scene, parts_of, frame=False, neutral=True)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(hi[1], lo[1])  # z grows downward, as seen from above
+    x, z = lo[0] + 0.1, hi[1] - 0.1
+    ax.plot([x, x + 1.0], [z, z], color="#202020", lw=2, solid_capstyle="butt", zorder=20)
+    ax.text(x + 0.5, z - 0.04, "1 m", fontsize=7, ha="center", va="bottom", zorder=20)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi)
     plt.close(fig)
     return buffer.getvalue()
 
