@@ -208,7 +208,7 @@ def scene_extent(scene: Scene, parts_of) -> tuple[np.ndarray, np.ndarray]:
 
 def plain_png(scene: Scene, parts_of, lo, hi, pixels_per_metre: float) -> bytes:
     """The PNG bytes of one scene in the neutral style (``draw_scene(neutral=True)``), no
-    axes or title, showing the floor rectangle ``lo``–``hi`` (x, z metres) at a fixed scale,
+    axes or title, showing the rectangle ``lo``–``hi`` (x, z metres) at a fixed scale,
     so that pictures of several scenes framed alike can be compared; a 1 m bar sits at the
     lower left."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)

@@ -58,8 +58,9 @@ def make_study(runs: list[Path], out: Path, config: StudyConfig = StudyConfig(),
     for (generator, room), group in ok.groupby(["generator", "room_type"], sort=False):
         methods = [INPUT] + [a for a in dict.fromkeys(df[(df["generator"] == generator)
                                                        & (df["room_type"] == room)]["agent"]) if a != INPUT]
-        if len(methods) < 2:
-            raise InputError(f"{generator} {room}: the runs hold no agent's results to compare with the input")
+        if not 2 <= len(methods) <= len(string.ascii_uppercase):
+            raise InputError(f"{generator} {room}: {len(methods)} results a set (the input and the runs' agents); "
+                             f"a set shows 2 to {len(string.ascii_uppercase)} (A–Z)")
         rows = {(agent, scene): row for agent, scene, row in
                 zip(group["agent"], group["scene_id"], group.to_dict("records"))}
         scenes = [scene for scene in dict.fromkeys(group["scene_id"])
