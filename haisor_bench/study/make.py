@@ -47,8 +47,8 @@ def make_study(runs: list[Path], out: Path, config: StudyConfig = StudyConfig(),
     out = Path(out)
     if (out / "key.json").exists():
         raise InputError(f"{out}: holds a study already (key.json); choose another --out")
-    if config.scenes < 1:
-        raise InputError("study make: --scenes must be at least 1")
+    if config.scenes < 1 or config.seed < 0:
+        raise InputError("study make: --scenes must be at least 1 and --seed at least 0")
     library = library or AssetLibrary.bundled()
     df = load_results(*runs)
     ok = df[df["status"] == "ok"]

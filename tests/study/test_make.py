@@ -122,4 +122,4 @@ def test_a_room_one_run_lacks_is_left_out_and_runs_of_another_source_are_refused
     with pytest.raises(InputError, match="the source is not the one the runs used"):
         make_study([moved], tmp_path / "moved-study", StudyConfig(scenes=1), show_progress=False)
     result = cli("study", "make", study_runs[0], "--scenes", 0, "--out", tmp_path / "none")
-    assert result.returncode == 2 and "--scenes must be at least 1" in result.stderr
+    assert result.returncode == 2 and "--scenes must be at least 1 and --seed at least 0" in result.stderr
