@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 import pandas as pd
 
@@ -72,7 +73,8 @@ def _agreement(rank: pd.DataFrame) -> dict:
 
 
 def write_study_report(answer_paths: list[Path], key_path: Path, out: Path, reference: str | None = None) -> Answers:
-    """Write ``report.md`` and ``trials.csv`` (every counted ranking) into ``out``; return
+    """Write ``report.md``, ``figures/scores.png`` (its table as bars) and ``trials.csv``
+    (every counted ranking) into ``out``; return
     the answers, whose ``refused`` lines say what was left out."""
     key = read_key(key_path)
     methods = {m for g in key["groups"] for m in g["methods"]}
@@ -84,9 +86,44 @@ def write_study_report(answer_paths: list[Path], key_path: Path, out: Path, refe
         raise InputError("no answer could be counted: " + ("; ".join(answers.refused) or "no answer files given"))
     tables = study_tables(answers, key, reference)
     out = Path(out)
+    _chart(tables["scores"], key, out / "figures" / "scores.png")
     write_text_atomic(out / "report.md", _markdown(answers, key, key_path, tables, reference))
     write_text_atomic(out / "trials.csv", answers.trials.to_csv(index=False))
     return answers
+
+
+def _chart(scores: pd.DataFrame, key: dict, path: Path) -> None:
+    """Table 2 as bars: a panel per generator and criterion, the methods side by side in each
+    room type, with their intervals."""
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    criteria = [(c["name"], c["title"]) for c in key["config"]["criteria"]]
+    generators = list(dict.fromkeys(g["generator"] for g in key["groups"]))
+    rooms = list(dict.fromkeys(g["room_type"] for g in key["groups"]))
+    fig, axes = plt.subplots(len(generators), len(criteria), figsize=(1.2 + 2.2 * len(rooms) * len(criteria),
+                                                                      0.6 + 2.8 * len(generators)), squeeze=False)
+    for row, generator in zip(axes, generators):
+        mine = scores[scores["generator"] == generator]
+        methods = list(dict.fromkeys(mine["method"]))
+        width = 0.8 / len(methods)
+        for ax, (criterion, title) in zip(row, criteria):
+            for k, method in enumerate(methods):
+                cell = mine[(mine["method"] == method) & (mine["criterion"] == criterion)].set_index("room_type")
+                means, lo, hi = (np.array([cell[c].get(r, np.nan) for r in rooms], dtype=float)
+                                 for c in ("mean", "low", "high"))
+                x = np.arange(len(rooms)) + (k - (len(methods) - 1) / 2) * width
+                ax.bar(x, means, width, yerr=np.nan_to_num(np.vstack([means - lo, hi - means])), capsize=2,
+                       label="input" if method == INPUT else method)
+            ax.set_xticks(np.arange(len(rooms)), [ROOM_TITLES.get(r, r) for r in rooms], fontsize=8)
+            ax.set_title(f"{generator}: {title}", fontsize=9)
+            ax.set_ylabel("rank score (↑)", fontsize=8)
+            ax.set_ylim(0, max(len(g["methods"]) for g in key["groups"]) - 1)
+        row[0].legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _markdown(answers: Answers, key: dict, key_path: Path, tables: dict, reference: str) -> str:
@@ -132,7 +169,8 @@ def _markdown(answers: Answers, key: dict, key_path: Path, tables: dict, referen
                 cells.append(f"**{text}**" if s["mean"] == best[room, c] else text)
             name = "Original (input)" if method == INPUT else method
             lines.append(f"| {generator} | {name} | " + " | ".join(cells) + " |")
-    lines += ["", "## Agreement between participants and the Friedman test", "",
+    lines += ["", "![Rank scores by generator, criterion and room type](figures/scores.png)",
+              "", "## Agreement between participants and the Friedman test", "",
               "Kendall's W (1: every participant ranked alike, 0: no agreement) of the participants who ranked the "
               "same set, averaged over the sets two or more ranked; Friedman's χ² (m − 1 degrees of freedom) that "
               "the results of a cell are ranked alike, over its trials.", "",

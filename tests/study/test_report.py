@@ -3,6 +3,7 @@ cannot be counted, each left out with one line."""
 
 import json
 
+import cv2
 import pytest
 
 from haisor_bench.errors import InputError
@@ -74,6 +75,9 @@ def test_the_report_says_its_raters_are_scripted_and_shows_the_hand_computed_num
     assert "| atiss | Bedroom | Human Affordance | 3 | 6 | 3 | 2 | 1.000 | 9.00 | 0.0111 |" in text
     assert "| atiss | Bedroom | Rationality | random | -1.00 | 6 | 0.156 |" in text
     assert "A set took 15.0 s at the median" in text and "Nothing: every answer given was counted." in text
+    assert "![Rank scores by generator, criterion and room type](figures/scores.png)" in text
+    chart = cv2.imread(str(tmp_path / "report" / "figures" / "scores.png"))
+    assert chart is not None and chart.shape[0] > 200 and chart.std() > 0
     trials = (tmp_path / "report" / "trials.csv").read_text().splitlines()
     assert len(trials) == 1 + 36 and trials[0].startswith("participant,rater,file,set,id,")
 
