@@ -8,6 +8,7 @@ reported in one line; nothing is merged or repaired.
 from __future__ import annotations
 
 import json
+from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,7 +65,7 @@ def read_answers(paths: list[Path], key: dict) -> Answers:
                            "must not count twice")
             continue
         path, answers = given[0]
-        counts = pd.Series([a.get("set") if isinstance(a, dict) else None for a in answers["sets"]]).value_counts()
+        counts = Counter(a.get("set") for a in answers["sets"] if isinstance(a, dict))
         for answer in answers["sets"]:
             where = f"{path}: set {answer.get('id', '?') if isinstance(answer, dict) else '?'}"
             if not isinstance(answer, dict) or answer.get("set") not in sets:
