@@ -38,7 +38,7 @@ from haisor_bench.agents.settings import make_agent, parse_agent_args
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.generators import make_source
-from haisor_bench.metrics import Rationality, native_bfloat16
+from haisor_bench.metrics import Rationality
 from haisor_bench.training.heldout import AGENT_ROOMS_SEED
 from haisor_bench.typed import dataclass_from_mapping
 
@@ -86,7 +86,7 @@ def main() -> None:
     torch.set_num_threads(1)
     torch.manual_seed(args.seed)
     library = AssetLibrary.bundled()
-    rationality = Rationality("A", bfloat16=native_bfloat16())
+    rationality = Rationality("A")
     start = time.perf_counter()
     made = [[make_source(spec, library).scene("bedroom", AGENT_ROOMS_SEED, i) for i in range(args.pool + args.heldout)]
             for spec in SOURCES]

@@ -49,7 +49,7 @@ from haisor_bench.agents.settings import make_agent, parse_agent_args
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.env import EnvConfig, RewardConfig, scene_opt
 from haisor_bench.generators import make_source
-from haisor_bench.metrics import Rationality, native_bfloat16
+from haisor_bench.metrics import Rationality
 from haisor_bench.training import fit_configs
 from haisor_bench.training.heldout import AGENT_ROOMS_SEED
 
@@ -195,7 +195,7 @@ def main() -> None:
     rooms = [[make_source(spec, library).scene("bedroom", AGENT_ROOMS_SEED, i) for i in range(args.pool + 1)]
              for spec in ("atiss", "sync2gen", "perturbed:designer")]
     pool, val = [s for made in rooms for s in made[:-1]], [made[-1] for made in rooms]
-    rationality = Rationality("A", bfloat16=native_bfloat16())
+    rationality = Rationality("A")
     steps = args.steps_per_round
     if args.collection:
         print(f"collection of {steps} steps a round on {len(pool)} bedrooms, ε = {args.epsilon}, one torch thread "

@@ -14,7 +14,7 @@ addressed workers (``haisor_bench.actors``).
   start ready (``haisor_bench.forkserver``: a command line with local workers starts it
   before anything else); no state or threads are shared with the parent. Actors are spawned.
 - ``ray``: one long-lived actor per worker on a Ray cluster (``address``; a local instance
-  without one). Ray is an optional extra (``pip install -e '.[ray]'``), imported only here
+  without one). Ray is an optional extra (``pip install -c constraints.txt -e '.[ray]'``), imported only here
   and only when this engine is made.
 
 The benchmark runner and the trainings that make data in parallel take an executor; the
@@ -196,7 +196,7 @@ class RayExecutor:
         try:
             import ray
         except ImportError:
-            raise InputError("--backend ray needs Ray: pip install -e '.[ray]'") from None
+            raise InputError("--backend ray needs Ray: pip install -c constraints.txt -e '.[ray]'") from None
         self._ray = ray
         self.workers = workers
         self.address = address

@@ -12,6 +12,7 @@ import numpy as np
 from haisor_bench.errors import InputError
 from haisor_bench.metrics import table_metrics
 from haisor_bench.paths import write_text_atomic
+from haisor_bench.provenance import provenance_lines
 
 ROOM_TITLES = {"bedroom": "Bedroom", "livingroom": "Living Room"}
 
@@ -89,10 +90,11 @@ def _first_seen(rows):
 
 
 def write_report(rows: list[dict], path: Path, title: str, trained_on: str | None = None,
-                 notes: dict[str, str] | None = None) -> None:
-    """A run's ``report.md``: its table, what its models were trained on, what its agents ask a
-    reader to know (``notes``: agent → its ``report_note``) and its failures; a house run's
-    house table first."""
+                 notes: dict[str, str] | None = None, provenance: dict | None = None) -> None:
+    """A run's ``report.md``: its table, what its models were trained on, where it ran (the
+    commit, the machine and the packages against the lock, from ``provenance``: the run's
+    ``config.json``), what its agents ask a reader to know (``notes``: agent → its
+    ``report_note``) and its failures; a house run's house table first."""
     houses = [r for r in rows if r["room_type"] == "house"]
     rows = [r for r in rows if r["room_type"] in ROOM_TITLES]
     scene_ids: dict[str, set] = {}
@@ -106,6 +108,7 @@ def write_report(rows: list[dict], path: Path, title: str, trained_on: str | Non
             "parts; accuracy is 100 × the score of rationality regressor B (trained on the other half",
             "of the training rooms than regressor A, which gives the agents' reward).", "",
             *([f"Models trained on {trained_on}.", ""] if trained_on else []),
+            *([*provenance_lines(provenance), ""] if provenance and provenance_lines(provenance) else []),
             *([f"Houses: {len({r['scene_id'] for r in houses})}, each room optimised in turn (walking order from "
                "the entrance); the house metrics (docs/metrics.md, Houses), then every furnished room's:", "",
                house_table(houses), ""] if houses else []),

@@ -47,12 +47,13 @@ from haisor_bench.errors import InputError
 from haisor_bench.generators import make_source
 from haisor_bench.manifest import file_sha256
 from haisor_bench.geometry import body_named, measured_manipulation
-from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, compute_metrics, native_bfloat16
+from haisor_bench.metrics import METRIC_SUITES, Rationality, all_metrics, compute_metrics
 from haisor_bench.paths import inside
 from haisor_bench.raster import scenes_png
 from haisor_bench.scene import scene_text
 from haisor_bench.paths import write_bytes_atomic, write_text_atomic
 from haisor_bench.training.data import checkpoint_dataset, trained_on
+from haisor_bench.provenance import provenance
 from haisor_bench.threads import torch_threads
 
 
@@ -122,7 +123,7 @@ class RunContext:
         self.env_config = prepare(self.agent, spec.task.rooms, spec.task.env)
         self.body = body_named(spec.task.env.body)
         folder = Path(spec.checkpoints) if spec.checkpoints else None
-        self.reward_rationality = Rationality("A", folder, bfloat16=native_bfloat16())  # the reward (Eq. 5)
+        self.reward_rationality = Rationality("A", folder)  # the reward (Eq. 5)
         self.accuracy = Rationality("B", folder)  # the metric: never the model the agent was rewarded by
         for room in spec.task.rooms:  # a missing checkpoint stops the run before it starts
             self.accuracy.regressor(room)
@@ -312,12 +313,12 @@ def run_benchmark(spec: RunSpec, executor: Executor | None = None, resume: bool 
     except BaseException:
         if done or written:  # the report of what is done
             write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name} (unfinished)",
-                         trained_on=config["trained_on"], notes=_notes(config))
+                         trained_on=config["trained_on"], notes=_notes(config), provenance=config)
         raise
     finally:
         bar.close()  # ends the bar's line, so that an error message starts its own
     write_report(read_rows(out), out / "report.md", title=f"{spec.agent} on {spec.task.name}",
-                 trained_on=config["trained_on"], notes=_notes(config))
+                 trained_on=config["trained_on"], notes=_notes(config), provenance=config)
     return out
 
 
@@ -407,7 +408,7 @@ def _config(spec: RunSpec, ctx: RunContext, command) -> dict:
         "command": command or [],
         "created": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "versions": _versions(),
-        "machine": _machine(),
+        **provenance(),
         "checkpoints": ctx.checkpoints(),
         "data": datasets,
         "trained_on": trained_on(datasets),
@@ -424,22 +425,6 @@ def library_fingerprint(directory: Path) -> str:
             digest.update(str(path.relative_to(directory)).encode())
             digest.update(path.read_bytes())
     return digest.hexdigest()
-
-
-def _machine() -> dict:
-    """The processor a run ran on: agents that choose by a network's score (haisor, sa) can
-    take other moves on a processor whose kernels round differently (torch picks them by its
-    CPU capability), so rows compare best between runs of one machine."""
-    import torch
-
-    model = None
-    try:
-        model = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                      if line.startswith("model name")), None)
-    except OSError:
-        pass
-    return {"processor": model or platform.processor() or platform.machine(), "cores": os.cpu_count(),
-            "torch_cpu_capability": torch.backends.cpu.get_cpu_capability()}
 
 
 def _versions() -> dict:

@@ -11,7 +11,7 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.cli.common import add_agent_options, add_assets_option, add_checkpoints_option, add_env_options
 from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
-from haisor_bench.metrics import Rationality, native_bfloat16
+from haisor_bench.metrics import Rationality
 from haisor_bench.scene import load_scene, save_scene
 from haisor_bench.paths import write_text_atomic
 
@@ -38,7 +38,7 @@ def run(args) -> int:
     config = replace(EnvConfig(), steps=args.steps, manip=args.manip, free_space_sampling=args.free_space_sampling,
                      body=args.body)
     env = make_env(agent, scene=scene, library=library, config=prepare(agent, (scene.room_type,), config),
-                   rationality=Rationality("A", args.checkpoints, bfloat16=native_bfloat16()))
+                   rationality=Rationality("A", args.checkpoints))
     episode = run_episode(env, agent, args.seed)
     save_scene(env.scene, args.out)
     write_text_atomic(args.out.with_suffix(".actions.json"), json.dumps(episode.log(), indent=1) + "\n")

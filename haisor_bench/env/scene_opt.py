@@ -23,7 +23,7 @@ from haisor_bench.geometry import (
 )
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
 from haisor_bench.geometry.openings import opening_states
-from haisor_bench.metrics import Fidelity, Rationality, manipulation_trials, native_bfloat16
+from haisor_bench.metrics import Fidelity, Rationality, manipulation_trials
 from haisor_bench.scene.categories import RoomType
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig, TrialConfig
@@ -73,8 +73,7 @@ class SceneOptEnv(gym.Env):
         reward: the reward terms and their ablation switches.
         physics, trial: the SAPIEN trial's settings when ``manip`` is "physics".
         rationality: ``(layout, room_type) → p_real``; by default the shipped regressors
-            A (``haisor_bench.metrics.Rationality("A")``, in bfloat16 where the CPU has
-            it), loaded at the first episode end.
+            A (``haisor_bench.metrics.Rationality("A")``), loaded at the first episode end.
         options of ``reset``: ``{"scene": Scene}`` or ``{"index": int}``.
     """
 
@@ -96,7 +95,7 @@ class SceneOptEnv(gym.Env):
         self._reward_config = reward
         self.physics = physics
         self.trial = trial
-        self.rationality = rationality if rationality is not None else Rationality("A", bfloat16=native_bfloat16())
+        self.rationality = rationality if rationality is not None else Rationality("A")
         if scene is None:
             gen = DEFAULT_GENERATOR if gen is None else gen
             self.source = make_source(gen, self.library) if isinstance(gen, str) else gen

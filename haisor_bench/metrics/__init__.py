@@ -16,7 +16,7 @@ from haisor_bench.geometry import (
 )
 from haisor_bench.geometry.freespace import free_space_ratio
 from haisor_bench.geometry.openings import reached_objects
-from haisor_bench.metrics.rationality import Rationality, RationalityRegressor, native_bfloat16
+from haisor_bench.metrics.rationality import Rationality, RationalityRegressor
 from haisor_bench.metrics.registry import (
     METRIC_SUITES, METRICS, Metric, MetricInputs, all_metrics, metric_suite, register_metric, second_tables,
     table_metrics,
@@ -26,7 +26,7 @@ from haisor_bench.sim.config import PhysicsConfig, TrialConfig
 
 __all__ = ["FREE_SPACE_SAMPLING", "MANIPULATION_LEVELS", "METRICS", "METRIC_SUITES", "Fidelity", "FreeSpaceSampling",
            "Metric", "MetricInputs", "Rationality", "RationalityRegressor", "all_metrics", "compute_metrics",
-           "manipulation_trials", "metric_suite", "native_bfloat16", "register_metric", "second_tables", "table_metrics"]
+           "manipulation_trials", "metric_suite", "register_metric", "second_tables", "table_metrics"]
 
 Fidelity = Literal["physics", "kinematic", "none"]
 """How movable manipulation is measured: the SAPIEN humanoid (the reference), the fast

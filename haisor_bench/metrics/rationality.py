@@ -18,9 +18,10 @@ import numpy as np
 import torch
 
 from haisor_bench.errors import InputError
+from haisor_bench.exact import sigmoid
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, write_checkpoint
-from haisor_bench.metrics.resnet import ResNet18, fold_batchnorm
+from haisor_bench.metrics.resnet import ExactResNet18, ResNet18, fold_batchnorm
 from haisor_bench.raster.channels import N_CHANNELS, rasterize_layout
 from haisor_bench.scene.categories import ROOM_TYPES
 
@@ -38,12 +39,6 @@ class RegressorConfig:
     """channels of ResNet-18's first stage (64 in the original; 32 is enough at 64²)."""
 
 
-def native_bfloat16() -> bool:
-    """Whether this CPU multiplies bfloat16 natively (AVX512-BF16 or AMX): then bfloat16
-    inference is about twice as fast as float32."""
-    return bool(torch.cpu._is_avx512_bf16_supported() or torch.cpu._is_amx_tile_supported())
-
-
 def checkpoint_path(room_type: str, half: str, folder: Path | None = None) -> Path:
     return (folder or checkpoints_dir()) / f"rationality-{room_type}-{half}.pt"
 
@@ -55,20 +50,21 @@ def train_command(room_type: str, half: str) -> str:
 class RationalityRegressor:
     """One trained regressor: rasters or layouts in, scores in [0, 1] out, in batches.
 
-    ``bfloat16`` trades exact repeatability across machines for speed (scores move by
-    about 0.002): right for tree search, wrong for a reported metric.
+    Scores are the same bits on every processor, at every thread count and batch size
+    (``ExactResNet18`` and ``haisor_bench.exact.sigmoid``): the agents choose moves by
+    regressor A's scores, so a published row repeats on any machine. They differ from the
+    float32 network's by about 5·10⁻⁵.
     """
 
-    def __init__(self, model: ResNet18, config: RegressorConfig, room_type: str, half: str,
-                 bfloat16: bool = False):
+    def __init__(self, model: ResNet18, config: RegressorConfig, room_type: str, half: str):
         self.config = config
         self.room_type = room_type
         self.half = half
-        self.bfloat16 = bfloat16
-        self.model = fold_batchnorm(model).to(memory_format=torch.channels_last)
+        self.model = fold_batchnorm(model)
+        self.exact = ExactResNet18(self.model)
 
     @classmethod
-    def load(cls, path: Path, bfloat16: bool = False) -> "RationalityRegressor":
+    def load(cls, path: Path) -> "RationalityRegressor":
         """A checkpoint written by ``save_checkpoint``; a missing or unreadable file is bad
         input naming the path and the command that makes it."""
         room, half = _names_from(Path(path))
@@ -78,21 +74,17 @@ class RationalityRegressor:
             config = RegressorConfig(**data["config"])
             model = ResNet18(N_CHANNELS, config.width)
             model.load_state_dict({k: v.float() for k, v in data["state_dict"].items()})
-            return cls(model, config, data["room_type"], data["half"], bfloat16)
+            return cls(model, config, data["room_type"], data["half"])
 
         expect = {"room_type": room, "half": half} if room else None
         return read_checkpoint(path, CHECKPOINT_FORMAT, "rationality checkpoint", remedy, build, expect)
 
     @torch.inference_mode()
     def score_rasters(self, rasters: np.ndarray) -> np.ndarray:
-        """(B, 22, R, R) uint8 rasters → (B,) scores."""
-        out = []
-        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=self.bfloat16):
-            for start in range(0, len(rasters), BATCH):
-                x = torch.from_numpy(np.ascontiguousarray(rasters[start:start + BATCH])).float().div_(255.0)
-                logits = self.model(x.contiguous(memory_format=torch.channels_last))
-                out.append(torch.sigmoid(logits.float()).numpy())
-        return np.concatenate(out) if out else np.zeros(0, dtype=np.float32)
+        """(B, 22, R, R) uint8 rasters → (B,) float32 scores."""
+        out = [sigmoid(self.exact(torch.from_numpy(np.ascontiguousarray(rasters[start:start + BATCH]))).numpy())
+               for start in range(0, len(rasters), BATCH)]
+        return np.concatenate(out).astype(np.float32) if out else np.zeros(0, dtype=np.float32)
 
     def score_layouts(self, layouts: list[Layout]) -> np.ndarray:
         res = self.config.resolution
@@ -110,20 +102,18 @@ class Rationality:
     """The regressors of one half for every room type, loaded when first needed: the
     environment's ``(layout, room_type) → p_real`` (half A) or the Accuracy (half B)."""
 
-    def __init__(self, half: Half, folder: Path | None = None, bfloat16: bool = False):
+    def __init__(self, half: Half, folder: Path | None = None):
         if half not in HALVES:
             raise InputError(f"half must be A or B, not {half!r}")
         self.half = half
         self.folder = folder
-        self.bfloat16 = bfloat16
         self._regressors: dict[str, RationalityRegressor] = {}
 
     def regressor(self, room_type: str) -> RationalityRegressor:
         if room_type not in ROOM_TYPES:
             raise InputError(f"unknown room type {room_type!r} (one of {', '.join(ROOM_TYPES)})")
         if room_type not in self._regressors:
-            self._regressors[room_type] = load_regressor(checkpoint_path(room_type, self.half, self.folder),
-                                                         self.bfloat16)
+            self._regressors[room_type] = load_regressor(checkpoint_path(room_type, self.half, self.folder))
         return self._regressors[room_type]
 
     def paths(self, room_types=ROOM_TYPES) -> dict[str, Path]:
@@ -133,19 +123,19 @@ class Rationality:
         return self.regressor(room_type)(layout, room_type)
 
 
-def load_regressor(path: Path, bfloat16: bool = False) -> RationalityRegressor:
+def load_regressor(path: Path) -> RationalityRegressor:
     """``RationalityRegressor.load``, once per process for a file as it is on disk: a loop
     over scenes that builds a new ``Rationality`` each time does not reload the weights."""
     path = Path(path).resolve()
     if not path.is_file():
-        return RationalityRegressor.load(path, bfloat16)  # raises the error that names the remedy
+        return RationalityRegressor.load(path)  # raises the error that names the remedy
     stat = path.stat()
-    return _load_once(str(path), stat.st_mtime_ns, stat.st_size, bfloat16)
+    return _load_once(str(path), stat.st_mtime_ns, stat.st_size)
 
 
 @lru_cache(maxsize=16)
-def _load_once(path: str, mtime_ns: int, size: int, bfloat16: bool) -> RationalityRegressor:
-    return RationalityRegressor.load(Path(path), bfloat16)
+def _load_once(path: str, mtime_ns: int, size: int) -> RationalityRegressor:
+    return RationalityRegressor.load(Path(path))
 
 
 def save_checkpoint(model: ResNet18, config: RegressorConfig, room_type: str, half: str, path: Path) -> None:

@@ -8,6 +8,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from haisor_bench import exact
+
 BLOCKS = (2, 2, 2, 2)
 
 
@@ -80,3 +82,88 @@ def _folded(conv: nn.Conv2d, bn: nn.BatchNorm2d) -> nn.Conv2d:
     bias = conv.bias if conv.bias is not None else torch.zeros_like(bn.running_mean)
     fused.bias.copy_((bias - bn.running_mean) * scale + bn.bias)
     return fused
+
+
+ACTIVATION_BITS = 16
+"""Exact inference holds every activation on the grid 2⁻¹⁶ …"""
+ACTIVATION_LIMIT = 2.0 ** 12
+"""… and clips it to this magnitude, which no trained layer here comes near, so that every
+convolution's sums stay exact for every input (``haisor_bench.exact``)."""
+STEM_PARTS = 2
+"""float32 parts of the stem's weights: the second refines the first by 6 to 10 bits."""
+
+
+class ExactResNet18:
+    """Inference of a ``fold_batchnorm``-ed ``ResNet18`` whose logits are the same bits on
+    every processor and at every thread count and batch size: inputs are bytes (the rasters),
+    weights and activations fixed-point numbers (activations on the grid 2⁻¹⁶, each layer's
+    weights on the finest grid whose sums stay exact), every convolution a sum of integers
+    (``haisor_bench.exact``): the stem, the costliest layer, as two float32 convolutions by
+    oneDNN of the bytes with two parts of its weights, the others in float64. The logits
+    differ from the float32 model's by about 10⁻⁴.
+
+    Shapes:
+        - input: (B, C, H, W) uint8 rasters (the float model's input × 255)
+        - output: (B,) float64 logits
+    """
+
+    def __init__(self, model: ResNet18):
+        if model.training or model.head.out_features != 1:
+            raise ValueError("exact inference needs a folded one-logit ResNet18 in eval mode")
+        limit = ACTIVATION_LIMIT * 2.0 ** ACTIVATION_BITS
+        stem = model.stem[0]
+        self.stem_parts = exact.float32_parts(stem.weight / 255.0, 255.0, STEM_PARTS)
+        finest = self.stem_parts[-1].bits
+        self.stem_bias = exact.to_grid(stem.bias, finest)[None, :, None, None]
+        self.stem_bits = finest
+        self.stem_geometry = (list(stem.padding), list(stem.stride), list(stem.dilation))
+        self.blocks = []
+        for block in model.blocks:
+            shortcut = None if isinstance(block.shortcut, nn.Identity) else self._conv(block.shortcut[0], limit)
+            self.blocks.append((self._conv(block.conv1, limit), self._conv(block.conv2, limit), shortcut))
+        self.head = model.head
+        self._heads: dict[int, exact.GridWeights] = {}
+
+    @staticmethod
+    def _conv(conv: nn.Conv2d, input_limit: float) -> tuple:
+        return exact.grid_weights(conv.weight, conv.bias, ACTIVATION_BITS, input_limit), conv.stride, conv.padding
+
+    @staticmethod
+    def _apply(layer: tuple, x: torch.Tensor) -> torch.Tensor:
+        """The convolution's output on the activation grid."""
+        grid, stride, padding = layer
+        return exact.regrid(F.conv2d(x, grid.weight, grid.bias, stride, padding), grid.output_bits,
+                            ACTIVATION_BITS)
+
+    def _stem(self, rasters: torch.Tensor) -> torch.Tensor:
+        if torch.backends.mkldnn.conv.fp32_precision not in ("none", "ieee"):
+            raise RuntimeError("exact inference needs oneDNN's full float32 precision, not "
+                               f"torch.backends.mkldnn.conv.fp32_precision = {torch.backends.mkldnn.conv.fp32_precision!r}")
+        # oneDNN's convolution called directly: F.conv2d may choose NNPACK's Winograd
+        # transform, whose sums are not of the exact products.
+        x = rasters.float().contiguous(memory_format=torch.channels_last)
+        sums = [torch.ops.aten.mkldnn_convolution(x, part.weight, None, *self.stem_geometry, 1)
+                for part in self.stem_parts]
+        acc = exact.join_parts(sums, self.stem_parts).contiguous() + self.stem_bias
+        return exact.regrid(acc, self.stem_bits, ACTIVATION_BITS)
+
+    def _head(self, pixels: int) -> exact.GridWeights:
+        """The linear head on the sum over ``pixels`` positions, its bias counted as often."""
+        if pixels not in self._heads:
+            limit = pixels * ACTIVATION_LIMIT * 2.0 ** ACTIVATION_BITS
+            self._heads[pixels] = exact.grid_weights(self.head.weight, self.head.bias * pixels, ACTIVATION_BITS,
+                                                     limit)
+        return self._heads[pixels]
+
+    @torch.inference_mode()
+    def __call__(self, rasters: torch.Tensor) -> torch.Tensor:
+        limit = ACTIVATION_LIMIT * 2.0 ** ACTIVATION_BITS
+        x = F.max_pool2d(self._stem(rasters).clamp_(0.0, limit), 3, 2, 1)
+        for conv1, conv2, shortcut in self.blocks:
+            y = self._apply(conv1, x).clamp_(0.0, limit)
+            skip = x if shortcut is None else self._apply(shortcut, x)
+            x = (self._apply(conv2, y) + skip).clamp_(0.0, limit)
+        pixels = x.shape[2] * x.shape[3]
+        head = self._head(pixels)
+        acc = F.linear(x.sum(dim=(2, 3)), head.weight, head.bias)[:, 0]
+        return acc * 2.0 ** -head.output_bits / pixels

@@ -123,13 +123,3 @@ def test_runs_record_the_checkpoints_they_used(tmp_path):
         for h in HALVES}
     row = json.loads((tmp_path / "run" / "results.jsonl").read_text().splitlines()[0])
     assert 0.0 <= row["accuracy"] <= 100.0
-
-
-def test_bfloat16_search_scores_stay_close_to_the_float32_metric(library):
-    from haisor_bench.generators import DesignerGenerator
-
-    designer = DesignerGenerator(library)
-    layouts = [Layout(designer.scene("livingroom", SEED, i), library.parts) for i in range(8)]
-    exact = Rationality("A").regressor("livingroom").score_layouts(layouts)
-    fast = Rationality("A", bfloat16=True).regressor("livingroom").score_layouts(layouts)
-    assert np.abs(exact - fast).max() < 0.01

@@ -16,7 +16,7 @@ from haisor_bench.agents.haisor.train import HaisorTrainer, add_agent_training_o
 from haisor_bench.agents.settings import parse_agent_args
 from haisor_bench.env import EnvConfig, RewardConfig
 from haisor_bench.errors import InputError
-from haisor_bench.metrics import Rationality, native_bfloat16
+from haisor_bench.metrics import Rationality
 from haisor_bench.metrics.rationality import checkpoint_path
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.training import TrainContext, Trainer, TrainFiles, fit_configs, register_trainer
@@ -57,7 +57,7 @@ class ContinuousTrainer(Trainer):
         demonstrator = DiscreteDemonstrator(discrete)
         env_config, reward = EnvConfig(manip="kinematic"), RewardConfig()
         ctx.data.require_same(checkpoint_path(args.room, "A", args.checkpoints), "regressor A")
-        rationality = Rationality("A", args.checkpoints, bfloat16=native_bfloat16())
+        rationality = Rationality("A", args.checkpoints)
         files = TrainFiles(out)
         result = fit_configs(lambda: SACLearner(pool, val, cfg, net_cfg, env_config, reward, demonstrator,
                                                 ctx.library, rationality, ctx.executor),

@@ -18,7 +18,7 @@ from haisor_bench.env import EnvConfig
 from haisor_bench.errors import InputError
 from haisor_bench.generators.learned import generator_checkpoint
 from haisor_bench.manifest import file_sha256
-from haisor_bench.metrics import Rationality, native_bfloat16
+from haisor_bench.metrics import Rationality
 from haisor_bench.metrics.rationality import checkpoint_path
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.training import TrainContext, Trainer, TrainFiles, fit_configs, register_trainer
@@ -102,7 +102,7 @@ class HaisorTrainer(Trainer):
         demonstrator, demonstrator_args = make_demonstrator(args)
         env_config = EnvConfig(manip="kinematic")
         ctx.data.require_same(checkpoint_path(args.room, "A", args.checkpoints), "regressor A")
-        rationality = Rationality("A", args.checkpoints, bfloat16=native_bfloat16())
+        rationality = Rationality("A", args.checkpoints)
         files = TrainFiles(out)
         result = fit_configs(lambda: DQNLearner(pool, val, cfg, net_cfg, env_config, agent_cls.reward, demonstrator,
                                                 ctx.library, rationality, ctx.executor),
