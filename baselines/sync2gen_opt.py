@@ -12,6 +12,7 @@ from torch.nn import functional as F
 
 from haisor_bench.agents.target import TargetLayoutAgent
 from haisor_bench.errors import InputError
+from haisor_bench.exact import sin_cos
 from haisor_bench.generators.learned import encode_scene
 from haisor_bench.generators.sync2gen import Sync2GenGenerator, Sync2GenTrainConfig
 from haisor_bench.raster.channels import WINDOW_HALF_EXTENT
@@ -142,7 +143,7 @@ class _LayoutTerms:
 
     def __init__(self, layout, collision_weight: float, wall_weight: float, free_space_weight: float):
         size = layout.obj_size
-        c, s = np.abs(np.cos(layout.obj_yaw)), np.abs(np.sin(layout.obj_yaw))
+        s, c = (np.abs(v) for v in sin_cos(layout.obj_yaw))
         self.half = torch.from_numpy(np.column_stack([c * size[:, 0] + s * size[:, 2],
                                                       s * size[:, 0] + c * size[:, 2]]) / 2)
         bottom, top = layout.obj_pos[:, 1], layout.obj_pos[:, 1] + size[:, 1]

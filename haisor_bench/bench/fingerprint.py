@@ -12,9 +12,9 @@ with floats as the shortest repr that reads back to the same double):
 - ``geometry``: every metric but accuracy of every scene, kinematic manipulation, both
   free-space samplings (the numba kernels, numpy's trigonometry and BLAS);
 - ``qnet``: the shipped HAISOR Q-networks' Q-values of every scene's first state;
-- ``generator``: rooms of the ATISS-style generator (its network's sampling);
-- ``episodes``: the moves and returns of short ``haisor`` and ``sa`` episodes (all of the
-  above together, through a search and an annealing chain);
+- ``generator``: rooms of the ATISS- and Sync2Gen-style generators (their networks' sampling);
+- ``episodes``: the moves and returns of short ``haisor``, ``sa`` and ``continuous`` episodes
+  (all of the above together, through a search, an annealing chain and an actor-critic);
 - ``physics`` (``physics=True``): the SAPIEN trial of every openable part of one scene.
 """
 
@@ -33,9 +33,11 @@ from haisor_bench.assets import AssetLibrary
 from haisor_bench.scene import Scene, load_scene
 
 PARTS = ("rasters", "regressors", "geometry", "qnet", "generator", "episodes")
-EPISODE_AGENTS = {"haisor": {"iterations": 4, "rollout": 4}, "sa": {"iterations": 300, "cooling_every": 30}}
+EPISODE_AGENTS = {"haisor": {"iterations": 4, "rollout": 4}, "sa": {"iterations": 300, "cooling_every": 30},
+                  "continuous": {}}
 EPISODE_STEPS = 12
-GENERATOR_ROOMS = 3
+GENERATORS = ("atiss", "sync2gen")
+GENERATOR_ROOMS = 2
 
 
 def digest(value: Any) -> str:
@@ -136,9 +138,8 @@ def _generator(x: FingerprintInputs):
     from haisor_bench.generators import make_source
     from haisor_bench.scene import scene_to_dict
 
-    source = make_source("atiss", x.library)
-    return [scene_to_dict(source.scene(room, 0, i)) for room in ("bedroom", "livingroom")
-            for i in range(GENERATOR_ROOMS)]
+    return [scene_to_dict(make_source(name, x.library).scene(room, 0, i)) for name in GENERATORS
+            for room in ("bedroom", "livingroom") for i in range(GENERATOR_ROOMS)]
 
 
 def _episodes(x: FingerprintInputs):

@@ -23,7 +23,9 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from haisor_bench import exact
 from haisor_bench.assets import AssetLibrary
+from haisor_bench.exact import FLOAT_OPS, ExactOps, FloatOps
 from haisor_bench.generators.learned import (
     ATTRIBUTES, FLOOR_RES, FloorEncoder, FloorEncoding, FourierFeatures, LearnedGenerator,
     LearnedGeneratorTrainer, MixtureOfLogistics, RoomArrays, register_learned, save_generator, small_variant,
@@ -81,29 +83,31 @@ class AtissNetwork(nn.Module):
         self.heads = nn.ModuleList(_mlp(d + e + k * f, m) for k in range(ATTRIBUTES))
 
     def context(self, floor: tuple[torch.Tensor, ...], categories: torch.Tensor, boxes: torch.Tensor,
-                mask: torch.Tensor) -> torch.Tensor:
+                mask: torch.Tensor, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         """The query's output (B, d) for rooms on ``floor`` (``FloorEncoder.inputs``) with
         objects ``categories`` (B, n), ``boxes`` (B, n, 6), ``mask`` (B, n) true where an
-        object is present."""
+        object is present; ``ops`` ``ExactOps`` for an output that is the same bits on every
+        processor."""
         b, n = categories.shape
-        tokens = [self.floor(*floor).unsqueeze(1)]
+        floor_token = self.floor(*floor, ops=ops).unsqueeze(1)
+        tokens = [floor_token]
         if n:
-            features = torch.cat([self.category(categories),
-                                  self.fourier(boxes).flatten(2)], dim=-1)
-            tokens.append(self.object(features))
-        tokens.append(self.query.expand(b, 1, -1))
+            features = torch.cat([ops.embedding(self.category, categories),
+                                  self.fourier(boxes.to(floor_token.dtype), ops).flatten(2)], dim=-1)
+            tokens.append(ops.linear(self.object, features))
+        tokens.append(self.query.to(floor_token.dtype).expand(b, 1, -1))
         keep = torch.cat([torch.ones(b, 1, dtype=torch.bool), mask, torch.ones(b, 1, dtype=torch.bool)], dim=1)
-        out = self.encoder(torch.cat(tokens, dim=1), src_key_padding_mask=~keep)
-        return self.norm(out[:, -1])
+        out = ops.transformer_encoder(self.encoder, torch.cat(tokens, dim=1), ~keep)
+        return ops.layer_norm(self.norm, out[:, -1])
 
     def attribute_params(self, k: int, context: torch.Tensor, category: torch.Tensor,
-                         previous: torch.Tensor) -> torch.Tensor:
+                         previous: torch.Tensor, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         """Mixture parameters (B, 3K) of attribute ``k`` given the query's output, the
         category and the attributes before it, ``previous`` (B, ≥ k)."""
-        inputs = [context, self.category(category)]
+        inputs = [context, ops.embedding(self.category, category)]
         if k:
-            inputs.append(self.fourier(previous[:, :k]).flatten(1))
-        return self.heads[k](torch.cat(inputs, dim=-1))
+            inputs.append(self.fourier(previous[:, :k].to(context.dtype), ops).flatten(1))
+        return ops.sequential(self.heads[k], torch.cat(inputs, dim=-1))
 
     def loss(self, floor, categories, boxes, mask, next_category, next_box) -> dict[str, torch.Tensor]:
         """Mean negative log-likelihood of the next object (category, and its attributes
@@ -142,29 +146,31 @@ class AtissGenerator(LearnedGenerator):
         return AtissNetwork(AtissConfig(**data["config"]))
 
     def sample(self, net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.random.Generator):
-        return sample_room(net, room_type, floor, rng, self.temperature)
+        return sample_room(net, room_type, floor, rng, self.temperature, self.ops)
 
 
 @torch.inference_mode()
 def sample_room(net: AtissNetwork, room_type: str, floor: np.ndarray, rng: np.random.Generator,
-                temperature: float = 1.0) -> tuple[list[int], np.ndarray]:
-    """Objects (category indices, (n, 6) normalised boxes) for a floor, drawn with ``rng``."""
+                temperature: float = 1.0, ops: FloatOps | None = None) -> tuple[list[int], np.ndarray]:
+    """Objects (category indices, (n, 6) normalised boxes) for a floor, drawn with ``rng``;
+    the network runs with ``ops`` (default: a new ``ExactOps``, the same rooms everywhere)."""
+    ops = ops or ExactOps()
     floor_inputs = net.floor.inputs([floor], room_type)
     categories: list[int] = []
     boxes = np.zeros((0, ATTRIBUTES), dtype=np.float32)
     for _ in range(net.cfg.max_objects):
         cats = torch.tensor([categories], dtype=torch.long).reshape(1, -1)
         context = net.context(floor_inputs, cats, torch.from_numpy(boxes)[None],
-                              torch.ones(1, len(categories), dtype=torch.bool))
-        logits = net.head_category(context)[0].double().numpy() / temperature
-        p = np.exp(logits - logits.max())
-        category = int(rng.choice(N_CATEGORIES + 1, p=p / p.sum()))
+                              torch.ones(1, len(categories), dtype=torch.bool), ops)
+        logits = ops.linear(net.head_category, context)[0].double().numpy() / temperature
+        p = exact.normalized(exact.exp(logits - logits.max()))
+        category = int(rng.choice(N_CATEGORIES + 1, p=p))
         if category == END:
             break
         row = np.zeros((1, ATTRIBUTES), dtype=np.float32)
         c = torch.tensor([category])
         for k in range(ATTRIBUTES):  # x, z, w, h, d, yaw: each given those drawn before it
-            params = net.attribute_params(k, context, c, torch.from_numpy(row))
+            params = net.attribute_params(k, context, c, torch.from_numpy(row), ops)
             row[0, k] = net.mol.sample(params, rng, temperature)[0]
         categories.append(category)
         boxes = np.concatenate([boxes, row])

@@ -34,6 +34,7 @@ import numpy as np
 
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
+from haisor_bench.exact import arctan2_scalar, sin_cos_scalar
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.openings import OpeningsConfig, sample_openings, usable
 from haisor_bench.generators.sizes import sample_size
@@ -95,7 +96,7 @@ class Wall:
 
 def facing_yaw(direction: np.ndarray) -> float:
     """Yaw that turns an object's front (+z) toward the (x, z) ``direction``."""
-    return math.atan2(direction[0], direction[1])
+    return arctan2_scalar(direction[0], direction[1])
 
 
 def footprint(center: np.ndarray, w: float, d: float, yaw: float) -> Rect:
@@ -582,7 +583,7 @@ class _Room:
                 continue
             table = self.make("dining_table", center, yaw, size)
             self.add(table, table_rect, [zone], group)
-            c, s = math.cos(yaw), math.sin(yaw)
+            s, c = sin_cos_scalar(yaw)
             along, across = np.array([c, -s]), np.array([s, c])  # table's local x and z
             seats = []
             for k in range(per_side):

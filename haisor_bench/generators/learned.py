@@ -11,6 +11,7 @@ channels), sizes over ``SIZE_MAX``, yaw over π. The floor is the raster's floor
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
@@ -22,8 +23,10 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from haisor_bench import exact
 from haisor_bench.assets import AssetLibrary, Retriever
 from haisor_bench.errors import InputError
+from haisor_bench.exact import FLOAT_OPS, ExactOps, FloatOps
 from haisor_bench.generators.base import GENERATORS, scene_rng
 from haisor_bench.generators.designer import DesignerConfig, sample_floor
 from haisor_bench.generators.openings import sample_openings
@@ -31,7 +34,7 @@ from haisor_bench.generators.stats import category_frequencies, compare, kl_dive
 from haisor_bench.manifest import checkpoints_dir, read_checkpoint, read_manifest, write_checkpoint
 from haisor_bench.metrics import Rationality
 from haisor_bench.metrics.rationality import checkpoint_path
-from haisor_bench.metrics.resnet import ResNet18
+from haisor_bench.metrics.resnet import ExactResNet18, ResNet18, fold_batchnorm
 from haisor_bench.raster.channels import FLOOR, WINDOW_HALF_EXTENT, rasterize_polygons
 from haisor_bench.scene import ROOM_TYPES
 from haisor_bench.scene.categories import CATEGORIES, CATEGORY_INDEX
@@ -168,15 +171,18 @@ class MixtureOfLogistics:
         return torch.logsumexp(log_probs + F.log_softmax(logits, dim=-1), dim=-1)
 
     def sample(self, params: torch.Tensor, rng: np.random.Generator, temperature: float = 1.0) -> np.ndarray:
-        """One sample per row of ``params`` (B, 3K), drawn with ``rng``."""
-        logits, means, log_scales = (t.double().numpy() for t in self.split(params))
-        weights = np.exp((logits - logits.max(-1, keepdims=True)) / temperature)
-        weights /= weights.sum(-1, keepdims=True)
+        """One sample per row of ``params`` (B, 3K), drawn with ``rng``, by arithmetic that is
+        the same bits on every processor (``haisor_bench.exact``)."""
+        logits, means, log_scales = params.double().split(self.k, dim=-1)
+        logits, log_scales = logits.numpy(), log_scales.clamp(min=self.log_scale_min).numpy()
+        means = exact.tanh(means.numpy())
+        weights = exact.normalized(exact.exp((logits - logits.max(-1, keepdims=True)) / temperature))
+        scales = exact.exp(log_scales)
         out = np.empty(len(weights))
         for b in range(len(weights)):
             k = rng.choice(self.k, p=weights[b])
             u = rng.uniform(1e-5, 1 - 1e-5)
-            out[b] = means[b, k] + math.exp(log_scales[b, k]) * (math.log(u) - math.log(1 - u))
+            out[b] = means[b, k] + scales[b, k] * (exact.log_scalar(u) - exact.log_scalar(1 - u))
         return np.clip(out, -1.0, 1.0)
 
 
@@ -185,12 +191,15 @@ class FourierFeatures(nn.Module):
 
     def __init__(self, n: int = 32):
         super().__init__()
-        self.register_buffer("freqs", 2.0 ** torch.linspace(0, 7, n) * math.pi / 2, persistent=False)
+        # 2^(7k/(n−1)) · π/2 by exact.exp: torch's pow follows the processor's vector kernels.
+        exponents = np.arange(n) * (7.0 / (n - 1))
+        freqs = exact.exp(exponents * math.log(2.0)) * (math.pi / 2)
+        self.register_buffer("freqs", torch.from_numpy(freqs.astype(np.float32)), persistent=False)
         self.dim = 2 * n
 
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        angles = x.unsqueeze(-1) * self.freqs
-        return torch.cat([angles.sin(), angles.cos()], dim=-1)
+    def forward(self, x: torch.Tensor, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
+        angles = x.unsqueeze(-1) * self.freqs.to(x.dtype)
+        return torch.cat(ops.sin_cos(angles), dim=-1)
 
 
 def floor_walls(floor: np.ndarray, room_type: str) -> np.ndarray:
@@ -237,6 +246,14 @@ class FloorEncoder(nn.Module):
             raise ValueError(f"unknown floor encoder {kind!r} ({', '.join(FLOOR_ENCODERS)})")
         self.kind, self.resolution = kind, resolution
 
+    def _exact_net(self, image: torch.Tensor) -> torch.Tensor:
+        """The ResNet-18 encoder's features by ``ExactResNet18`` (of a folded copy, made once
+        per version of the weights), on the floor mask as bytes."""
+        version = tuple(p._version for p in self.net.parameters())
+        if getattr(self, "_exact", (None,))[0] != version:
+            self._exact = version, ExactResNet18(fold_batchnorm(copy.deepcopy(self.net).eval()))
+        return self._exact[1](torch.round(image.unsqueeze(1).double() * 255.0))
+
     def inputs(self, floors: list[np.ndarray], room_type: str) -> tuple[torch.Tensor, ...]:
         """What ``forward`` takes for a batch of floor polygons: the images (B, R, R), or
         the walls (B, V, 4) padded to the most walls with their mask (B, V)."""
@@ -249,15 +266,17 @@ class FloorEncoder(nn.Module):
             padded[i, :len(w)], mask[i, :len(w)] = w, True
         return torch.from_numpy(padded), torch.from_numpy(mask)
 
-    def forward(self, *inputs: torch.Tensor) -> torch.Tensor:
+    def forward(self, *inputs: torch.Tensor, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         if self.kind == "walls":
             walls, mask = inputs
-            points = self.point(self.fourier(walls).flatten(2))
-            return self.head(points.masked_fill(~mask.unsqueeze(-1), float("-inf")).amax(dim=1))
+            points = ops.sequential(self.point, self.fourier(walls, ops).flatten(2))
+            return ops.linear(self.head, points.masked_fill(~mask.unsqueeze(-1), float("-inf")).amax(dim=1))
         (image,) = inputs
         if self.kind == "resnet18":
+            if isinstance(ops, ExactOps):
+                return self._exact_net(image)
             return self.net(image.unsqueeze(1))
-        return self.head(self.conv(image.unsqueeze(1)).flatten(1))
+        return ops.linear(self.head, ops.sequential(self.conv, image.unsqueeze(1)).flatten(1))
 
 
 # -- checkpoints -----------------------------------------------------------------------
@@ -283,7 +302,8 @@ class LearnedGenerator:
     the floor plan of room ``i`` (modulo their number) of a split of them, the test split
     unless told otherwise, with that room's doors and windows: as ATISS conditions on the
     test set's floor plans. A checkpoint without a manifest entry counts as trained on
-    designer rooms.
+    designer rooms. Sampling runs the network with ``haisor_bench.exact.ExactOps``: a seed's
+    rooms are the same on every processor.
 
     Args:
         library: the asset library that furnishes the boxes (default: bundled).
@@ -309,6 +329,9 @@ class LearnedGenerator:
         self.split = split
         self._networks: dict[str, nn.Module] = {}
         self._plans: dict[str, tuple | None] = {}
+        self.ops = ExactOps()
+        """How the networks sample: with outputs that are the same bits on every processor, so
+        that a seed gives the same rooms everywhere."""
 
     def checkpoint(self, room_type: str) -> Path:
         given = self.checkpoints

@@ -29,7 +29,9 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from haisor_bench import exact
 from haisor_bench.errors import InputError
+from haisor_bench.exact import FLOAT_OPS, ExactOps, FloatOps
 from haisor_bench.generators.learned import (
     FloorEncoder, FloorEncoding, LearnedGenerator, LearnedGeneratorTrainer, RoomArrays, register_learned,
     save_generator, small_variant, transformed,
@@ -67,14 +69,15 @@ class SlotLayout:
             rows = rows[np.lexsort((rows[:, 1], rows[:, 0]))][:k]
             for j, row in enumerate(rows):
                 yaw = math.pi * float(row[5])
-                out[self.start[c] + j] = [1.0, *row[:5], math.cos(yaw), math.sin(yaw)]
+                sin, cos = exact.sin_cos_scalar(yaw)
+                out[self.start[c] + j] = [1.0, *row[:5], cos, sin]
         return out
 
     def devectorize(self, slots: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(categories, (n, 6) boxes) of the slots that exist (existence > 0.5)."""
         present = slots[:, 0] > 0.5
         rows = slots[present]
-        yaw = np.arctan2(rows[:, 7], rows[:, 6]) / math.pi
+        yaw = exact.arctan2(rows[:, 7], rows[:, 6]) / math.pi
         boxes = np.column_stack([np.clip(rows[:, 1:6], -1, 1), yaw]).astype(np.float32)
         return self.categories[present], boxes
 
@@ -144,23 +147,28 @@ class Sync2GenVAE(nn.Module):
         the likeliest sector and its residual)."""
         return self.decode_with_uncertainty(z, floor)[0]
 
-    def decode_with_uncertainty(self, z: torch.Tensor,
-                                floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor | None]:
+    def decode_with_uncertainty(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...],
+                                ops: FloatOps = FLOAT_OPS) -> tuple[torch.Tensor, torch.Tensor | None]:
         """``decode``'s (B, n_slots, 8) and the regressed values' log standard deviations
-        (``heads``' ``log_sigma``), or None without ``uncertainty``."""
-        heads = self.heads(z, floor)
+        (``heads``' ``log_sigma``), or None without ``uncertainty``; ``ops`` ``ExactOps`` for
+        outputs that are the same bits on every processor."""
+        heads = self.heads(z, floor, ops)
         out = heads["values"]
         if self.cfg.yaw_classes:
             yaw = sector_yaw(heads["yaw_logits"].argmax(-1), heads["yaw_residual"], self.cfg.yaw_classes)
-            out = torch.cat([out, torch.cos(yaw)[..., None], torch.sin(yaw)[..., None]], dim=-1)
+            sin, cos = ops.sin_cos(yaw)
+            out = torch.cat([out, cos[..., None], sin[..., None]], dim=-1)
         return out, heads.get("log_sigma")
 
-    def heads(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> dict[str, torch.Tensor]:
+    def heads(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...],
+              ops: FloatOps = FLOAT_OPS) -> dict[str, torch.Tensor]:
         """The decoder's outputs by name: ``values`` (B, n_slots, 6 or 8), with ``yaw_classes``
         ``yaw_logits`` (B, n_slots, K) and ``yaw_residual`` (B, n_slots), with ``uncertainty``
         ``log_sigma`` of x, z, w, h, d and cos, sin (B, n_slots, 7) or, with ``yaw_classes``,
         the residual (B, n_slots, 6)."""
-        out = self.decoder(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), self.layout.n_slots, self.outputs)
+        floor_features = self.floor(*floor, ops=ops)
+        out = ops.sequential(self.decoder, torch.cat([z.to(floor_features.dtype), floor_features], dim=-1))
+        out = out.view(len(z), self.layout.n_slots, self.outputs)
         k, at = self.cfg.yaw_classes, self.values
         heads = {"values": out[..., :at]}
         if k:
@@ -170,10 +178,13 @@ class Sync2GenVAE(nn.Module):
             heads["log_sigma"] = out[..., at:].clamp(min=LOG_SIGMA_MIN)
         return heads
 
-    def decode_relative(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...]) -> tuple[torch.Tensor, torch.Tensor]:
+    def decode_relative(self, z: torch.Tensor, floor: tuple[torch.Tensor, ...],
+                        ops: FloatOps = FLOAT_OPS) -> tuple[torch.Tensor, torch.Tensor]:
         """(B, pairs, 2) the x and z of slot ``second`` minus those of slot ``first`` for every
         pair ``first < second``, and their log standard deviations (needs ``relative``)."""
-        out = self.relative(torch.cat([z, self.floor(*floor)], dim=-1)).view(len(z), len(self.first), 4)
+        floor_features = self.floor(*floor, ops=ops)
+        out = ops.sequential(self.relative, torch.cat([z.to(floor_features.dtype), floor_features], dim=-1))
+        out = out.view(len(z), len(self.first), 4)
         return out[..., :2], out[..., 2:].clamp(min=LOG_SIGMA_MIN)
 
     def loss(self, slots: torch.Tensor, floor: tuple[torch.Tensor, ...],
@@ -256,7 +267,7 @@ def synchronise(absolute: np.ndarray, absolute_sigma: np.ndarray, offset: np.nda
         rhs = w_abs[:, axis] * absolute[:, axis]
         np.add.at(rhs, first, -w * offset[:, axis])
         np.add.at(rhs, second, w * offset[:, axis])
-        out[:, axis] = np.linalg.solve(system, rhs) if n else rhs
+        out[:, axis] = exact.solve(system, rhs) if n else rhs
     return out
 
 
@@ -271,26 +282,29 @@ class Sync2GenGenerator(LearnedGenerator):
         return Sync2GenVAE(SlotLayout(data["slot_counts"]), Sync2GenConfig(**data["config"]))
 
     def sample(self, net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator):
-        return sample_layout(net, room_type, floor, rng)
+        return sample_layout(net, room_type, floor, rng, self.ops)
 
 
 @torch.inference_mode()
-def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator):
-    """(categories, boxes) decoded from a latent drawn from the prior with ``rng``."""
+def sample_layout(net: Sync2GenVAE, room_type: str, floor: np.ndarray, rng: np.random.Generator,
+                  ops: FloatOps | None = None):
+    """(categories, boxes) decoded from a latent drawn from the prior with ``rng``; the
+    network runs with ``ops`` (default: a new ``ExactOps``, the same rooms everywhere)."""
+    ops = ops or ExactOps()
     z = torch.from_numpy(rng.standard_normal((1, net.cfg.latent)).astype(np.float32))
     floor_inputs = net.floor.inputs([floor], room_type)
-    out, log_sigma = net.decode_with_uncertainty(z, floor_inputs)
-    out = out[0].numpy().copy()
-    out[:, 0] = 1.0 / (1.0 + np.exp(-out[:, 0]))
+    out, log_sigma = net.decode_with_uncertainty(z, floor_inputs, ops)
+    out = out[0].double().numpy().copy()
+    out[:, 0] = exact.sigmoid(out[:, 0])
     if net.cfg.relative:
         present = np.flatnonzero(out[:, 0] > 0.5)
-        offset, offset_log_sigma = (t[0].numpy() for t in net.decode_relative(z, floor_inputs))
+        offset, offset_log_sigma = (t[0].double().numpy() for t in net.decode_relative(z, floor_inputs, ops))
         first, second = net.first.numpy(), net.second.numpy()
         among = np.isin(first, present) & np.isin(second, present)
         index = np.full(net.layout.n_slots, -1)
         index[present] = np.arange(len(present))
-        out[present, 1:3] = synchronise(out[present, 1:3], np.exp(log_sigma[0, present, :2].numpy()),
-                                        offset[among], np.exp(offset_log_sigma[among]),
+        out[present, 1:3] = synchronise(out[present, 1:3], exact.exp(log_sigma[0, present, :2].double().numpy()),
+                                        offset[among], exact.exp(offset_log_sigma[among]),
                                         index[first[among]], index[second[among]])
     return net.layout.devectorize(out)
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from haisor_bench.exact import cos, sin, sin_cos
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.walls import wall_distances
 from haisor_bench.scene.categories import CATEGORIES
@@ -94,7 +95,7 @@ class GraphBuilder:
         has_movable = np.zeros(self.n_objects)
         np.maximum.at(has_movable, layout.part_owner, layout.part_movable.astype(float))
         self.obj_rest = np.column_stack([
-            size, np.column_stack([np.cos(yaw / 2), np.zeros_like(yaw), np.sin(yaw / 2), np.zeros_like(yaw)]),
+            size, np.column_stack([cos(yaw / 2), np.zeros_like(yaw), sin(yaw / 2), np.zeros_like(yaw)]),
             has_movable, np.eye(n_cat)[layout.obj_category] if self.n_objects else np.zeros((0, n_cat)),
         ])
 
@@ -160,6 +161,6 @@ def _proximity_edges(p, reach, owner, linked):
 
 def _compose_yaw(yaw: float, q: np.ndarray) -> np.ndarray:
     """Quaternion of a rotation about +y by ``yaw`` applied after ``q`` (w, x, y, z)."""
-    w1, y1 = np.cos(yaw / 2), np.sin(yaw / 2)
+    y1, w1 = sin_cos(yaw / 2)
     w2, x2, y2, z2 = q
     return np.array([w1 * w2 - y1 * y2, w1 * x2 + y1 * z2, w1 * y2 + y1 * w2, w1 * z2 - y1 * x2])

@@ -45,6 +45,8 @@ from functools import lru_cache, wraps
 import numpy as np
 from numba import njit
 
+from haisor_bench import exact
+from haisor_bench.exact import sin_cos_scalar
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE, WALL_TOLERANCE
 from haisor_bench.geometry.body import ADULT, Body
 from haisor_bench.geometry.kernels import (
@@ -158,7 +160,7 @@ def standing_pose(handle: np.ndarray, normal: np.ndarray) -> tuple[np.ndarray, f
     face (object or world frame alike)."""
     f = facing_direction(normal)
     root = np.array([handle[0], handle[2]]) - STAND_DISTANCE * f
-    return root, float(np.arctan2(f[1], f[0]))
+    return root, float(exact.arctan2(f[1], f[0]))
 
 
 def grasp_stances(handle: np.ndarray, normal: np.ndarray) -> list[tuple[np.ndarray, float]]:
@@ -169,7 +171,7 @@ def grasp_stances(handle: np.ndarray, normal: np.ndarray) -> list[tuple[np.ndarr
     right = np.array([-f[1], f[0]])  # the right hand of a person facing f
     along = np.array([f[1], -f[0]])  # facing this way, the right side is toward the face
     handle_xz = np.array([handle[0], handle[2]])
-    square = float(np.arctan2(f[1], f[0]))
+    square = float(exact.arctan2(f[1], f[0]))
     turned = square - math.pi / 2
     # A low handle is taken crouching close to it, one at shoulder height with the forearm
     # level, from farther away.
@@ -205,7 +207,7 @@ def body_plan(part: Part, obj_rot: np.ndarray, obj_pos: np.ndarray, root: np.nda
     rot_w, t_w = part_motion_world(j, q, obj_rot, obj_pos)
     moved = rot_w @ np.array([root[0], 0.0, root[1]]) + t_w
     # A turn θ about +y turns directions in the (x, z) plane by −θ (x → −z).
-    turn = -math.atan2(rot_w[0, 2], rot_w[0, 0])
+    turn = -float(exact.arctan2(rot_w[0, 2], rot_w[0, 0]))
     return moved[[0, 2]], facing + turn
 
 
@@ -317,7 +319,7 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int, body: Body = AD
         t = delta[:, None] * d
     else:  # Rodrigues' rotation about the hinge's axis through its origin
         cross = np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
-        c, sn = np.cos(delta)[:, None, None], np.sin(delta)[:, None, None]
+        sn, c = (v[:, None, None] for v in exact.sin_cos(delta))
         rot = c * np.eye(3) + sn * cross + (1 - c) * np.outer(d, d)
         o = np.asarray(j.origin, float)
         t = o - rot @ o
@@ -331,7 +333,7 @@ def _part_path(layout: Layout, k: int, part: Part, samples: int, body: Body = AD
     rotations = obj_rot @ rot @ obj_rot.T
     shifts = t @ obj_rot.T
     # A turn θ about +y turns directions in the (x, z) plane by −θ (x → −z).
-    turns = -np.arctan2(rotations[:, 0, 2], rotations[:, 0, 0])
+    turns = -exact.arctan2(rotations[:, 0, 2], rotations[:, 0, 0])
     carries = not (j.type == "hinge" and abs(j.direction[1]) < 0.7)
     # Every root the person takes (standing, grasping, carried along rigidly with the
     # handle, pushed off it) lies within STANCE_RADIUS + SLIDE of a handle sample; the
@@ -441,7 +443,7 @@ def _lexsorted(points):
 def _footprint_hits(x, z, axis_angle, a, b, part_poly, part_y, exclude, floor, max_bottom):
     """The ellipse (semi-axis ``a`` along ``axis_angle``) leaves the floor or overlaps a
     part lower than ``max_bottom`` other than ``exclude``."""
-    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    s, c = sin_cos_scalar(axis_angle)
     if not ellipse_inside_polygon(x, z, a, b, c, s, floor, floor.shape[0]):
         return True
     for p in range(part_poly.shape[0]):
@@ -457,13 +459,14 @@ def _pushed_clear(x, z, axis_angle, from_x, from_z, a, b, part_poly, part_y, exc
     ``slide`` of it, on rings ``step`` apart, clear of the furniture and of the moving part
     where it is now (``moving_poly``); of a ring's clear roots, the one nearest where the
     person is (``from_x``, ``from_z``), so that they pass a pole on the side they came from."""
-    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    s, c = sin_cos_scalar(axis_angle)
     for ring in range(1, int(round(slide / step)) + 1):
         r = ring * step
         best, best_x, best_z = -1.0, x, z
         for d in range(directions):
             phi = 2.0 * np.pi * d / directions
-            cx, cz = x + r * np.cos(phi), z + r * np.sin(phi)
+            sin_phi, cos_phi = sin_cos_scalar(phi)
+            cx, cz = x + r * cos_phi, z + r * sin_phi
             if not _footprint_hits(cx, cz, axis_angle, a, b, part_poly, part_y, exclude, floor, max_bottom) \
                     and not ellipse_hits_convex(cx, cz, a, b, c, s, moving_poly, moving_nv):
                 dist = (cx - from_x) ** 2 + (cz - from_z) ** 2
@@ -479,7 +482,7 @@ def _only_thin_in_the_way(x, z, axis_angle, a, b, part_poly, part_y, exclude, fl
     """The ellipse is inside the floor and every part it overlaps (lower than ``max_bottom``,
     other than ``exclude``) is at most ``thin`` across both ways: a pole or a lamp's stand,
     which a person steps round."""
-    c, s = np.cos(axis_angle), np.sin(axis_angle)
+    s, c = sin_cos_scalar(axis_angle)
     if not ellipse_inside_polygon(x, z, a, b, c, s, floor, floor.shape[0]):
         return False
     for p in range(part_poly.shape[0]):
@@ -545,7 +548,8 @@ def _first_blocked(polys, n_vertices, heights, plan, handles, reach, hand_turn, 
         dx, dz = handles[s, 0] - bx, handles[s, 1] - bz
         if dx * dx + dz * dz > reach * reach or abs(plan[s, 2] - angle) > hand_turn:
             return s
-        if off_plan and ellipse_hits_convex(bx, bz, a, b, np.cos(angle), np.sin(angle), poly, nv):
+        sin_angle, cos_angle = sin_cos_scalar(angle)
+        if off_plan and ellipse_hits_convex(bx, bz, a, b, cos_angle, sin_angle, poly, nv):
             return s
         outside = abs(polygon_area(poly, nv)) - clip_area(floor, nf, poly, nv)
         if outside - closed_out > wall_tol:

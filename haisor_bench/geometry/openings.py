@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 from scipy import ndimage
 
+from haisor_bench.exact import sin_cos
 from haisor_bench.geometry.collision import VOLUME_TOLERANCE
 from haisor_bench.geometry.body import ADULT
 from haisor_bench.geometry.freespace import EIGHT_CONNECTED, Grid
@@ -68,7 +69,8 @@ def swing_sector(opening: Opening, room: Room) -> np.ndarray | None:
     hinge, free = (start, end) if opening.hinge == "start" else (end, start)
     closed = (free - hinge) / opening.width
     angles = np.linspace(0.0, math.pi / 2, SWING_ARC_POINTS)
-    arc = hinge + opening.width * (np.cos(angles)[:, None] * closed + np.sin(angles)[:, None] * inward)
+    sin, cos = sin_cos(angles)
+    arc = hinge + opening.width * (cos[:, None] * closed + sin[:, None] * inward)
     sector = np.vstack([hinge, arc])
     return sector if signed_area(sector) > 0 else sector[::-1].copy()
 

@@ -104,12 +104,12 @@ class ExactResNet18:
 
     Shapes:
         - input: (B, C, H, W) uint8 rasters (the float model's input × 255)
-        - output: (B,) float64 logits
+        - output: (B,) float64 logits, or (B, outputs) features
     """
 
     def __init__(self, model: ResNet18):
-        if model.training or model.head.out_features != 1:
-            raise ValueError("exact inference needs a folded one-logit ResNet18 in eval mode")
+        if model.training:
+            raise ValueError("exact inference needs a folded ResNet18 in eval mode")
         limit = ACTIVATION_LIMIT * 2.0 ** ACTIVATION_BITS
         stem = model.stem[0]
         self.stem_parts = exact.float32_parts(stem.weight / 255.0, 255.0, STEM_PARTS)
@@ -165,5 +165,5 @@ class ExactResNet18:
             x = (self._apply(conv2, y) + skip).clamp_(0.0, limit)
         pixels = x.shape[2] * x.shape[3]
         head = self._head(pixels)
-        acc = F.linear(x.sum(dim=(2, 3)), head.weight, head.bias)[:, 0]
-        return acc * 2.0 ** -head.output_bits / pixels
+        out = F.linear(x.sum(dim=(2, 3)), head.weight, head.bias) * 2.0 ** -head.output_bits / pixels
+        return out[:, 0] if out.shape[1] == 1 else out

@@ -9,6 +9,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from haisor_bench.exact import sin_cos
 from haisor_bench.scene.model import Scene
 
 D_MAX = {"bedroom": 0.35, "livingroom": 1.00}  # metres (§7.3)
@@ -21,7 +22,8 @@ def perturbation_shifts(n_objects: int, room_type: str, rng: np.random.Generator
         d_rand = float(rng.uniform(0.0, 1.0))
     angles = rng.uniform(0.0, 2 * np.pi, size=n_objects)
     distance = d_rand * D_MAX[room_type]
-    return distance * np.column_stack([np.cos(angles), np.sin(angles)]), d_rand
+    sin, cos = sin_cos(angles)
+    return distance * np.column_stack([cos, sin]), d_rand
 
 
 def perturb(scene: Scene, rng: np.random.Generator, d_rand: float | None = None) -> tuple[Scene, float]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import sapien
 
+from haisor_bench import exact
 from haisor_bench.spatial import matrix_to_quat
 
 Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -18,14 +19,14 @@ Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 def to_sapien(rotation: np.ndarray | None = None, translation=(0.0, 0.0, 0.0)) -> sapien.Pose:
     """A pose of ours (rotation matrix, translation) as a SAPIEN pose."""
     rot = np.eye(3) if rotation is None else np.asarray(rotation, float)
-    p = Y_UP_TO_Z_UP @ np.asarray(translation, float)
-    q = matrix_to_quat(Y_UP_TO_Z_UP @ rot @ Y_UP_TO_Z_UP.T)
+    p = exact.matmul(Y_UP_TO_Z_UP, np.asarray(translation, float))
+    q = matrix_to_quat(exact.matmul(exact.matmul(Y_UP_TO_Z_UP, rot), Y_UP_TO_Z_UP.T))
     return sapien.Pose(p.astype(np.float32), q.astype(np.float32))
 
 
 def points_to_sapien(points: np.ndarray) -> np.ndarray:
-    return np.asarray(points, float) @ Y_UP_TO_Z_UP.T
+    return exact.matmul(np.asarray(points, float), Y_UP_TO_Z_UP.T)
 
 
 def points_from_sapien(points: np.ndarray) -> np.ndarray:
-    return np.asarray(points, float) @ Y_UP_TO_Z_UP
+    return exact.matmul(np.asarray(points, float), Y_UP_TO_Z_UP)

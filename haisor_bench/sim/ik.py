@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from haisor_bench.exact import arctan2_scalar, sin_cos_scalar
 from haisor_bench.spatial import quat_to_matrix
 
 DAMPING = 1e-3  # λ² of (J Jᵀ + λ² I)
@@ -96,6 +97,42 @@ def _mv(a: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
+def _dot(a: np.ndarray, b: np.ndarray) -> float:
+    """a · b in one order: numba's np.dot calls BLAS, whose kernels follow the processor."""
+    out = 0.0
+    for i in range(a.shape[0]):
+        out += a[i] * b[i]
+    return out
+
+
+@njit(cache=True)
+def _solve_small(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with a x = b for a small square ``a`` by Gaussian elimination with partial pivoting
+    (the same bits on every processor, where LAPACK's kernels differ)."""
+    a, x = a.copy(), b.copy()
+    n = a.shape[0]
+    for col in range(n):
+        pivot = col
+        for row in range(col + 1, n):
+            if abs(a[row, col]) > abs(a[pivot, col]):
+                pivot = row
+        for j in range(n):
+            a[col, j], a[pivot, j] = a[pivot, j], a[col, j]
+        x[col], x[pivot] = x[pivot], x[col]
+        for row in range(col + 1, n):
+            factor = a[row, col] / a[col, col]
+            for j in range(col, n):
+                a[row, j] -= factor * a[col, j]
+            x[row] -= factor * x[col]
+    for row in range(n - 1, -1, -1):
+        total = x[row]
+        for j in range(row + 1, n):
+            total -= a[row, j] * x[j]
+        x[row] = total / a[row, row]
+    return x
+
+
+@njit(cache=True)
 def _kinematics(q, in_parent, child_inverse, kind, coordinate):
     """The chain's last link's pose (4 × 4, root frame) and local Jacobian (6 × len(q))."""
     pose = np.eye(4)
@@ -112,7 +149,7 @@ def _kinematics(q, in_parent, child_inverse, kind, coordinate):
             if kind[j] == SLIDE:
                 motion[0, 3] = x
             else:
-                c, s = np.cos(x), np.sin(x)
+                s, c = sin_cos_scalar(x)
                 motion[1, 1], motion[1, 2], motion[2, 1], motion[2, 2] = c, -s, s, c
             pose = _mm(pose, motion)
         pose = _mm(pose, child_inverse[j])
@@ -143,14 +180,20 @@ def _solve(q, dofs, lo, hi, target_p, target_rot, free_axis, q_rest, rest_gain, 
 @njit(cache=True)
 def rotation_vector(rot: np.ndarray) -> np.ndarray:
     """Axis × angle of a rotation matrix."""
-    angle = np.arccos(min(max((rot[0, 0] + rot[1, 1] + rot[2, 2] - 1) / 2, -1.0), 1.0))
+    c = min(max((rot[0, 0] + rot[1, 1] + rot[2, 2] - 1) / 2, -1.0), 1.0)
+    angle = arctan2_scalar(np.sqrt((1.0 - c) * (1.0 + c)), c)
     if angle < 1e-9:
         return np.zeros(3)
-    if np.pi - angle < 1e-6:  # half a turn: the axis is the eigenvector of eigenvalue 1
-        w, v = np.linalg.eigh((rot + np.eye(3)) / 2)
-        return v[:, np.argmax(w)] * angle
+    if np.pi - angle < 1e-6:  # half a turn: R + I = 2 a aᵀ, whose largest column is along the axis a
+        k = 0
+        for i in range(1, 3):
+            if rot[i, i] > rot[k, k]:
+                k = i
+        column = rot[:, k].copy()
+        column[k] += 1.0
+        return column / np.sqrt(_dot(column, column)) * angle
     axis = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
-    return axis / (2 * np.sin(angle)) * angle
+    return axis / (2 * sin_cos_scalar(angle)[0]) * angle
 
 
 @njit(cache=True)
@@ -175,8 +218,8 @@ def _step(q: np.ndarray, dofs: np.ndarray, lo: np.ndarray, hi: np.ndarray, hand_
     free = free_axis[0] != 0.0 or free_axis[1] != 0.0 or free_axis[2] != 0.0
     a = _mv(rot_t, free_axis)
     if free:
-        e_rot = e_rot - a * np.dot(a, e_rot)
-    pos_err, ang_err = np.sqrt(np.dot(e_pos, e_pos)), np.sqrt(np.dot(e_rot, e_rot))
+        e_rot = e_rot - a * _dot(a, e_rot)
+    pos_err, ang_err = np.sqrt(_dot(e_pos, e_pos)), np.sqrt(_dot(e_rot, e_rot))
     if pos_err < tol_pos * 0.2 and ang_err < tol_ang * 0.2:
         return pos_err, ang_err, True
     k = len(dofs)
@@ -194,8 +237,8 @@ def _step(q: np.ndarray, dofs: np.ndarray, lo: np.ndarray, hi: np.ndarray, hand_
     rest = np.empty(k)
     for c in range(k):
         rest[c] = rest_gain * (q_rest[dofs[c]] - q[dofs[c]])
-    step = _mv(jac_t, np.linalg.solve(jjt, e))
-    step += rest - _mv(jac_t, np.linalg.solve(jjt, _mv(jac, rest)))
+    step = _mv(jac_t, _solve_small(jjt, e))
+    step += rest - _mv(jac_t, _solve_small(jjt, _mv(jac, rest)))
     for c in range(k):
         d = dofs[c]
         q[d] = min(max(q[d] + min(max(step[c], -MAX_STEP), MAX_STEP), lo[c]), hi[c])

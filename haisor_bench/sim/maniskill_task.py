@@ -20,6 +20,7 @@ import numpy as np
 import sapien
 import torch
 
+from haisor_bench import exact
 from haisor_bench.sim import render_shim
 
 render_shim.install()
@@ -148,7 +149,7 @@ class HaisorOpenPartEnv(BaseEnv):
         joint = self.layout.parts[self.part_index].joint
         obj_rot, obj_pos, handle, normal = part_world_frame(self.layout, self.part_index)
         rot_w, t_w = part_motion_world(joint, self.joint_value(), obj_rot, obj_pos)
-        return points_to_sapien(rot_w @ (handle + normal * GRASP_STANDOFF) + t_w)
+        return points_to_sapien(exact.matmul(rot_w, handle + normal * GRASP_STANDOFF) + t_w)
 
     def qpos(self) -> np.ndarray:
         """The humanoid's joint positions."""
@@ -165,7 +166,7 @@ class HaisorOpenPartEnv(BaseEnv):
     def _after_control_step(self):
         if self.grasp_mode == "attach" and self.attachment is None:
             tcp = self.humanoid.links["right_tcp_link"].entity_pose
-            if np.linalg.norm(np.asarray(tcp.p) - self.handle_pose()) < ATTACH_DISTANCE:
+            if exact.norm(np.asarray(tcp.p) - self.handle_pose()) < ATTACH_DISTANCE:
                 obj_rot, *_ = part_world_frame(self.layout, self.part_index)
                 self.attachment = attach(self.world, self.humanoid, self.part,
                                      self.layout.parts[self.part_index], obj_rot, tcp)
@@ -189,7 +190,7 @@ class HaisorOpenPartEnv(BaseEnv):
 
     def compute_dense_reward(self, obs: Any, action: torch.Tensor, info: dict):
         tcp = np.asarray(self.humanoid.links["right_tcp_link"].entity_pose.p)
-        reach = 1.0 - math.tanh(5.0 * float(np.linalg.norm(tcp - self.handle_pose())))
+        reach = 1.0 - math.tanh(5.0 * float(exact.norm(tcp - self.handle_pose())))
         return torch.tensor([reach + 2.0 * self.open_fraction() + 2.0 * (self.open_fraction() >= 0.95)])
 
     def compute_normalized_dense_reward(self, obs: Any, action: torch.Tensor, info: dict):

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sapien
 
+from haisor_bench import exact
 from haisor_bench.errors import HaisorError
 from haisor_bench.geometry import Layout, body_plan, footprint_clear, grasp_stances, standing_pose
 from haisor_bench.geometry.manipulation import part_motion_world, part_world_frame, stand_facing
@@ -204,14 +205,14 @@ def _hand_target(handle_s: np.ndarray, normal_s: np.ndarray, tilt: float) -> sap
     """The fingers (tcp x) into the pulled face, tilted down by ``tilt``, thumb side up;
     the hand just in front of the face."""
     n = np.array([normal_s[0], normal_s[1], 0.0])
-    n = n / np.linalg.norm(n) if np.linalg.norm(n) > 0.5 else np.array([0.0, 0.0, 1.0])
+    n = n / exact.norm(n) if exact.norm(n) > 0.5 else np.array([0.0, 0.0, 1.0])
     x = -n * math.cos(tilt) + np.array([0.0, 0.0, -1.0]) * math.sin(tilt)
-    x /= np.linalg.norm(x)
+    x /= exact.norm(x)
     # Thumb up; with the fingers pointing down into a lid, the thumb toward the person's
     # facing (the scene's −z, a lid being approached from the front: SAPIEN's +y).
     up = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.95 else (-n if abs(n[2]) < 0.5 else np.array([0.0, 1.0, 0.0]))
-    z = up - x * np.dot(up, x)
-    z /= np.linalg.norm(z)
+    z = up - x * exact.dot(up, x)
+    z /= exact.norm(z)
     position = np.asarray(handle_s) + np.asarray(normal_s) * GRASP_STANDOFF
     return sapien.Pose(position, matrix_to_quat(np.column_stack([x, np.cross(z, x), z])))
 
@@ -242,14 +243,14 @@ def attach(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, part, obj
            hand_pose: sapien.Pose) -> Attachment:
     """Lock the hand, now at ``hand_pose``, to the part: every direction held but a turn
     about the handle's axis, parallel to a hinge's axis or across a slider's (§5.1)."""
-    axis = obj_rot @ np.asarray(part.joint.direction)
+    axis = exact.matmul(obj_rot, np.asarray(part.joint.direction))
     if part.joint.type == "hinge":
         handle_axis = axis
     elif abs(axis[1]) < 0.9:
         handle_axis = np.cross(axis, [0.0, 1.0, 0.0])  # a drawer's bar runs across its slide
     else:
-        handle_axis = obj_rot @ np.array([1.0, 0.0, 0.0])
-    handle_axis = points_to_sapien(handle_axis / np.linalg.norm(handle_axis))
+        handle_axis = exact.matmul(obj_rot, np.array([1.0, 0.0, 0.0]))
+    handle_axis = points_to_sapien(handle_axis / exact.norm(handle_axis))
     frame = _frame_with_x(handle_axis, hand_pose.p)
     drive = world.scene.create_drive(humanoid.links["right_tcp_link"], hand_pose.inv() * frame,
                                      sim_part.component, sim_part.component.entity_pose.inv() * frame)
@@ -260,10 +261,10 @@ def attach(world: SimWorld, humanoid: Humanoid, sim_part: MovablePart, part, obj
 
 
 def _frame_with_x(x_axis: np.ndarray, position) -> sapien.Pose:
-    x = x_axis / np.linalg.norm(x_axis)
+    x = x_axis / exact.norm(x_axis)
     helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     y = np.cross(helper, x)
-    y /= np.linalg.norm(y)
+    y /= exact.norm(y)
     return sapien.Pose(np.asarray(position, dtype=np.float32), matrix_to_quat(np.column_stack([x, y, np.cross(x, y)])))
 
 
@@ -312,10 +313,10 @@ class PullController:
         joint = self.part.joint
         q_cmd = joint.closed + self.sign * min(self.done(joint_value) + self.lead, joint.travel)
         rot_w, t_w = part_motion_world(joint, q_cmd, self.obj_rot, self.obj_pos)
-        rot_s = Y_UP_TO_Z_UP @ rot_w @ Y_UP_TO_Z_UP.T
-        hand_p = rot_s @ np.asarray(self.hand0.p) + points_to_sapien(t_w)
+        rot_s = exact.matmul(exact.matmul(Y_UP_TO_Z_UP, rot_w), Y_UP_TO_Z_UP.T)
+        hand_p = exact.matmul(rot_s, np.asarray(self.hand0.p)) + points_to_sapien(t_w)
         target = sapien.Pose(hand_p.astype(np.float32),
-                             matrix_to_quat(rot_s @ quat_to_matrix(self.hand0.q)).astype(np.float32))
+                             matrix_to_quat(exact.matmul(rot_s, quat_to_matrix(self.hand0.q))).astype(np.float32))
         # The base goes with the part, from where it grasped (x, y, yaw; SAPIEN y is −z).
         plan, facing = body_plan(self.part, self.obj_rot, self.obj_pos, *self.grasp.stance, q_cmd)
         q_rest = self.q_target.copy()

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import sapien
 
+from haisor_bench import exact
 from haisor_bench.assets import AssetLibrary
 from haisor_bench.scene.model import Scene
 from haisor_bench.sim.config import PhysicsConfig
@@ -112,7 +113,7 @@ def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticul
     urdf, frames, meshes = geometry.urdf, geometry.frames, geometry.meshes
     front = model.mesh_to_canonical.rotation
     scale_c = np.asarray(obj.size) / np.asarray(model.size)
-    scale_m = np.abs(front.T) @ scale_c  # the stretch along the mesh frame's axes
+    scale_m = exact.matmul(np.abs(front.T), scale_c)  # the stretch along the mesh frame's axes
     offset = -model.mesh_to_canonical.translation
     obj_rot = yaw_matrix(obj.yaw)
     origin = {name: scale_m * t.translation for name, t in frames.items()}
@@ -148,13 +149,13 @@ def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticul
                 comp.joint.pose_in_parent = sapien.Pose(rel)
                 comp.joint.pose_in_child = sapien.Pose()
             else:
-                axis = frames[name].rotation @ joint.axis
+                axis = exact.matmul(frames[name].rotation, joint.axis)
                 factor = 1.0
                 if kind == "prismatic":
                     stretched = scale_m * axis
-                    factor = float(np.linalg.norm(stretched) / np.linalg.norm(axis))
+                    factor = float(exact.norm(stretched) / exact.norm(axis))
                     axis = stretched
-                align = _x_to(points_to_sapien(axis / np.linalg.norm(axis)))
+                align = _x_to(points_to_sapien(axis / exact.norm(axis)))
                 comp.joint.type = kind
                 comp.joint.pose_in_parent = sapien.Pose(rel, align)
                 comp.joint.pose_in_child = sapien.Pose([0, 0, 0], align)
@@ -170,7 +171,8 @@ def _furniture(sim, obj, library, config, material) -> sapien.physx.PhysxArticul
         entity.name = f"{obj.id}/{name}"
         entity.add_component(comp)
         entities.append(entity)
-    entities[0].pose = to_sapien(obj_rot @ front, np.asarray(obj.position) - obj_rot @ (scale_c * offset))
+    entities[0].pose = to_sapien(exact.matmul(obj_rot, front),
+                                 np.asarray(obj.position) - exact.matmul(obj_rot, scale_c * offset))
     for entity in entities:
         sim.add_entity(entity)
     art = components[root].articulation
@@ -192,13 +194,13 @@ def _x_to(direction: np.ndarray) -> np.ndarray:
     """Quaternion (w, x, y, z) of a rotation taking +x to ``direction`` (PhysX joints move
     along or about their frame's x axis)."""
     x = np.array([1.0, 0.0, 0.0])
-    d = direction / np.linalg.norm(direction)
+    d = direction / exact.norm(direction)
     v = np.cross(x, d)
-    c = float(np.dot(x, d))
-    if np.linalg.norm(v) < 1e-9:
+    c = float(exact.dot(x, d))
+    if exact.norm(v) < 1e-9:
         return np.array([1.0, 0, 0, 0]) if c > 0 else np.array([0.0, 0, 0, 1.0])
     vx = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-    return matrix_to_quat(np.eye(3) + vx + vx @ vx / (1 + c))
+    return matrix_to_quat(np.eye(3) + vx + exact.matmul(vx, vx) / (1 + c))
 
 
 def _wall_boxes(scene: Scene):
@@ -213,11 +215,11 @@ def _wall_boxes(scene: Scene):
     out = []
     for k in range(n):
         a, b = floor[k], floor[(k + 1) % n]
-        u = (b - a) / np.linalg.norm(b - a)
+        u = (b - a) / exact.norm(b - a)
         n_out = np.array([u[1], -u[0]])  # right of a counter-clockwise edge: outside
         before = WALL_THICKNESS if convex[k] else 0.0
         after = WALL_THICKNESS if convex[(k + 1) % n] else 0.0
-        length = float(np.linalg.norm(b - a)) + before + after
+        length = float(exact.norm(b - a)) + before + after
         mid = (a + b) / 2 + u * (after - before) / 2 + n_out * WALL_THICKNESS / 2
         yaw = float(np.arctan2(-u[1], u[0]))  # local x along the edge
         pose = to_sapien(yaw_matrix(yaw), (mid[0], WALL_HEIGHT / 2, mid[1]))

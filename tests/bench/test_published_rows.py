@@ -1,8 +1,8 @@
 """Behaviour pinned end to end: Table 1's first two ATISS bedrooms, run again for every agent
 of the suite, give the rows recorded in ``tests/fixtures/`` (physics manipulation, regressor
-B), and the README's first command gives the table of ``reports/haisor-atiss/``. ``sa`` and
-``haisor`` choose by regressor A's scores during the episode, so on another processor they
-may take other moves (``docs/runs.md``); the rows were recorded on this workplace's machines."""
+B), and the README's first command gives the rows and the table of ``reports/haisor-atiss/``
+(its first bedroom in the default run, all of it in the slow tier). Every score that decides a
+move is exact (``docs/runs.md``), so they hold on any machine."""
 
 import json
 import math
@@ -51,3 +51,20 @@ def test_the_readme_first_command_gives_the_published_table(tmp_path):
     table = lambda text: [line for line in text.splitlines() if line.startswith("| ")]  # noqa: E731
     published = (REPO / "reports" / "haisor-atiss" / "report.md").read_text()
     assert table((out / "report.md").read_text()) == table(published)
+
+
+def test_the_readme_first_command_gives_the_published_rows_of_its_first_bedroom(tmp_path):
+    out = tmp_path / "run"
+    result = cli("run", "--agent", "haisor", "--gen", "atiss", "--room", "bedroom", "--scenes", "1", "--no-images",
+                 "--out", out)
+    assert result.returncode == 0, result.stderr
+    shipped = [json.loads(line) for line in
+               (REPO / "reports" / "haisor-atiss" / "results.jsonl").read_text().splitlines()]
+    expected = {r["agent"]: r for r in shipped if r["room_type"] == "bedroom" and r["scene_index"] == 0}
+    rows = {r["agent"]: r for r in map(json.loads, (out / "results.jsonl").read_text().splitlines())}
+    assert set(rows) == set(expected) == {"input", "haisor"}
+    for agent, row in rows.items():
+        assert row["scene_id"] == expected[agent]["scene_id"]
+        differing = {k: (expected[agent][k], row.get(k)) for k in COMPARED if expected[agent].get(k) != row.get(k)}
+        assert differing == {}, agent
+

@@ -16,7 +16,9 @@ from haisor_bench.metrics.resnet import ExactResNet18, ResNet18, fold_batchnorm
 def test_exp_is_accurate_over_the_whole_range():
     x = np.concatenate([np.linspace(-708, 709, 200_001), np.linspace(-1, 1, 10_001), [0.0, -0.0]])  # normal results
     assert np.max(np.abs(exact.exp(x) / np.exp(x) - 1)) < 4e-16
-    assert exact.exp(np.array([800.0]))[0] == np.exp(709.0) and exact.exp(np.array([-800.0]))[0] >= 0.0
+    with np.errstate(over="ignore"):
+        assert exact.exp(np.array([800.0, 709.9]))[0] == np.inf and exact.exp(np.array([709.9]))[0] == np.exp(709.9)
+    assert exact.exp(np.array([-800.0, -np.inf]))[0] == 0.0 and np.isnan(exact.exp(np.array([np.nan]))[0])
     assert exact.sigmoid(np.array([0.0]))[0] == 0.5
 
 

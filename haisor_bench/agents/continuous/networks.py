@@ -31,10 +31,12 @@ from torch.func import functional_call
 from torch_geometric.data import Batch
 from torch_geometric.utils import scatter
 
+from haisor_bench import exact
 from haisor_bench.agents.continuous.config import ActorCriticConfig
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.agents.haisor.qnet import SceneGraphEncoder, mlp
 from haisor_bench.env.config import EnvConfig
+from haisor_bench.exact import FLOAT_OPS, ExactOps, FloatOps
 from haisor_bench.manifest import read_checkpoint, write_checkpoint
 
 MOVE_DIMS = 3
@@ -127,11 +129,11 @@ class HybridActorCritic(nn.Module):
         self.log_alpha = nn.Parameter(torch.zeros(2))
         """log α_pick, log α_move."""
 
-    def encode(self, batch: Batch) -> Encoded:
-        h = self.encoder.object_features(batch)
+    def encode(self, batch: Batch, ops: FloatOps = FLOAT_OPS) -> Encoded:
+        h = self.encoder.object_features(batch, ops)
         graph = batch.x_obj_batch
         n_states = int(batch.num_graphs)
-        mean = scatter(h, graph, dim=0, dim_size=n_states, reduce="mean")
+        mean = ops.index_mean(h, graph, n_states)
         counts = torch.bincount(graph, minlength=n_states)
         return Encoded(torch.cat([h, mean[graph]], dim=-1), mean, graph, torch.cumsum(counts, 0) - counts)
 
@@ -141,11 +143,22 @@ class HybridActorCritic(nn.Module):
         mean, log_std = self.move(enc.objects).split(MOVE_DIMS, dim=-1)
         return Policy(log_pick, log_stop, mean, log_std.clamp(self.config.log_std_min, self.config.log_std_max))
 
-    def critic_values(self, objects: torch.Tensor, moves: torch.Tensor, frozen: bool = False) -> torch.Tensor:
+    def greedy_moves(self, enc: Encoded, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
+        """(N, 3): every object's move without exploring, tanh(μ_o); with ``ExactOps`` the same
+        bits on every processor."""
+        mean = ops.sequential(self.move, enc.objects)[:, :MOVE_DIMS]
+        if isinstance(ops, ExactOps):
+            return torch.from_numpy(exact.tanh(mean.numpy()))
+        return torch.tanh(mean)
+
+    def critic_values(self, objects: torch.Tensor, moves: torch.Tensor, frozen: bool = False,
+                      ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         """(2, K): both critics' advantages over stopping, Q − F(s), of moving the objects of
         rows ``objects`` (K, 2·hidden) by ``moves`` (K, 3). ``frozen``: no gradient reaches the
         critics' weights (it still reaches the inputs)."""
-        joined = torch.cat([objects, moves], dim=-1)
+        joined = torch.cat([objects, moves.to(objects.dtype)], dim=-1)
+        if isinstance(ops, ExactOps):
+            return torch.stack([ops.sequential(f, joined)[:, 0] for f in self.q_move])
         return torch.stack([self._head(f, joined, frozen)[:, 0] for f in self.q_move])
 
     @staticmethod

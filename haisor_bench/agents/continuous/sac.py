@@ -48,6 +48,7 @@ from haisor_bench.agents.haisor.offpolicy import OffPolicyLearner
 from haisor_bench.agents.haisor.qnet import collate, observation_data
 from haisor_bench.env import EnvConfig, RewardConfig, SceneOptContinuousEnv
 from haisor_bench.env.scene_opt import final_rewards
+from haisor_bench.exact import ExactOps
 
 
 class SACLearner(OffPolicyLearner):
@@ -234,15 +235,16 @@ class GreedyActor:
 
     def __init__(self, net: HybridActorCritic, acting: ActingConfig = ActingConfig()):
         self.net, self.acting = net.eval(), acting
+        self.ops = ExactOps()  # moves and rankings the same bits on every processor
 
     def reset(self, env, seed: int) -> None:
         pass
 
     def act(self, env) -> dict:
         with torch.inference_mode():
-            enc = self.net.encode(collate([observation_data(env.observation(), env.action_mask())]))
-            moves = self.net.policy(enc).greedy_move()
-            advantages = self.net.critic_values(enc.objects, moves).min(0).values
+            enc = self.net.encode(collate([observation_data(env.observation(), env.action_mask())]), self.ops)
+            moves = self.net.greedy_moves(enc, self.ops)
+            advantages = self.net.critic_values(enc.objects, moves, ops=self.ops).min(0).values
         order = torch.argsort(advantages, descending=True).tolist()
         if self.acting.candidates == 0:
             best = order[0]

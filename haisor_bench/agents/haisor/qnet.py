@@ -22,10 +22,10 @@ import torch
 from torch import nn
 from torch_geometric.data import Batch, Data
 from torch_geometric.nn import MessagePassing
-from torch_geometric.utils import scatter
 
 from haisor_bench.agents.haisor.config import QNetConfig
 from haisor_bench.env.config import EnvConfig
+from haisor_bench.exact import FLOAT_OPS, ExactOps, FloatOps
 from haisor_bench.manifest import read_checkpoint, write_checkpoint
 from haisor_bench.geometry.graph import OBJECT_FEATURES, PART_FEATURES
 
@@ -134,27 +134,25 @@ class EdgeMeanConv(MessagePassing):
         for layer in (self.target, self.source, self.edge, self.out):
             layer.reset_parameters()
 
-    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, pos: torch.Tensor) -> torch.Tensor:
+    def forward(self, x: torch.Tensor, edge_index: torch.Tensor, pos: torch.Tensor,
+                ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         # The message, mean aggregation and update of ``propagate``, called directly: the
         # search runs this layer on small batches thousands of times a step, where the
         # generic dispatch costs more than the arithmetic.
         n = x.size(0)
         source, target = edge_index
-        moved = self.edge(pos)
-        a, b = self.target(x) - moved, self.source(x) + moved
+        moved = ops.linear(self.edge, pos)
+        a, b = ops.linear(self.target, x) - moved, ops.linear(self.source, x) + moved
         # index_select, not advanced indexing: the same rows, several times faster on CPU.
         messages = self.message(a.index_select(0, target), b.index_select(0, source))
-        total = scatter(messages, target, dim=0, dim_size=n, reduce="sum") + self.message(a.clone(), b)  # + self-loop
+        total = ops.index_sum(messages, target, n) + self.message(a.clone(), b)  # + self-loop
         count = torch.bincount(target, minlength=n).add_(1).unsqueeze(1)
-        return self.update(total / count)
+        return ops.linear(self.out, total / count)
 
     def message(self, a_i: torch.Tensor, b_j: torch.Tensor) -> torch.Tensor:
         # In place on the freshly gathered (E, hidden) rows: the largest tensors of a forward
         # pass, where each new allocation costs about as much as the arithmetic.
         return a_i.add_(b_j).relu_()
-
-    def update(self, aggregated: torch.Tensor) -> torch.Tensor:
-        return self.out(aggregated)
 
 
 class SceneGraphEncoder(nn.Module):
@@ -181,15 +179,17 @@ class SceneGraphEncoder(nn.Module):
         self.part_norms = nn.ModuleList(nn.LayerNorm(hp) for _ in range(config.part_rounds))
         self.object_norms = nn.ModuleList(nn.LayerNorm(h) for _ in range(config.object_rounds))
 
-    def object_features(self, batch: Batch) -> torch.Tensor:
-        """(N, hidden): every object's features after both graphs' message passing."""
-        x = batch.x_part
+    def object_features(self, batch: Batch, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
+        """(N, hidden): every object's features after both graphs' message passing; ``ops``
+        ``ExactOps`` for features that are the same bits on every processor."""
+        x, pos = batch.x_part, batch.x_part[:, :3]
         for conv, norm in zip(self.part_convs, self.part_norms):
-            x = torch.relu(norm(conv(x, batch.edge_index_part, batch.x_part[:, :3])))
-        pooled = scatter(x, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")  # Eq. 7
-        x = torch.cat([pooled, batch.x_obj, batch.wall], dim=-1)
+            x = torch.relu(ops.layer_norm(norm, conv(x, batch.edge_index_part, pos, ops)))
+        pooled = ops.index_mean(x, batch.part_owner, batch.x_obj.size(0))  # Eq. 7
+        x_obj, wall = batch.x_obj.to(pooled.dtype), batch.wall.to(pooled.dtype)
+        x = torch.cat([pooled, x_obj, wall], dim=-1)
         for conv, norm in zip(self.object_convs, self.object_norms):
-            x = torch.relu(norm(conv(x, batch.edge_index_obj, batch.x_obj[:, :3])))
+            x = torch.relu(ops.layer_norm(norm, conv(x, batch.edge_index_obj, x_obj[:, :3], ops)))
         return x
 
 
@@ -214,14 +214,14 @@ class HaisorQNet(SceneGraphEncoder):
         self.f_action = mlp(h, h, N_MOVES)  # Eq. 9
         self.f_stop = mlp(h, h, 1)  # §5.2: the virtual stop object's value
 
-    def forward(self, batch: Batch) -> torch.Tensor:
-        x = self.object_features(batch)
+    def forward(self, batch: Batch, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
+        x = self.object_features(batch, ops)
         graph = batch.x_obj_batch
         n_graphs = int(batch.num_graphs)
-        mean = scatter(x, graph, dim=0, dim_size=n_graphs, reduce="mean")
-        advantages = self.f_action(x)  # (N, 4)
-        return dueling_q_values(self.f_state(mean)[:, 0], advantages, self.f_stop(mean)[:, 0], graph, batch.mask,
-                                self.max_objects)
+        mean = ops.index_mean(x, graph, n_graphs)
+        advantages = ops.sequential(self.f_action, x)  # (N, 4)
+        return dueling_q_values(ops.sequential(self.f_state, mean)[:, 0], advantages,
+                                ops.sequential(self.f_stop, mean)[:, 0], graph, batch.mask, self.max_objects, ops)
 
 
 class MLPQNet(nn.Module):
@@ -245,19 +245,19 @@ class MLPQNet(nn.Module):
         self.f_state, self.f_stop = nn.Linear(h, 1), nn.Linear(h, 1)
         self.f_action = nn.Linear(h, N_MOVES * max_objects)
 
-    def forward(self, batch: Batch) -> torch.Tensor:
+    def forward(self, batch: Batch, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
         graph = batch.x_obj_batch
         n_graphs = int(batch.num_graphs)
-        parts = scatter(batch.x_part, batch.part_owner, dim=0, dim_size=batch.x_obj.size(0), reduce="mean")
+        parts = ops.index_mean(batch.x_part, batch.part_owner, batch.x_obj.size(0))
         rows = torch.cat([batch.x_obj, batch.wall, parts], dim=-1)
         counts = torch.bincount(graph, minlength=n_graphs)
         slot = torch.arange(graph.size(0)) - torch.repeat_interleave(torch.cumsum(counts, 0) - counts, counts)
-        padded = torch.zeros(n_graphs, self.max_objects, self.width)
+        padded = torch.zeros(n_graphs, self.max_objects, self.width, dtype=rows.dtype)
         padded[graph, slot] = rows
-        h = self.body(padded.flatten(1))
-        advantages = self.f_action(h).view(n_graphs, self.max_objects, N_MOVES)[graph, slot]
-        return dueling_q_values(self.f_state(h)[:, 0], advantages, self.f_stop(h)[:, 0], graph, batch.mask,
-                                self.max_objects)
+        h = ops.sequential(self.body, padded.flatten(1))
+        advantages = ops.linear(self.f_action, h).view(n_graphs, self.max_objects, N_MOVES)[graph, slot]
+        return dueling_q_values(ops.linear(self.f_state, h)[:, 0], advantages, ops.linear(self.f_stop, h)[:, 0],
+                                graph, batch.mask, self.max_objects, ops)
 
 
 def make_qnet(config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.max_objects) -> nn.Module:
@@ -266,7 +266,7 @@ def make_qnet(config: QNetConfig = QNetConfig(), max_objects: int = EnvConfig.ma
 
 
 def dueling_q_values(state: torch.Tensor, advantages: torch.Tensor, stop: torch.Tensor, graph: torch.Tensor,
-                     mask: torch.Tensor, max_objects: int) -> torch.Tensor:
+                     mask: torch.Tensor, max_objects: int, ops: FloatOps = FLOAT_OPS) -> torch.Tensor:
     r"""Eq. 10 for every object of every state, padded to the action space:
 
     .. math::
@@ -281,7 +281,7 @@ def dueling_q_values(state: torch.Tensor, advantages: torch.Tensor, stop: torch.
         - output: (B, 4·(V + 1))
     """
     n_graphs = state.size(0)
-    mean_advantage = scatter(advantages.mean(dim=1), graph, dim=0, dim_size=n_graphs, reduce="mean")
+    mean_advantage = ops.index_mean(ops.mean_last(advantages), graph, n_graphs)
     moves = state[graph, None] + advantages - mean_advantage[graph, None]
     counts = torch.bincount(graph, minlength=n_graphs)
     slot = torch.arange(graph.size(0)) - torch.repeat_interleave(torch.cumsum(counts, 0) - counts, counts)
@@ -293,10 +293,13 @@ def dueling_q_values(state: torch.Tensor, advantages: torch.Tensor, stop: torch.
 
 class QEvaluator:
     """Q-values of environment states with a network: what the search and greedy acting
-    call. Evaluates in inference mode, in batches."""
+    call. Evaluates in inference mode, in batches, with ``ExactOps``: the Q-values are the
+    same bits on every processor, at every thread count and batch composition, so the moves
+    they choose are too (they differ from the float network's by about 10⁻⁵)."""
 
     def __init__(self, net: nn.Module):
         self.net = net.eval()
+        self.ops = ExactOps()
 
     def __call__(self, envs: list) -> np.ndarray:
         """(B, A) Q-values. Where the environments have extension actions (§7.5) the
@@ -306,7 +309,7 @@ class QEvaluator:
         moves_only = [self._moves_mask(env, mask) for env, mask in zip(envs, masks)]
         data = [observation_data(env.observation(), mask) for env, mask in zip(envs, moves_only)]
         with torch.inference_mode():
-            q = self.net(collate(data)).numpy()
+            q = self.net(collate(data), self.ops).float().numpy()
         if all(env.per_object == N_MOVES for env in envs):
             return q
         out = np.full((len(envs), len(masks[0])), -np.inf, dtype=q.dtype)
