@@ -10,11 +10,15 @@ exact everywhere:
   the same integer (``to_grid`` puts values on such an integer grid, ``grid_weights`` chooses a
   layer's weight grid for which the bound holds for every input up to a stated limit);
 - everything else is elementwise +, −, ×, ÷ or √, which IEEE 754 rounds correctly on every
-  processor, or is built from them (``exp``, ``sigmoid``), and reductions that are not of
-  integers add in one fixed association (``tree_sum``).
+  processor, or is built from them (``exp``, ``sigmoid``, ``tanh``, ``sin_cos``, ``arctan2``,
+  ``log_scalar``, ``solve``), and reductions that are not of integers add in one fixed
+  association (``tree_sum``) or are correctly rounded (``math.fsum``: ``dot``, ``norm``,
+  ``normalized``).
 
-``ExactOps`` applies the rules to a network's linear layers, layer norms and sums by index;
-``FloatOps`` is the same interface as torch computes it, for training.
+``ExactOps`` applies the rules to a network's linear and convolution layers, layer and group
+norms, sums by index, attention and pre-norm transformer layers; ``FloatOps`` is the same
+interface as torch computes it, for training. The ``*_scalar`` functions are numba kernels,
+callable from other kernels.
 """
 
 from __future__ import annotations

@@ -3,7 +3,6 @@ manifest says; used by the metrics, the reward and the runs."""
 
 import json
 
-import numpy as np
 import pytest
 
 from haisor_bench.geometry import Layout
