@@ -92,3 +92,68 @@ def test_exact_inference_refuses_a_model_in_training_mode():
         ExactResNet18(ResNet18(22, 8))
     assert isinstance(ExactResNet18(fold_batchnorm(ResNet18(22, 8))), ExactResNet18)
     assert math.isfinite(float(ExactResNet18(fold_batchnorm(ResNet18(22, 8)))(torch.zeros(1, 22, 64, 64))[0]))
+
+
+def test_q_values_do_not_depend_on_the_batch_or_the_threads():
+    from haisor_bench.agents.haisor.agent import qnet_checkpoint
+    from haisor_bench.agents.haisor.qnet import QEvaluator, collate, load_qnet, observation_data
+    from haisor_bench.assets import AssetLibrary
+    from haisor_bench.env import EnvConfig, SceneOptEnv
+    from haisor_bench.generators import DesignerGenerator
+
+    library = AssetLibrary.bundled()
+    designer = DesignerGenerator(library)
+    envs = []
+    for i in range(3):
+        env = SceneOptEnv(designer.scene("bedroom", 5, i), library=library, config=EnvConfig(manip="kinematic"))
+        env.reset(seed=0)
+        envs.append(env)
+    net, _ = load_qnet(qnet_checkpoint("haisor", "bedroom"))
+    evaluate = QEvaluator(net)
+    together = evaluate(envs)
+    previous = torch.get_num_threads()
+    try:
+        torch.set_num_threads(1)
+        alone = np.concatenate([evaluate([env]) for env in envs])
+    finally:
+        torch.set_num_threads(previous)
+    assert np.array_equal(together, alone)
+    with torch.inference_mode():
+        floats = net(collate([observation_data(e.observation(), e.action_mask()) for e in envs])).numpy()
+    finite = np.isfinite(floats)
+    assert np.array_equal(finite, np.isfinite(together))
+    assert np.abs(together[finite] - floats[finite]).max() < 1e-3
+
+
+def test_a_sum_in_one_association_is_the_same_for_every_split():
+    x = torch.from_numpy(np.random.default_rng(2).normal(size=(5, 37)))
+    assert torch.equal(exact.tree_sum(x), exact.tree_sum(x.clone()))
+    assert torch.allclose(exact.tree_sum(x), x.sum(-1), atol=1e-12)
+    ops = exact.ExactOps()
+    norm = torch.nn.LayerNorm(37).double()
+    assert torch.allclose(ops.layer_norm(norm, x), norm(x), atol=1e-12)
+
+
+def test_small_linear_algebra_is_correct():
+    rng = np.random.default_rng(4)
+    a, b = rng.normal(size=(4, 4)) + 4 * np.eye(4), rng.normal(size=4)
+    assert np.allclose(exact.solve(a, b), np.linalg.solve(a, b), atol=1e-12)
+    assert np.allclose(exact.matmul(a, a), a @ a, atol=1e-12) and np.allclose(exact.matmul(a, b), a @ b, atol=1e-12)
+    assert np.allclose(exact.matmul(b, a), b @ a, atol=1e-12)
+    assert exact.norm([3.0, 4.0]) == 5.0 and exact.dot([1.0, 2.0], [3.0, 4.0]) == 11.0
+    assert np.allclose(exact.normalized(np.array([[1.0, 3.0]])), [[0.25, 0.75]])
+
+
+def test_trigonometry_is_accurate_and_signed_as_numpy():
+    x = np.linspace(-50, 50, 100_001)
+    s, c = exact.sin_cos(x)
+    assert np.abs(s - np.sin(x)).max() < 3e-16 and np.abs(c - np.cos(x)).max() < 3e-16
+    y, z = np.random.default_rng(5).normal(size=(2, 10_000))
+    assert np.abs(exact.arctan2(y, z) - np.arctan2(y, z)).max() < 2e-15
+    for yy, xx in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (1.0, 0.0), (0.0, -1.0), (-0.0, -1.0)]:
+        got = exact.arctan2(yy, xx)
+        assert got == math.atan2(yy, xx) and math.copysign(1, got) == math.copysign(1, math.atan2(yy, xx))
+    u = np.random.default_rng(6).uniform(1e-5, 1.0, 1000)
+    assert max(abs(exact.log_scalar(v) - math.log(v)) for v in u) < 1e-14
+    assert exact.log_scalar(0.0) == -math.inf and math.isnan(exact.log_scalar(-1.0))
+    assert np.abs(exact.tanh(x) - np.tanh(x)).max() < 3e-16
