@@ -2,7 +2,8 @@
 of the suite, give the rows recorded in ``tests/fixtures/`` (physics manipulation, regressor
 B), and the README's first command gives the rows and the table of ``reports/haisor-atiss/``
 (its first bedroom in the default run, all of it in the slow tier). Every score that decides a
-move is exact (``docs/runs.md``), so they hold on any machine."""
+move is exact (``docs/runs.md``), so they hold on any machine, but for Sync2Gen-Opt's rows: its
+latent optimisation runs the network's float kernels."""
 
 import json
 import math
