@@ -379,14 +379,6 @@ def sin_cos(x) -> tuple[np.ndarray, np.ndarray]:
     return sin.reshape(x.shape), cos.reshape(x.shape)
 
 
-def sin(x) -> np.ndarray:
-    return sin_cos(x)[0]
-
-
-def cos(x) -> np.ndarray:
-    return sin_cos(x)[1]
-
-
 _ATAN = tuple((-1) ** k / (2 * k + 1) for k in range(14))  # |t| ≤ tan(π/16): error below 2⁻⁶⁰
 
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from haisor_bench.exact import cos, sin, sin_cos
+from haisor_bench.exact import sin_cos
 from haisor_bench.geometry.layout import Layout
 from haisor_bench.geometry.walls import wall_distances
 from haisor_bench.scene.categories import CATEGORIES
@@ -94,8 +94,9 @@ class GraphBuilder:
         yaw = layout.obj_yaw
         has_movable = np.zeros(self.n_objects)
         np.maximum.at(has_movable, layout.part_owner, layout.part_movable.astype(float))
+        half_sin, half_cos = sin_cos(yaw / 2)
         self.obj_rest = np.column_stack([
-            size, np.column_stack([cos(yaw / 2), np.zeros_like(yaw), sin(yaw / 2), np.zeros_like(yaw)]),
+            size, np.column_stack([half_cos, np.zeros_like(yaw), half_sin, np.zeros_like(yaw)]),
             has_movable, np.eye(n_cat)[layout.obj_category] if self.n_objects else np.zeros((0, n_cat)),
         ])
 
